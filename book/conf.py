@@ -1,0 +1,62 @@
+"""Sphinx configuration for the fdes_theory book (built fully offline by `make book`)."""
+
+from pathlib import Path
+
+from sphinx.util import logging
+
+_HERE = Path(__file__).resolve().parent
+
+project = "fdes_theory"
+author = "fdes_theory contributors"
+copyright = "fdes_theory contributors"
+
+extensions = ["myst_nb"]  # sphinx.ext.mathjax is on by default for HTML
+
+# The notebooks live in the top-level notebooks/ folder; book/notebooks is a
+# relative symlink to it (../notebooks), which Sphinx follows.
+exclude_patterns = [
+    "_build",
+    "**/.ipynb_checkpoints",
+    "notebooks/_*",  # scratch / placeholder files
+    "notebooks/README.md",
+    "notebooks/**.ipynb",  # MyST .md is the source of truth (jupytext-paired .ipynb skipped)
+]
+
+# --- MyST / MyST-NB -------------------------------------------------------
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
+
+nb_execution_mode = "force"
+nb_execution_raise_on_error = True
+nb_execution_show_tb = True
+nb_execution_timeout = 600
+# Never pull the ipywidgets embed scripts from a CDN (the book must stay offline).
+nb_ipywidgets_js = {}
+
+# --- HTML -----------------------------------------------------------------
+html_title = "fdes_theory"
+html_theme = "sphinx_book_theme"
+html_static_path = ["_static"]
+html_theme_options = {
+    # nothing that links to or loads from an external service
+    "launch_buttons": {},
+    "use_repository_button": False,
+    "use_issues_button": False,
+    "use_edit_page_button": False,
+    "use_source_button": False,
+    "use_download_button": True,
+    "use_fullscreen_button": True,
+    "icon_links": [],
+}
+
+# MathJax 3 served from the book itself: `make book` extracts the npm package
+# mathjax@3 (package/es5) into book/_static/mathjax/ (gitignored). Relative to _static.
+mathjax_path = "mathjax/tex-mml-chtml.js"
+
+
+def setup(app):
+    if not (_HERE / "_static" / mathjax_path).is_file():
+        logging.getLogger(__name__).warning(
+            "book/_static/%s is missing: run `make book` (or `make %s`) to fetch MathJax",
+            mathjax_path,
+            f"book/_static/{mathjax_path}",
+        )

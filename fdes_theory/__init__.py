@@ -1,0 +1,7 @@
+"""fdes_theory: fuzzy discrete event systems for behaviour coordination.
+
+A runnable companion to R. Huq, *Behavior-based robot control using fuzzy
+discrete event systems* (PhD thesis, Memorial University, 2006).
+"""
+
+__version__ = "0.1.0"

@@ -1,0 +1,171 @@
+"""Membership functions f(z) → [0, 1] and what the thesis derives from them.
+
+A membership function here is piecewise linear: it interpolates between
+breakpoints and is constant beyond the first and last one (shoulders). That
+covers the triangles and trapezoids of the thesis's figures, evaluates on
+arrays of readings at numpy speed, and evaluates exactly on sympy numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from numbers import Real
+
+import numpy as np
+import sympy
+
+from .errors import FDESTypeError, FDESValueError, fuzzy_array
+
+__all__ = [
+    "PiecewiseLinear",
+    "crisp",
+    "memberships",
+    "overlap",
+    "partition",
+    "trapezoid",
+    "triangle",
+]
+
+
+@dataclass(frozen=True)
+class PiecewiseLinear:
+    """A membership function through the points ``(xs[k], ys[k])``, flat outside.
+
+    Examples
+    --------
+    >>> f = triangle(0, 1, 2)
+    >>> f(0.5), f(np.array([1.0, 3.0])).tolist()
+    (0.5, [1.0, 0.0])
+    >>> f(sympy.Rational(1, 3))
+    1/3
+    """
+
+    xs: tuple
+    ys: tuple
+
+    def __post_init__(self):
+        if len(self.xs) != len(self.ys) or len(self.xs) < 1:
+            raise FDESValueError("xs, ys: expected the same number (≥ 1) of breakpoints, "
+                                 f"got {len(self.xs)} and {len(self.ys)}")
+        for name, seq in (("xs", self.xs), ("ys", self.ys)):
+            for v in seq:
+                if isinstance(v, bool) or not isinstance(v, Real | sympy.Basic) or not (
+                        sympy.sympify(v).is_finite):
+                    raise FDESTypeError(f"{name}: expected finite numbers, got {v!r}")
+        if any(b < a for a, b in zip(self.xs, self.xs[1:], strict=False)):
+            raise FDESValueError(f"xs: expected non-decreasing breakpoints, got {self.xs}")
+        fuzzy_array(list(self.ys), "ys")
+
+    def __call__(self, z):
+        if isinstance(z, sympy.Basic):
+            return self._exact(z)
+        if isinstance(z, bool) or not isinstance(z, Real | np.ndarray | list | tuple):
+            raise FDESTypeError(f"z: expected a reading or an array of readings, got {z!r}")
+        zz = np.asarray(z, dtype=float)
+        if not np.isfinite(zz).all():
+            raise FDESValueError(f"z: expected finite readings, got {z!r}")
+        out = np.interp(zz, np.asarray(self.xs, float), np.asarray(self.ys, float))
+        return float(out) if out.ndim == 0 else out
+
+    def _exact(self, z):
+        xs, ys = [sympy.sympify(v) for v in self.xs], [sympy.sympify(v) for v in self.ys]
+        if z <= xs[0]:
+            return ys[0]
+        for k in range(1, len(xs)):
+            (x0, y0), (x1, y1) = (xs[k - 1], ys[k - 1]), (xs[k], ys[k])
+            if z <= x1:
+                return y1 if x1 == x0 else y0 + (y1 - y0) * (z - x0) / (x1 - x0)
+        return ys[-1]
+
+
+def triangle(a, b, c) -> PiecewiseLinear:
+    """Triangle rising from ``a`` to a peak at ``b`` and falling to ``c``.
+
+    ``a == b`` or ``b == c`` gives a shoulder: 1 for every reading beyond the
+    peak. Examples: ``triangle(0, 0, 1)`` is 1 at 0 falling to 0 at 1.
+    """
+    if a == b:
+        return PiecewiseLinear((b, c), (1, 0))
+    if b == c:
+        return PiecewiseLinear((a, b), (0, 1))
+    return PiecewiseLinear((a, b, c), (0, 1, 0))
+
+
+def trapezoid(a, b, c, d) -> PiecewiseLinear:
+    """Trapezoid: 0 before ``a``, 1 on ``[b, c]``, 0 after ``d``."""
+    xs, ys = [b, c], [1, 1]
+    if a < b:
+        xs, ys = [a, *xs], [0, *ys]
+    if c < d:
+        xs, ys = [*xs, d], [*ys, 0]
+    return PiecewiseLinear(tuple(xs), tuple(ys))
+
+
+def partition(lo, hi, n: int) -> tuple[PiecewiseLinear, ...]:
+    """``n`` triangles splitting ``[lo, hi]`` equally, shoulders at both ends (§4.5.5).
+
+    Adjacent functions cross at height 0.5, so every overlap λ is 0.5.
+
+    Examples
+    --------
+    >>> [f(2.5) for f in partition(0, 10, 3)]
+    [0.5, 0.5, 0.0]
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
+        raise FDESValueError(f"n: expected a whole number ≥ 2, got {n!r}")
+    if not hi > lo:
+        raise FDESValueError(f"hi: expected hi > lo, got lo={lo!r}, hi={hi!r}")
+    step = (hi - lo) / sympy.Integer(n - 1) if isinstance(lo, sympy.Basic) else (hi - lo) / (n - 1)
+    peaks = [lo + k * step for k in range(n)]
+    return tuple(triangle(peaks[max(k - 1, 0)], peaks[k], peaks[min(k + 1, n - 1)])
+                 for k in range(n))
+
+
+def memberships(mfs, z):
+    """Possibilities ``[f¹(z), …, fᴱ(z)]`` of the events of one reading (eq. 4.11)."""
+    vals = [f(z) for f in mfs]
+    if isinstance(z, sympy.Basic):
+        return np.array(vals, dtype=object)
+    return np.stack(np.broadcast_arrays(*vals), axis=-1).astype(float)
+
+
+def crisp(possibilities):
+    """The DES form of a vector of possibilities (Remark 1, §5.4): 1 at the argmax, 0 elsewhere.
+
+    Ties go to the lowest index (the lower activity); all-zero input stays zero.
+
+    Examples
+    --------
+    >>> crisp([0.2, 0.7, 0.7]).tolist()
+    [0.0, 1.0, 0.0]
+    """
+    p = fuzzy_array(possibilities, "possibilities")
+    k = np.argmax(p, axis=-1)
+    out = np.zeros(p.shape)
+    np.put_along_axis(out, k[..., None], 1.0, axis=-1)
+    return np.where(p.max(axis=-1, keepdims=True) > 0, out, 0.0)
+
+
+def overlap(f: PiecewiseLinear, g: PiecewiseLinear):
+    """λ of §4.5.3: the height of the intersection, ``max_z min(f(z), g(z))``.
+
+    Exact for piecewise-linear functions: the maximum of the minimum lies at a
+    breakpoint of either function or where the two cross; sympy breakpoints
+    give a sympy answer.
+
+    Examples
+    --------
+    >>> f, g = partition(0, 2, 3)[:2]
+    >>> overlap(f, g)
+    0.5
+    """
+    exact = any(isinstance(v, sympy.Basic) for v in (*f.xs, *g.xs, *f.ys, *g.ys))
+    conv = sympy.nsimplify if exact else float
+    xs = sorted({conv(v) for v in (*f.xs, *g.xs)})
+    ev = (lambda fn, z: fn._exact(sympy.sympify(z))) if exact else (lambda fn, z: fn(z))
+    cands = list(xs)
+    for x0, x1 in zip(xs, xs[1:], strict=False):
+        d0, d1 = ev(f, x0) - ev(g, x0), ev(f, x1) - ev(g, x1)
+        if d0 * d1 < 0:  # they cross inside (x0, x1), where both are linear
+            cands.append(x0 + (x1 - x0) * d0 / (d0 - d1))
+    return max(min(ev(f, z), ev(g, z)) for z in cands)

@@ -1,0 +1,264 @@
+"""Transition structures: which transitions each event can cause.
+
+A structure is a :class:`networkx.MultiDiGraph` on the states ``0 … N−1`` with
+one edge ``n → m`` per event that allows that transition; the edge's ``event``
+attribute is the 0-based event index and the graph's ``n_events`` attribute the
+number of events E. Its dense form is the boolean *pattern* array ``P`` of
+shape (E, N, N); an event matrix is a pattern times a possibility (eq. 4.11,
+4.12).
+
+Most structures of the thesis come from one rule (Fig. 5.3, 5.18, 6.2, 7.5):
+from state k, event e leads to ``clamp(e, k − down, k + up)``, so each event
+pulls the activity towards its own level by at most ``down`` levels down or
+``up`` levels up per step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import networkx as nx
+import numpy as np
+
+from .errors import FDESTypeError, FDESValueError, fuzzy_array
+
+__all__ = [
+    "draw_structure",
+    "event_matrices",
+    "from_edges",
+    "from_patterns",
+    "inconsistency_matrix",
+    "patterns",
+    "reach_structure",
+    "satisfies_assumption4",
+    "undesired_transitions",
+]
+
+
+def _count(value, name, *, least=1):
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
+        raise FDESValueError(f"{name}: expected a whole number ≥ {least}, got {value!r}")
+    return int(value)
+
+
+def from_edges(n_states: int, edges: Iterable[tuple[int, int, int]], *,
+               n_events: int | None = None) -> nx.MultiDiGraph:
+    """A structure from explicit ``(from_state, to_state, event)`` triples (0-based).
+
+    Examples
+    --------
+    >>> g = from_edges(2, [(0, 1, 0), (1, 1, 0), (1, 0, 1)])
+    >>> g.graph["n_events"], sorted(g.edges(data="event"))
+    (2, [(0, 1, 0), (1, 0, 1), (1, 1, 0)])
+    """
+    n = _count(n_states, "n_states")
+    edges = list(edges)
+    for k, edge in enumerate(edges):
+        if len(edge) != 3 or not all(isinstance(v, int | np.integer) for v in edge):
+            raise FDESTypeError(f"edges[{k}]: expected (from_state, to_state, event) integers, "
+                                f"got {edge!r}")
+        if not (0 <= edge[0] < n and 0 <= edge[1] < n) or edge[2] < 0:
+            raise FDESValueError(f"edges[{k}]: states must lie in 0…{n - 1} and events be ≥ 0, "
+                                 f"got {edge!r}")
+    used = 1 + max((int(e) for _, _, e in edges), default=-1)
+    n_events = used if n_events is None else _count(n_events, "n_events")
+    if n_events < used or n_events < 1:
+        raise FDESValueError(f"n_events: expected at least {max(used, 1)}, got {n_events}")
+    g = nx.MultiDiGraph(n_events=n_events)
+    g.add_nodes_from(range(n))
+    for a, b, e in edges:
+        if not g.has_edge(a, b, key=int(e)):
+            g.add_edge(int(a), int(b), key=int(e), event=int(e))
+    return g
+
+
+def reach_structure(n_states: int, *, down: int = 1, up: int = 1,
+                    n_events: int | None = None) -> nx.MultiDiGraph:
+    """The reach rule: from state k, event e leads to ``clamp(e, k − down, k + up)``.
+
+    ``down=1, up=1`` with N = 3 is Fig. 5.3 (and Example 1's structure);
+    ``up=n_states`` lets an event raise the activity at once (Fig. 7.5, F_i1).
+    By default there is one event per state, E = N.
+
+    Examples
+    --------
+    >>> patterns(reach_structure(3)).astype(int)[0]
+    array([[1, 0, 0],
+           [1, 0, 0],
+           [0, 1, 0]])
+    """
+    n = _count(n_states, "n_states")
+    down, up = _count(down, "down", least=0), _count(up, "up", least=0)
+    n_events = n if n_events is None else _count(n_events, "n_events")
+    if n_events > n:
+        raise FDESValueError(f"n_events: the reach rule has at most one event per state "
+                             f"({n}), got {n_events}")
+    edges = [(k, min(max(e, k - down), k + up), e) for e in range(n_events) for k in range(n)]
+    return from_edges(n, edges, n_events=n_events)
+
+
+def patterns(g: nx.MultiDiGraph) -> np.ndarray:
+    """The boolean pattern array ``P[e, n, m]`` of a structure.
+
+    Examples
+    --------
+    >>> patterns(from_edges(2, [(0, 1, 0)])).tolist()
+    [[[False, True], [False, False]]]
+    """
+    if not isinstance(g, nx.MultiDiGraph) or "n_events" not in g.graph:
+        raise FDESTypeError("g: expected a structure (a MultiDiGraph from from_edges, "
+                            "reach_structure or from_patterns)")
+    p = np.zeros((g.graph["n_events"], g.number_of_nodes(), g.number_of_nodes()), dtype=bool)
+    for a, b, e in g.edges(data="event"):
+        p[e, a, b] = True
+    return p
+
+
+def from_patterns(p) -> nx.MultiDiGraph:
+    """The structure whose event ``e`` allows ``n → m`` wherever ``p[e, n, m]`` is non-zero.
+
+    Examples
+    --------
+    >>> g = reach_structure(4, up=2)
+    >>> bool((patterns(from_patterns(patterns(g))) == patterns(g)).all())
+    True
+    """
+    if not (isinstance(p, np.ndarray) and p.dtype == bool):
+        p = fuzzy_array(p, "p", ndim=3, square=True) != 0
+    if p.ndim != 3 or p.shape[1] != p.shape[2]:
+        raise FDESValueError(f"p: expected E×N×N patterns, got shape {p.shape}")
+    e, a, b = np.nonzero(p)
+    return from_edges(p.shape[-1], zip(a.tolist(), b.tolist(), e.tolist(), strict=True),
+                      n_events=p.shape[0])
+
+
+def event_matrices(g_or_patterns, possibilities):
+    """Event matrices from a structure and one possibility per event (eq. 4.11, 4.12).
+
+    ``possibilities`` has shape (..., E); the result (..., E, N, N) holds the
+    possibility of event e wherever its pattern allows a transition and 0
+    elsewhere. Exact possibilities give exact matrices.
+
+    Examples
+    --------
+    >>> event_matrices(reach_structure(3), [0.9, 0.3, 0.1])[1]
+    array([[0. , 0.3, 0. ],
+           [0. , 0.3, 0. ],
+           [0. , 0.3, 0. ]])
+    """
+    p = g_or_patterns if isinstance(g_or_patterns, np.ndarray) else patterns(g_or_patterns)
+    poss = fuzzy_array(possibilities, "possibilities")
+    if poss.shape[-1] != p.shape[0]:
+        raise FDESValueError(f"possibilities: expected one per event ({p.shape[0]}), "
+                             f"got {poss.shape[-1]}")
+    mask = p.astype(bool)
+    zero = 0 if poss.dtype != object else poss.flat[0] * 0
+    return np.where(mask, poss[..., :, None, None], zero)
+
+
+def undesired_transitions(g: nx.MultiDiGraph) -> np.ndarray:
+    """W from a structure (§4.5.4): 1 where no event leads directly from n to m.
+
+    Examples
+    --------
+    Example 8: the structure of Fig. 4.7(a) forbids 1 ↔ 3.
+
+    >>> undesired_transitions(reach_structure(3)).astype(int)
+    array([[0, 0, 1],
+           [0, 0, 0],
+           [1, 0, 0]])
+    """
+    return (~patterns(g).any(axis=0)).astype(float)
+
+
+def inconsistency_matrix(overlaps) -> np.ndarray:
+    """L from the overlaps of adjacent membership functions (eq. 4.18, 4.19).
+
+    ``overlaps[k]`` is λ between states k and k + 1 (N − 1 values). For states
+    further apart, λ is the product of the adjacent overlaps between them
+    (eq. 4.19), and ``l[n, m] = |n − m| / (N − 1) · (1 − λ[n, m])``.
+
+    Examples
+    --------
+    Example 8 (§4.5.4), λ₂₁ = λ₃₂ = 0.5:
+
+    >>> inconsistency_matrix([0.5, 0.5])
+    array([[0.  , 0.25, 0.75],
+           [0.25, 0.  , 0.25],
+           [0.75, 0.25, 0.  ]])
+    """
+    if np.ndim(overlaps) == 1 and len(overlaps) == 0:
+        return np.zeros((1, 1))  # a single state is consistent with itself
+    lam = fuzzy_array(overlaps, "overlaps", ndim=1)
+    n = lam.shape[0] + 1
+    L = np.zeros((n, n), dtype=lam.dtype)
+    for a in range(n):
+        for b in range(a + 1, n):
+            L[a, b] = L[b, a] = (b - a) * (1 - np.prod(lam[a:b])) / (n - 1)
+    return L
+
+
+def satisfies_assumption4(g: nx.MultiDiGraph) -> bool:
+    """Assumption 4 (§4.4): N repetitions of event e end in state e from any state.
+
+    Checked on the crisp structure: after N steps under event e alone, the
+    states reachable from every starting state are exactly ``{e}``.
+
+    Examples
+    --------
+    >>> satisfies_assumption4(reach_structure(5, up=2))
+    True
+    >>> satisfies_assumption4(from_edges(2, [(0, 0, 0), (1, 1, 0), (0, 1, 1), (1, 1, 1)]))
+    False
+    """
+    p = patterns(g)
+    n = p.shape[-1]
+    for e in range(p.shape[0]):
+        reach = np.eye(n, dtype=bool)
+        for _ in range(n):
+            reach = (reach[:, :, None] & p[e][None, :, :]).any(axis=1)
+        expected = np.zeros((n, n), dtype=bool)
+        if e < n:
+            expected[:, e] = True
+        if not (reach == expected).all():
+            return False
+    return True
+
+
+def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
+    """Draw a structure as a state graph, nodes coloured by the membership in ``state``.
+
+    States are labelled 1…N and events α¹…αᴱ as in the thesis. ``events``
+    (one possibility per event) adds ``|value`` to the edge labels. Returns the
+    matplotlib Axes.
+    """
+    import matplotlib.pyplot as plt
+
+    n = g.number_of_nodes()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(1.8 * n + 1, 2.6))
+    pos = {k: (float(k), 0.0) for k in g.nodes}
+    colours = [0.0] * n if state is None else [float(v) for v in fuzzy_array(state, "state")]
+    nx.draw_networkx_nodes(g, pos, ax=ax, node_color=colours, cmap=cmap, vmin=0, vmax=1,
+                           edgecolors="black", node_size=900)
+    labels = {k: f"{k + 1}" if state is None else f"{k + 1}|{colours[k]:.2g}" for k in g.nodes}
+    nx.draw_networkx_labels(g, pos, labels, ax=ax, font_size=9)
+    by_pair: dict[tuple[int, int], list[int]] = {}
+    for a, b, e in g.edges(data="event"):
+        by_pair.setdefault((a, b), []).append(e)
+    for (a, b), evs in by_pair.items():
+        rad = 0.0 if a == b else (0.35 if b > a else -0.35)
+        text = ",".join(f"α{e + 1}" + ("" if events is None else f"|{float(events[e]):.2g}")
+                        for e in sorted(evs))
+        if a == b:
+            ax.annotate(text, (a, 0.28), ha="center", fontsize=8)
+            ax.add_patch(plt.Circle((a, 0.16), 0.12, fill=False, lw=1))
+            continue
+        nx.draw_networkx_edges(g, pos, [(a, b)], ax=ax, connectionstyle=f"arc3,rad={rad}",
+                               arrows=True, node_size=900, arrowstyle="-|>")
+        ax.annotate(text, ((a + b) / 2, -rad * abs(b - a) * 0.5 + (0.06 if b > a else -0.1)),
+                    ha="center", fontsize=8)
+    ax.set_xlim(-0.6, n - 0.4)
+    ax.set_ylim(-0.7, 0.6)
+    ax.set_axis_off()
+    return ax
