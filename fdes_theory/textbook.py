@@ -1,7 +1,7 @@
 """The thesis's worked examples of Chapter 4 as data, and the numbers it prints.
 
-Inputs are stored as decimal strings so they load exactly (sympy Rationals,
-``exact=True``) or as floats. ``PRINTED`` holds every number the examples
+Inputs load as floats or, with ``exact=True``, as the exact decimals the
+thesis prints (sympy Rationals: 0.35 becomes 7/20). ``PRINTED`` holds every number the examples
 print, keyed by example and quantity; the tests and the errata page compare
 them with what the equations give.
 """
@@ -20,8 +20,7 @@ __all__ = ["EXAMPLE1", "EXAMPLE4", "EXAMPLE5", "EXAMPLE8", "PRINTED", "example1"
 
 
 def _arr(x, exact):
-    return fuzzy_array(np.array(x, dtype=object), "x", exact=exact) if exact else \
-        np.array(x, dtype=float)
+    return fuzzy_array(x, "x", exact=exact)
 
 
 @dataclass(frozen=True)
@@ -39,13 +38,13 @@ class Example1:
 def example1(exact: bool = False) -> Example1:
     """Examples 1–3's data, as floats or (``exact=True``) as sympy Rationals."""
     a = lambda x: _arr(x, exact)  # noqa: E731
-    poss = a(["0.9", "0.3", "0.1"])
+    poss = a([0.9, 0.3, 0.1])
     return Example1(
-        state=a(["0.4", "0.7", "0.2"]),
+        state=a([0.4, 0.7, 0.2]),
         possibilities=poss,
         events=event_matrices(reach_structure(3), poss),
-        degrees=a(["0.8", "0.8", "0.8"]),
-        L=a([["0", "0.35", "0.85"], ["0.35", "0", "0.35"], ["0.85", "0.35", "0"]]),
+        degrees=a([0.8, 0.8, 0.8]),
+        L=a([[0, 0.35, 0.85], [0.35, 0, 0.35], [0.85, 0.35, 0]]),
         W=a([[0, 0, 1], [0, 0, 0], [1, 0, 0]]),
     )
 

@@ -1,0 +1,136 @@
+"""Hypothesis strategies for FDES objects, for testing your own models.
+
+Each strategy draws valid objects of this toolkit: possibilities, state
+vectors, event matrices, transition structures, membership functions and whole
+automata, as floats or (``exact=True``) as sympy Rationals.
+
+Examples
+--------
+A law of your own model, checked on many automata:
+
+>>> from hypothesis import given, settings
+>>> from fdes_theory import strategies as fst
+>>> @settings(max_examples=20)
+... @given(fst.automata(max_states=4))
+... def test_next_state_is_fuzzy(g):
+...     s = g.step().next_state
+...     assert ((0 <= s) & (s <= 1)).all()
+>>> test_next_state_is_fuzzy()
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+from .automaton import FuzzyAutomaton
+from .membership import PiecewiseLinear
+from .structure import from_patterns, reach_structure
+
+__all__ = [
+    "automata",
+    "event_matrices",
+    "fuzzy_arrays",
+    "fuzzy_values",
+    "fuzzy_vectors",
+    "inconsistency_matrices",
+    "membership_functions",
+    "reach_structures",
+    "structures",
+]
+
+
+def fuzzy_values(*, exact: bool = False, max_denominator: int = 12):
+    """Possibilities in [0, 1]: floats, or Rationals with small denominators."""
+    if exact:
+        return st.integers(1, max_denominator).flatmap(
+            lambda q: st.integers(0, q).map(lambda p: sympy.Rational(p, q)))
+    return st.floats(0, 1, allow_nan=False, allow_infinity=False)
+
+
+def fuzzy_arrays(shape, *, exact: bool = False):
+    """Arrays of possibilities of a fixed ``shape`` (float64, or object of Rationals)."""
+    if exact:
+        size = int(np.prod(shape))
+        return st.lists(fuzzy_values(exact=True), min_size=size, max_size=size).map(
+            lambda v: np.array(v, dtype=object).reshape(shape))
+    return hnp.arrays(np.float64, shape, elements=fuzzy_values())
+
+
+def _size(value, lo, hi):
+    return st.just(value) if value is not None else st.integers(lo, hi)
+
+
+def fuzzy_vectors(n: int | None = None, *, max_states: int = 6, exact: bool = False):
+    """State vectors of length ``n`` (drawn in 1…``max_states`` when not given)."""
+    return _size(n, 1, max_states).flatmap(lambda k: fuzzy_arrays((k,), exact=exact))
+
+
+def event_matrices(n: int, n_events: int | None = None, *, max_events: int = 5,
+                   exact: bool = False, sparse: bool = True):
+    """Stacks of E event matrices, shape (E, n, n).
+
+    ``sparse=True`` zeroes a random pattern of entries, as real structures do.
+    """
+    def build(e):
+        vals = fuzzy_arrays((e, n, n), exact=exact)
+        if not sparse:
+            return vals
+        return st.tuples(vals, hnp.arrays(bool, (e, n, n))).map(
+            lambda t: np.where(t[1], t[0], t[0] * 0))
+    return _size(n_events, 1, max_events).flatmap(build)
+
+
+def structures(n_states: int | None = None, n_events: int | None = None, *,
+               max_states: int = 6, max_events: int = 5):
+    """Arbitrary transition structures (networkx MultiDiGraphs)."""
+    return st.tuples(_size(n_states, 1, max_states), _size(n_events, 1, max_events)).flatmap(
+        lambda ne: hnp.arrays(bool, (ne[1], ne[0], ne[0]))).map(from_patterns)
+
+
+def reach_structures(*, max_states: int = 6):
+    """Structures of the reach rule (Fig. 5.3, 7.5) with random N, down ≥ 1 and up ≥ 1."""
+    return st.integers(1, max_states).flatmap(lambda n: st.builds(
+        reach_structure, st.just(n), down=st.integers(1, max(n, 1)), up=st.integers(1, max(n, 1))))
+
+
+def inconsistency_matrices(n: int, *, exact: bool = False):
+    """Symmetric matrices with zero diagonal, like L of §4.5.3."""
+    def sym(m):
+        m = np.maximum(m, m.T) if m.dtype != object else _sym_exact(m)
+        np.fill_diagonal(m, m.flat[0] * 0)
+        return m
+    return fuzzy_arrays((n, n), exact=exact).map(sym)
+
+
+def _sym_exact(m):
+    out = m.copy()
+    for a in range(m.shape[0]):
+        for b in range(m.shape[0]):
+            out[a, b] = max(m[a, b], m[b, a])
+    return out
+
+
+def membership_functions(*, lo: float = 0.0, hi: float = 10.0, max_points: int = 5):
+    """Piecewise-linear membership functions with breakpoints in [lo, hi]."""
+    return st.integers(1, max_points).flatmap(lambda k: st.tuples(
+        st.lists(st.floats(lo, hi), min_size=k, max_size=k).map(sorted),
+        st.lists(fuzzy_values(), min_size=k, max_size=k),
+    )).map(lambda xy: PiecewiseLinear(tuple(xy[0]), tuple(xy[1])))
+
+
+@st.composite
+def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = False,
+             observability: bool = True):
+    """Whole :class:`FuzzyAutomaton` objects with events, degrees d_e, L and W."""
+    n = draw(st.integers(1, max_states))
+    events = draw(event_matrices(n, max_events=max_events, exact=exact))
+    e = events.shape[0]
+    degrees = draw(fuzzy_arrays((e,), exact=exact)) if observability else None
+    L = draw(inconsistency_matrices(n, exact=exact))
+    W = draw(hnp.arrays(bool, (n, n))).astype(float)
+    if exact:
+        W = W.astype(int).astype(object)
+    return FuzzyAutomaton(events, draw(fuzzy_arrays((n,), exact=exact)), degrees, L=L, W=W)
