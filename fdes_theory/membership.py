@@ -31,6 +31,8 @@ __all__ = [
 class PiecewiseLinear:
     """A membership function through the points ``(xs[k], ys[k])``, flat outside.
 
+    The breakpoints ``xs`` increase strictly, so the function is continuous.
+
     Examples
     --------
     >>> f = triangle(0, 1, 2)
@@ -52,8 +54,8 @@ class PiecewiseLinear:
                 if isinstance(v, bool) or not isinstance(v, Real | sympy.Basic) or not (
                         sympy.sympify(v).is_finite):
                     raise FDESTypeError(f"{name}: expected finite numbers, got {v!r}")
-        if any(b < a for a, b in zip(self.xs, self.xs[1:], strict=False)):
-            raise FDESValueError(f"xs: expected non-decreasing breakpoints, got {self.xs}")
+        if any(b <= a for a, b in zip(self.xs, self.xs[1:], strict=False)):
+            raise FDESValueError(f"xs: expected increasing breakpoints, got {self.xs}")
         fuzzy_array(list(self.ys), "ys")
 
     def __call__(self, z):
@@ -74,7 +76,7 @@ class PiecewiseLinear:
         for k in range(1, len(xs)):
             (x0, y0), (x1, y1) = (xs[k - 1], ys[k - 1]), (xs[k], ys[k])
             if z <= x1:
-                return y1 if x1 == x0 else y0 + (y1 - y0) * (z - x0) / (x1 - x0)
+                return y0 + (y1 - y0) * (z - x0) / (x1 - x0)
         return ys[-1]
 
 

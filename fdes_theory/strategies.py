@@ -27,7 +27,7 @@ from hypothesis.extra import numpy as hnp
 
 from .automaton import FuzzyAutomaton
 from .membership import PiecewiseLinear
-from .structure import from_patterns, reach_structure
+from .structure import from_patterns, reach_structure, undesired_transitions
 
 __all__ = [
     "automata",
@@ -37,7 +37,9 @@ __all__ = [
     "fuzzy_vectors",
     "inconsistency_matrices",
     "membership_functions",
+    "modulators",
     "reach_structures",
+    "readings",
     "structures",
 ]
 
@@ -116,7 +118,7 @@ def _sym_exact(m):
 def membership_functions(*, lo: float = 0.0, hi: float = 10.0, max_points: int = 5):
     """Piecewise-linear membership functions with breakpoints in [lo, hi]."""
     return st.integers(1, max_points).flatmap(lambda k: st.tuples(
-        st.lists(st.floats(lo, hi), min_size=k, max_size=k).map(sorted),
+        st.lists(st.floats(lo, hi), min_size=k, max_size=k, unique=True).map(sorted),
         st.lists(fuzzy_values(), min_size=k, max_size=k),
     )).map(lambda xy: PiecewiseLinear(tuple(xy[0]), tuple(xy[1])))
 
@@ -134,3 +136,43 @@ def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = Fa
     if exact:
         W = W.astype(int).astype(object)
     return FuzzyAutomaton(events, draw(fuzzy_arrays((n,), exact=exact)), degrees, L=L, W=W)
+
+
+@st.composite
+def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors: int = 3,
+               crisp: bool = False, cooperate: bool = True):
+    """Behaviour modulators (§4.4) over reach structures, with partition MFs on [0, 1].
+
+    Each F_ij uses the N triangles of :func:`~fdes_theory.membership.partition`,
+    in increasing or reversed order (higher readings raise or lower the
+    activity, as in §5.3), random d_e, and random initial states.
+    """
+    from .behavior import Behavior, Modulator, SensorFDES
+    from .membership import partition
+
+    n = draw(st.integers(2, max_states))
+    m = draw(st.integers(1, max_behaviors))
+    rule = st.builds(reach_structure, st.just(n), down=st.integers(1, n), up=st.integers(1, n))
+    mfs = partition(0.0, 1.0, n)
+    behaviors = []
+    for i in range(m):
+        sensors = []
+        for _ in range(draw(st.integers(1, max_sensors))):
+            order = mfs if draw(st.booleans()) else mfs[::-1]
+            sensors.append(SensorFDES(draw(rule), order, draw(fuzzy_arrays((n,))),
+                                      degrees=draw(fuzzy_arrays((n,)))))
+        g = draw(rule)
+        behaviors.append(Behavior(f"B{i + 1}", i + 1, tuple(sensors), g,
+                                  draw(fuzzy_arrays((n,))), L=draw(inconsistency_matrices(n)),
+                                  W=undesired_transitions(g)))
+    delta = draw(st.floats(0, 180))
+    return Modulator(tuple(behaviors), delta=delta, crisp=crisp, cooperate=cooperate)
+
+
+def readings(modulator, *, lo: float = 0.0, hi: float = 1.0):
+    """One decision cycle's inputs for ``modulator``: (readings, angles in degrees)."""
+    per_behavior = [st.lists(st.floats(lo, hi), min_size=len(b.sensors),
+                             max_size=len(b.sensors)) for b in modulator.behaviors]
+    m = len(modulator.behaviors)
+    return st.tuples(st.tuples(*per_behavior),
+                     st.lists(st.floats(-180, 180), min_size=m, max_size=m))

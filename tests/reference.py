@@ -67,3 +67,58 @@ def defuzzify(s):  # eq. 4.16
     if n == 1:
         return 1
     return sum(s[k] * k / (n - 1) for k in range(n)) / total
+
+
+def decide(mod, state, readings, angles):
+    """§4.4 Steps 1–5 and eq. 4.11–4.16, loop by loop, for a Modulator."""
+    m = len(mod.behaviors)
+    n = mod.behaviors[0].n_states
+    sensor_states, gammas = [], []
+    for b, s_ij, z in zip(mod.behaviors, state.sensors, readings):
+        outs = []
+        for f, s, zj in zip(b.sensors, s_ij, z):
+            poss = [mf(zj) for mf in f.mfs]
+            if mod.crisp:
+                k = max(range(len(poss)), key=lambda e: (poss[e], -e))
+                poss = [1.0 if e == k and poss[k] > 0 else 0.0 for e in range(len(poss))]
+            events = [[[poss[e] if f.structure[e][a][c] else 0 for c in range(n)]
+                       for a in range(n)] for e in range(len(poss))]
+            d = None if f.degrees is None else list(f.degrees)
+            outs.append(step(list(s), events, d)[0])
+        sensor_states.append(outs)
+        if mod.combine == "mean":
+            gammas.append([sum(o[k] for o in outs) / len(outs) for k in range(n)])
+        else:
+            gammas.append([max(o[k] for o in outs) for k in range(n)])
+
+    def events_of(b, gamma):
+        if mod.crisp:
+            k = max(range(n), key=lambda e: (gamma[e], -e))
+            gamma = [1.0 if e == k and gamma[k] > 0 else 0.0 for e in range(n)]
+        return [[[gamma[e] if b.structure[e][a][c] else 0 for c in range(n)]
+                 for a in range(n)] for e in range(n)]
+
+    predicted = [step(list(s), events_of(b, g))[0]
+                 for b, s, g in zip(mod.behaviors, state.behaviors, gammas)]
+    level = [max(range(n), key=lambda k: (p[k], -k)) for p in predicted]  # Step 1
+    top = max(level)                                                       # Step 2
+    winner = max((i for i in range(m) if level[i] == top),
+                 key=lambda i: mod.behaviors[i].priority)                  # Step 3
+    coop = []                                                              # Step 4
+    for i in range(m):
+        diff = abs((angles[i] - angles[winner] + 180) % 360 - 180)
+        limit = mod.delta if mod.delta.ndim == 0 else mod.delta[winner][i]
+        coop.append(i == winner or (mod.cooperate and diff <= limit + 1e-9))
+    executed = []                                                          # Step 5
+    for i, (b, s, g) in enumerate(zip(mod.behaviors, state.behaviors, gammas)):
+        if coop[i]:
+            ev = events_of(b, g)
+        else:
+            hi, lo = max(predicted[i]), min(predicted[i])
+            ev = [[[(hi if e == 0 else lo) if b.structure[e][a][c] else 0 for c in range(n)]
+                   for a in range(n)] for e in range(n)]
+        executed.append(step(list(s), ev)[0])
+    beta = [defuzzify(x) if (mod.cooperate or i == winner) else 0
+            for i, x in enumerate(executed)]
+    return dict(sensors=sensor_states, gamma=gammas, predicted=predicted, winner=winner,
+                cooperative=coop, executed=executed, beta=beta)

@@ -1,0 +1,180 @@
+"""The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
+
+import numpy as np
+import pytest
+import sympy
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+import reference as ref
+from fdes_theory import strategies as fst
+from fdes_theory.behavior import (
+    Behavior,
+    Modulator,
+    SensorFDES,
+    arbitration,
+    decide,
+    des,
+    initial_state,
+    operation_count,
+)
+from fdes_theory.membership import partition
+from fdes_theory.structure import reach_structure, undesired_transitions
+
+
+def starts_nonzero(mod):
+    """Every F_ij and F_i starts with some possibility (a zero state stays zero forever)."""
+    return all(b.initial_state.max() > 0 and all(f.initial_state.max() > 0 for f in b.sensors)
+               for b in mod.behaviors)
+
+
+def run(mod, data, cycles):
+    """Decide ``cycles`` times on drawn readings; yield each Decision."""
+    state = initial_state(mod)
+    for _ in range(cycles):
+        z, angles = data.draw(fst.readings(mod))
+        d = decide(mod, state, z, angles)
+        state = d.state
+        yield d, z, angles
+
+
+@given(fst.modulators(), st.data(), st.sampled_from(["fdes", "des", "arbitration"]))
+def test_decide_matches_the_loop_model(mod, data, kind):
+    mod = {"fdes": mod, "des": des(mod), "arbitration": arbitration(mod)}[kind]
+    state = initial_state(mod)
+    for _ in range(3):
+        z, angles = data.draw(fst.readings(mod))
+        d = decide(mod, state, z, angles)
+        r = ref.decide(mod, state, z, angles)
+        assert d.winner == r["winner"]
+        assert d.cooperative.tolist() == r["cooperative"]
+        assert np.allclose(d.gamma, r["gamma"], atol=1e-12)
+        assert np.allclose(d.predicted, r["predicted"], atol=1e-12)
+        assert np.allclose(d.executed, r["executed"], atol=1e-12)
+        assert np.allclose(d.beta, r["beta"], atol=1e-12)
+        state = d.state
+
+
+@given(fst.modulators(), st.data())
+def test_theorem1_cooperative_behaviours_execute_their_prediction(mod, data):
+    # Theorem 1 (§4.4): with Σ̃_i = Σ_i, the executed state equals the predicted one.
+    for d, _, _ in run(mod, data, 3):
+        assert (d.executed[d.cooperative] == d.predicted[d.cooperative]).all()
+        assert d.cooperative[d.winner]
+
+
+def exact_modulator():
+    R = sympy.Rational
+    g = reach_structure(3)
+    mfs = partition(R(0), R(1), 3)
+    s0 = [R(1, 10), R(9, 10), R(1, 10)]
+    sensor = SensorFDES(g, mfs, s0, degrees=[R(4, 5)] * 3)
+    rev = SensorFDES(g, mfs[::-1], s0, degrees=[R(4, 5)] * 3)
+    L = [[0, R(2, 5), R(4, 5)], [R(2, 5), 0, R(2, 5)], [R(4, 5), R(2, 5), 0]]
+    W = undesired_transitions(g).astype(int).astype(object)
+    bs = [Behavior(f"B{i}", i, (sensor, rev), g, s0, L=L, W=W) for i in (1, 2, 3)]
+    return Modulator(tuple(bs), delta=15)
+
+
+def test_theorem1_holds_exactly_in_rational_arithmetic():
+    # Theorem 1, symbolically: every quantity is a Rational and equality is exact.
+    mod = exact_modulator()
+    R = sympy.Rational
+    state = initial_state(mod)
+    for z in ([[R(1, 5), R(7, 10)]] * 3, [[R(9, 10), R(1, 3)]] * 3):
+        d = decide(mod, state, z, [0, 10, 40])
+        assert all(isinstance(v, sympy.Rational | sympy.Integer | int)
+                   for v in d.executed.flat)
+        assert (d.executed[d.cooperative] == d.predicted[d.cooperative]).all()
+        assert not d.cooperative.all()  # B at 40° is outside δ = 15° of the others
+        state = d.state
+    assert sum(d.beta) > 0 and all(0 <= b <= 1 for b in d.beta)
+
+
+@given(fst.modulators(), st.data())
+def test_des_gives_beta_in_0_half_1_for_three_states(mod, data):
+    # §5.6.2: with crisp states and events (Remark 1) and N = 3, β_i ∈ {0, 1/2, 1}
+    # (in general the N levels k/(N − 1)), for models whose FDESs start non-zero.
+    assume(starts_nonzero(mod))
+    mod = des(mod)
+    levels = set(np.arange(mod.behaviors[0].n_states) / (mod.behaviors[0].n_states - 1))
+    for d, _, _ in run(mod, data, 4):
+        assert set(d.beta.tolist()) <= levels
+        assert all(set(s.tolist()) <= {0.0, 1.0} and s.sum() == 1 for s in d.executed)
+
+
+@given(fst.modulators(), st.data())
+def test_des_coordinator_is_fully_observable_and_controllable(mod, data):
+    # §5.6.2 claims the DES coordinator always gives O_a = C_a = 1. It holds exactly when
+    # (i) the F_i start crisp (initial_state does this for DES) and are fully observable,
+    # (ii) L has a zero diagonal, and (iii) W marks only transitions absent from the
+    # structure (W of §4.5.4). strategies.modulators() builds exactly such models.
+    assume(starts_nonzero(mod))
+    mod = des(mod)
+    for d, _, _ in run(mod, data, 4):
+        assert (d.observability == 1).all() and (d.controllability == 1).all()
+
+
+def test_des_claim_needs_crisp_states():
+    # With the fuzzy initial states [0.1 0.9 0.1] of §5.3 kept, the first DES step is not
+    # crisp and O < 1: the claim depends on condition (i).
+    mod = des(exact_modulator())
+    fuzzy = initial_state(exact_modulator())
+    d = decide(mod, fuzzy, [[0.9, 0.1]] * 3, [0, 0, 0])
+    assert (d.observability < 1).any()
+
+
+@given(fst.modulators(), st.data())
+def test_arbitration_leaves_exactly_one_behaviour_active(mod, data):
+    # Remark 2: [B̂] = {B̂} and β_i = 0 for every other behaviour.
+    mod = arbitration(mod)
+    for d, _, _ in run(mod, data, 3):
+        assert d.cooperative.sum() == 1 and d.cooperative[d.winner]
+        others = np.arange(len(d.beta)) != d.winner
+        assert (d.beta[others] == 0).all()
+
+
+@given(fst.modulators(), st.data())
+def test_with_a_wide_threshold_every_behaviour_cooperates(mod, data):
+    # Type I arrangement: with δ = 180° all behaviours cooperate and nothing is modified.
+    from dataclasses import replace
+
+    mod = replace(mod, delta=180.0)
+    for d, _, _ in run(mod, data, 2):
+        assert d.cooperative.all() and (d.executed == d.predicted).all()
+
+
+@given(fst.modulators(), st.data())
+def test_the_winner_has_the_highest_activity_level_and_priority(mod, data):
+    # Steps 1–3: no behaviour sits in a higher state, and none in the same state outranks B̂.
+    for d, _, _ in run(mod, data, 2):
+        level = d.predicted.argmax(axis=1)
+        assert level[d.winner] == level.max()
+        same = level == level[d.winner]
+        assert mod.priorities[d.winner] == mod.priorities[same].max()
+
+
+def test_delta_matrix_picks_the_row_of_the_winner():
+    # Step 4: δ_ij applies when B_i wins and B_j is compared.
+    base = exact_modulator()
+    delta = np.zeros((3, 3))
+    delta[2, 0] = 50  # B3 winning admits B1 within 50°
+    mod = Modulator(base.behaviors, delta=delta)
+    d = decide(mod, initial_state(mod), [[0.5, 0.5]] * 3, [30, 10, 0])
+    assert d.winner == 2 and d.cooperative.tolist() == [True, False, True]
+
+
+@given(fst.modulators())
+def test_operation_count_matches_the_thesis_formula_when_e_equals_n(mod):
+    # §4.4.1: (2M + J)·N³ elementary operations per decision cycle when every E = N.
+    assert operation_count(mod) == operation_count(mod, formula=True)
+
+
+def test_mean_and_max_combination_differ_as_eq_4_13_says():
+    from dataclasses import replace
+
+    mod = exact_modulator()
+    z = [[0.1, 0.8]] * 3
+    mean = decide(mod, initial_state(mod), z, [0, 0, 0]).gamma
+    top = decide(replace(mod, combine="max"), initial_state(mod), z, [0, 0, 0]).gamma
+    assert (top >= mean).all() and (top > mean).any()

@@ -1,0 +1,318 @@
+"""Laws of the FDES algebra (Chapter 4), checked by hypothesis on generated models.
+
+Each test states a law — a bound, a monotonicity, an algebraic identity, a
+theorem or assumption of the thesis — not the implementation in other words.
+"""
+
+import numpy as np
+import pytest
+import sympy
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from fdes_theory import strategies as fst
+from fdes_theory.algebra import compose, fuzzy_or, max_min, max_product, unobservable
+from fdes_theory.automaton import controllability, event_next_states, next_state, observability
+from fdes_theory.behavior import deactivating_events, defuzzify
+from fdes_theory.membership import crisp, overlap
+from fdes_theory.structure import (
+    event_matrices,
+    from_patterns,
+    inconsistency_matrix,
+    patterns,
+    satisfies_assumption4,
+    undesired_transitions,
+)
+
+import reference as ref
+
+N = st.integers(1, 5)
+
+
+def square(n, exact=False):
+    return fst.fuzzy_arrays((n, n), exact=exact)
+
+
+def in_unit(x):
+    x = np.asarray(x, dtype=float)
+    return bool(((0 <= x) & (x <= 1)).all())
+
+
+# --- compositions ----------------------------------------------------------------------------
+
+@given(N.flatmap(lambda n: st.tuples(fst.fuzzy_vectors(n), square(n), square(n))))
+def test_compositions_stay_in_the_unit_interval(sab):
+    s, a, b = sab
+    assert in_unit(max_product(s, a)) and in_unit(max_min(a, b)) and in_unit(compose(a, b))
+
+
+@given(N.flatmap(lambda n: st.tuples(fst.fuzzy_vectors(n), fst.fuzzy_vectors(n), square(n),
+                                     square(n))))
+def test_compositions_are_monotone_in_both_arguments(x):
+    s, t, a, b = x
+    lo_s, hi_s = np.minimum(s, t), np.maximum(s, t)
+    lo_a, hi_a = np.minimum(a, b), np.maximum(a, b)
+    assert (max_product(lo_s, a) <= max_product(hi_s, a)).all()
+    assert (max_product(s, lo_a) <= max_product(s, hi_a)).all()
+    assert (max_min(lo_a, a) <= max_min(hi_a, a)).all()
+    assert (max_min(a, lo_a) <= max_min(a, hi_a)).all()
+
+
+@given(N.flatmap(lambda n: st.tuples(fst.fuzzy_vectors(n, exact=True), square(n, True),
+                                     square(n, True), square(n, True))))
+def test_max_product_is_associative_exactly(x):
+    s, a, b, c = x
+    assert (compose(compose(a, b), c) == compose(a, compose(b, c))).all()
+    assert (max_product(max_product(s, a), b) == max_product(s, compose(a, b))).all()
+
+
+@given(N.flatmap(lambda n: st.tuples(square(n), square(n), square(n))))
+def test_max_min_is_associative(x):
+    a, b, c = x  # min and max round nothing, so floats are exact here
+    assert (max_min(max_min(a, b), c) == max_min(a, max_min(b, c))).all()
+
+
+@given(N.flatmap(lambda n: st.tuples(fst.fuzzy_vectors(n), square(n))))
+def test_identity_is_neutral(x):
+    s, a = x
+    eye = np.eye(len(s))
+    assert (max_product(s, eye) == s).all()
+    assert (max_min(eye, a) == a).all() and (max_min(a, eye) == a).all()
+    assert (compose(eye, a) == a).all()
+
+
+@given(st.integers(1, 4).flatmap(lambda n: st.tuples(
+    fst.fuzzy_arrays((3, n), exact=False), fst.fuzzy_arrays((3, 2, n, n)))))
+def test_batches_broadcast_like_separate_calls(x):
+    states, mats = x  # 3 states against 3×2 matrices: broadcast to (3, 2, n)
+    out = max_product(states[:, None, :], mats)
+    for i in range(3):
+        for k in range(2):
+            assert (out[i, k] == max_product(states[i], mats[i, k])).all()
+
+
+# --- unobservable form, eq. 4.6 --------------------------------------------------------------
+
+@given(N.flatmap(lambda n: square(n)))
+def test_unobservable_form_equals_eq_4_6(a):
+    assert (unobservable(a) == np.array(ref.unobservable(a.tolist()))).all()
+
+
+@given(N.flatmap(lambda n: square(n)))
+def test_unobservable_form_is_a_reflexive_transitive_closure(a):
+    u = unobservable(a)
+    assert (np.diag(u) == 1).all()                     # reflexive
+    assert (max_min(u, u) <= u).all()                  # transitive
+    assert (max_min(u, u) == u).all()                  # idempotent
+    assert (unobservable(u) == u).all()                # closing twice changes nothing
+    assert (u >= a).all()                              # it contains the event
+
+
+@given(N.flatmap(lambda n: st.tuples(square(n), square(n))))
+def test_unobservable_form_is_monotone(x):
+    a, b = x
+    assert (unobservable(np.minimum(a, b)) <= unobservable(np.maximum(a, b))).all()
+
+
+# --- automaton steps, eq. 4.4–4.8 ------------------------------------------------------------
+
+@given(fst.automata())
+def test_next_state_is_the_max_over_events_and_matches_the_reference(g):
+    r = g.step()
+    assert in_unit(r.next_state)
+    assert (r.next_state == r.event_next_states.max(axis=0)).all()
+    s_ref, per_ref = ref.step(g.initial_state.tolist(), g.events.tolist(), g.degrees.tolist())
+    assert np.allclose(r.event_next_states, per_ref, atol=1e-12)
+
+
+@given(fst.automata())
+def test_full_observability_reduces_eq_4_8_to_eq_4_4(g):
+    ones = np.ones(g.n_events)
+    assert (event_next_states(g.initial_state, g.events, ones)
+            == event_next_states(g.initial_state, g.events)).all()
+
+
+@given(fst.automata())
+def test_a_fully_unobservable_event_never_loses_possibility(g):
+    # d_e = 0: the step is s ∘ ά, and ά contains the identity, so ṡ ≥ s.
+    s = next_state(g.initial_state, g.events, np.zeros(g.n_events))
+    assert (s >= g.initial_state).all()
+
+
+@given(fst.automata(exact=True, max_states=3, max_events=2))
+def test_exact_and_float_arithmetic_agree(g):
+    r = g.step()
+    f = [np.array(v, dtype=float) for v in (g.initial_state, g.events, g.degrees, g.L, g.W)]
+    es = event_next_states(f[0], f[1], f[2])
+    assert np.allclose(r.event_next_states.astype(float), es, atol=1e-12)
+    assert float(r.observability) == pytest.approx(float(observability(es, f[3])), abs=1e-12)
+
+
+# --- observability and controllability, eq. 4.9, 4.10 ----------------------------------------
+
+@given(fst.automata())
+def test_observability_and_controllability_lie_in_the_unit_interval(g):
+    r = g.step()
+    assert 0 <= r.observability <= 1 and 0 <= r.controllability <= 1
+
+
+@given(fst.automata())
+def test_no_inconsistency_means_full_observability(g):
+    es = g.step().event_next_states
+    assert observability(es, np.zeros_like(g.L)) == 1
+
+
+@given(fst.automata())
+def test_no_undesired_transition_means_full_controllability(g):
+    r = g.step()
+    assert controllability(g.initial_state, r.next_state, np.zeros_like(g.W)) == 1
+
+
+@given(fst.automata(), st.data())
+def test_more_inconsistency_or_risk_never_raises_o_or_c(g, data):
+    r = g.step()
+    n = g.n_states
+    L2 = np.maximum(g.L, data.draw(fst.inconsistency_matrices(n)))
+    W2 = np.maximum(g.W, data.draw(fst.fuzzy_arrays((n, n))))
+    assert observability(r.event_next_states, L2) <= observability(r.event_next_states, g.L)
+    assert (controllability(g.initial_state, r.next_state, W2)
+            <= controllability(g.initial_state, r.next_state, g.W))
+
+
+# --- structures ------------------------------------------------------------------------------
+
+@given(fst.structures())
+def test_patterns_and_graphs_convert_both_ways(g):
+    p = patterns(g)
+    assert (patterns(from_patterns(p)) == p).all()
+    assert sorted(from_patterns(p).edges(data="event")) == sorted(g.edges(data="event"))
+
+
+@given(fst.reach_structures())
+def test_assumption4_holds_for_every_reach_structure(g):
+    # Assumption 4 (§4.4): N occurrences of event e end in state e.
+    assert satisfies_assumption4(g)
+
+
+@given(fst.reach_structures(), st.data())
+def test_assumption4_on_fuzzy_states(g, data):
+    # The fuzzy reading: for any non-zero state and any possibility, N steps of event e
+    # put the highest possibility on state e, and nowhere else.
+    n = g.number_of_nodes()
+    s = data.draw(fst.fuzzy_vectors(n))
+    assume(s.max() > 1e-3)  # away from float underflow after N products
+    e = data.draw(st.integers(0, n - 1))
+    poss = np.zeros(n)
+    poss[e] = data.draw(st.floats(0.01, 1))
+    ev = event_matrices(g, poss)
+    for _ in range(n):
+        s = next_state(s, ev)
+    assert s[e] > 0 and np.flatnonzero(s).tolist() == [e]
+
+
+@given(fst.reach_structures())
+def test_reach_structures_are_deterministic_and_complete(g):
+    p = patterns(g)
+    assert (p.sum(axis=-1) == 1).all()  # every event has exactly one successor of each state
+
+
+@given(fst.structures(), st.data())
+def test_crisp_moves_along_the_structure_are_fully_controllable(g, data):
+    # W of §4.5.4: a one-hot move along an edge of the structure is a desired transition.
+    assume(g.number_of_edges() > 0)
+    a, b, _ = data.draw(st.sampled_from(sorted(g.edges(data="event"))))
+    n = g.number_of_nodes()
+    s, t = np.eye(n)[a], np.eye(n)[b]
+    assert controllability(s, t, undesired_transitions(g)) == 1
+
+
+@given(st.integers(2, 6).flatmap(lambda n: st.tuples(fst.fuzzy_arrays((n - 1,)),
+                                                     fst.fuzzy_arrays((n - 1,)))))
+def test_inconsistency_matrix_laws(x):
+    lam, other = x
+    L = inconsistency_matrix(lam)
+    n = len(lam) + 1
+    assert (L == L.T).all() and (np.diag(L) == 0).all() and in_unit(L)
+    # more overlap, less inconsistency (eq. 4.18)
+    assert (inconsistency_matrix(np.maximum(lam, other)) <= L + 1e-15).all()
+    # no overlap: the plain difference of the modulating factors, |n − m| / (N − 1)
+    k = np.arange(n)
+    assert np.allclose(inconsistency_matrix(np.zeros(n - 1)), abs(k[:, None] - k) / (n - 1))
+
+
+# --- membership functions --------------------------------------------------------------------
+
+@given(fst.membership_functions(), fst.membership_functions())
+def test_overlap_is_the_height_of_the_intersection(f, g):
+    lam = overlap(f, g)
+    assert lam == pytest.approx(overlap(g, f), abs=1e-12) and 0 <= lam <= 1
+    z = np.linspace(-1, 11, 2001)
+    assert lam >= np.minimum(f(z), g(z)).max() - 1e-12
+
+
+@given(fst.fuzzy_vectors())
+def test_crisp_keeps_only_the_strongest_event(p):
+    c = crisp(p)
+    if p.max() == 0:
+        assert (c == 0).all()
+    else:
+        assert c.sum() == 1 and p[np.argmax(c)] == p.max()
+
+
+# --- defuzzification, eq. 4.16 ---------------------------------------------------------------
+
+@given(st.integers(2, 7).flatmap(lambda n: st.tuples(st.just(n), st.integers(0, n - 1))))
+def test_a_crisp_state_defuzzifies_to_its_level(nk):
+    n, k = nk
+    assert defuzzify(np.eye(n, dtype=object)[k] * sympy.Integer(1)) == sympy.Rational(k, n - 1)
+
+
+@given(fst.fuzzy_vectors(), st.floats(0.01, 1))
+def test_beta_is_bounded_and_scale_free(s, c):
+    b = defuzzify(s)
+    assert 0 <= b <= 1
+    assert defuzzify(c * s) == pytest.approx(b, abs=1e-9)
+    assert b == pytest.approx(ref.defuzzify(s.tolist()), abs=1e-12)
+
+
+# --- Theorem 2 and the deactivating events, eq. 4.14–4.15 ------------------------------------
+
+@given(st.integers(2, 3).flatmap(lambda n: st.tuples(
+    fst.reach_structures(max_states=3).filter(lambda g: g.number_of_nodes() == n),
+    fst.fuzzy_vectors(n, exact=True), fst.fuzzy_vectors(n, exact=True))))
+def test_deactivation_never_raises_activity_for_up_to_three_states(x):
+    # Theorem 2 (§4.4): a non-cooperative behaviour is driven to an undesired (lower) state.
+    # With N ≤ 3 reach structures, the events of eq. 4.14–4.15 never raise β.
+    g, s, gamma = x
+    predicted = next_state(s, event_matrices(g, gamma))
+    assume(predicted.max() > 0)
+    executed = next_state(s, deactivating_events(g, predicted))
+    assert defuzzify(executed) <= defuzzify(predicted)
+
+
+def test_deactivation_can_raise_activity_with_four_states():
+    # ... but not for N ≥ 4: here β rises from 9/19 to 1/2 (recorded on the errata page).
+    from fdes_theory.structure import reach_structure
+
+    R = sympy.Rational
+    g = reach_structure(4)
+    s = np.array([R(1, 4), 0, 0, R(3, 4)], dtype=object)
+    predicted = next_state(s, event_matrices(g, np.array([R(2, 5), R(3, 10), R(1, 10), 0],
+                                                         dtype=object)))
+    executed = next_state(s, deactivating_events(g, predicted))
+    assert (defuzzify(predicted), defuzzify(executed)) == (R(9, 19), R(1, 2))
+
+
+@given(fst.reach_structures(), st.data())
+def test_repeated_deactivation_reaches_the_lowest_state(g, data):
+    # Step 5's purpose: repeated, the deactivating events leave state 1 the most possible.
+    n = g.number_of_nodes()
+    s = data.draw(fst.fuzzy_vectors(n))
+    assume(s.max() > 0.05)
+    for _ in range(n):
+        s = next_state(s, deactivating_events(g, s))
+    assert s[0] == s.max() > 0
+
+
+def test_fuzzy_or_is_elementwise_max():
+    assert (fuzzy_or(np.array([0.1, 0.5]), np.array([0.3, 0.2])) == [0.3, 0.5]).all()
