@@ -25,6 +25,8 @@ exclude_patterns = [
 # --- MyST / MyST-NB -------------------------------------------------------
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 
+# Markdown printed by a cell (IPython.display.Markdown) is parsed as MyST: tables and $math$.
+nb_render_markdown_format = "myst"
 nb_execution_mode = "force"
 nb_execution_raise_on_error = True
 nb_execution_show_tb = True

@@ -563,8 +563,10 @@ class DecisionTree:
     --------
     >>> tree = DecisionTree("navigation-and-pulling", ("anchoring", "navigate-to-goal"),
     ...                     ("A", "B"), ("object-anchored", "at-goal"))
-    >>> tree.active(set()), tree.active({"object-anchored"})
-    ((('navigation-and-pulling', 'anchoring'), 'A'), (('navigation-and-pulling', 'navigate-to-goal'), 'B'))
+    >>> tree.active(set())
+    (('navigation-and-pulling', 'anchoring'), 'A')
+    >>> tree.active({"object-anchored"})
+    (('navigation-and-pulling', 'navigate-to-goal'), 'B')
     >>> tree.active({"object-anchored", "at-goal"}) is None
     True
     """

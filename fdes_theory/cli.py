@@ -60,9 +60,9 @@ def _summary(doc) -> str:
     lines = [f"next state       {vec(doc['next_state'])}"]
     for e, s in enumerate(doc["event_next_states"]):
         lines.append(f"  after event {e}  {vec(s)}")
-    for key in ("observability", "controllability"):
+    for key, matrix in (("observability", "L"), ("controllability", "W")):
         v = doc[key]
-        lines.append(f"{key:<17}{'— (no ' + ('L' if key[0] == 'o' else 'W') + ' given)' if v is None else fmt(v)}")
+        lines.append(f"{key:<17}" + (f"— (no {matrix} given)" if v is None else fmt(v)))
     return "\n".join(lines)
 
 

@@ -17,6 +17,7 @@ __all__ = [
     "FDESError",
     "FDESTypeError",
     "FDESValueError",
+    "exact",
     "fuzzy_array",
     "is_exact",
 ]
@@ -45,6 +46,17 @@ def is_exact(x) -> bool:
     True
     """
     return isinstance(x, np.ndarray) and x.dtype == object
+
+
+def exact(value, name: str = "value") -> np.ndarray:
+    """``value`` as exact possibilities: floats become the decimals they print as.
+
+    Examples
+    --------
+    >>> exact([0.4, 0.35]).tolist()
+    [2/5, 7/20]
+    """
+    return fuzzy_array(value, name, exact=True)
 
 
 def _to_exact(v, name):

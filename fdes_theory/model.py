@@ -19,6 +19,7 @@ from .errors import FDESTypeError, FDESValueError, fuzzy_array
 __all__ = ["load_model", "model_from_dict"]
 
 _FIELDS = {"state", "events", "observability_degrees", "L", "W"}
+_MAX_DEPTH = 32  # numpy cannot iterate over arrays with more dimensions
 
 
 def load_model(path, *, exact: bool = False) -> FuzzyAutomaton:
@@ -45,6 +46,8 @@ def load_model(path, *, exact: bool = False) -> FuzzyAutomaton:
     except json.JSONDecodeError as exc:
         raise FDESValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}, "
                              f"column {exc.colno})") from None
+    except RecursionError:
+        raise FDESValueError(f"{path}: not a model (JSON nested too deeply)") from None
     return model_from_dict(data, exact=exact)
 
 
@@ -59,7 +62,7 @@ def model_from_dict(data, *, exact: bool = False) -> FuzzyAutomaton:
     for name in ("state", "events"):
         if name not in data:
             raise FDESValueError(f"{name}: missing required field")
-    state = fuzzy_array(data["state"], "state", ndim=1, exact=exact)
+    state = _array(data["state"], "state", 1, exact)
     n = state.shape[0]
     events = data["events"]
     if not isinstance(events, list) or not events:
@@ -67,7 +70,7 @@ def model_from_dict(data, *, exact: bool = False) -> FuzzyAutomaton:
     mats = [_matrix(ev, f"events[{e}]", n, exact) for e, ev in enumerate(events)]
     degrees = data.get("observability_degrees")
     if degrees is not None:
-        degrees = fuzzy_array(degrees, "observability_degrees", ndim=1, exact=exact)
+        degrees = _array(degrees, "observability_degrees", 1, exact)
         if degrees.shape[0] != len(mats):
             raise FDESValueError(f"observability_degrees: expected one degree per event "
                                  f"({len(mats)}), got {degrees.shape[0]}")
@@ -76,8 +79,28 @@ def model_from_dict(data, *, exact: bool = False) -> FuzzyAutomaton:
     return FuzzyAutomaton(np.stack(mats), state, degrees, L=L, W=W)
 
 
+def _array(value, name, ndim, exact):
+    """``fuzzy_array`` for one field, checked as floats first.
+
+    The float check names the field for NaN and ±Infinity also under ``exact``,
+    and the two guards catch what JSON allows but numpy cannot hold: integers
+    too large for a float and lists nested deeper than numpy's dimension limit.
+    """
+    depth, v = 0, value
+    while isinstance(v, list) and v:
+        depth, v = depth + 1, v[0]
+    if depth > _MAX_DEPTH:
+        raise FDESValueError(f"{name}: expected {ndim} dimensions, got lists nested {depth} deep")
+    try:
+        arr = fuzzy_array(value, name, ndim=ndim)
+    except OverflowError:
+        raise FDESValueError(f"{name}: expected values in [0, 1], got an integer too large "
+                             f"for a float") from None
+    return fuzzy_array(value, name, ndim=ndim, exact=True) if exact else arr
+
+
 def _matrix(value, name, n, exact):
-    m = fuzzy_array(value, name, ndim=2, exact=exact)
+    m = _array(value, name, 2, exact)
     if m.shape != (n, n):
         raise FDESValueError(f"{name}: expected a {n}×{n} matrix to match the state's "
                              f"{n} components, got shape {m.shape}")

@@ -23,7 +23,6 @@ import numpy as np
 from .errors import FDESTypeError, FDESValueError, fuzzy_array
 
 __all__ = [
-    "draw_structure",
     "event_matrices",
     "from_edges",
     "from_patterns",
@@ -223,42 +222,3 @@ def satisfies_assumption4(g: nx.MultiDiGraph) -> bool:
         if not (reach == expected).all():
             return False
     return True
-
-
-def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
-    """Draw a structure as a state graph, nodes coloured by the membership in ``state``.
-
-    States are labelled 1…N and events α¹…αᴱ as in the thesis. ``events``
-    (one possibility per event) adds ``|value`` to the edge labels. Returns the
-    matplotlib Axes.
-    """
-    import matplotlib.pyplot as plt
-
-    n = g.number_of_nodes()
-    if ax is None:
-        _, ax = plt.subplots(figsize=(1.8 * n + 1, 2.6))
-    pos = {k: (float(k), 0.0) for k in g.nodes}
-    colours = [0.0] * n if state is None else [float(v) for v in fuzzy_array(state, "state")]
-    nx.draw_networkx_nodes(g, pos, ax=ax, node_color=colours, cmap=cmap, vmin=0, vmax=1,
-                           edgecolors="black", node_size=900)
-    labels = {k: f"{k + 1}" if state is None else f"{k + 1}|{colours[k]:.2g}" for k in g.nodes}
-    nx.draw_networkx_labels(g, pos, labels, ax=ax, font_size=9)
-    by_pair: dict[tuple[int, int], list[int]] = {}
-    for a, b, e in g.edges(data="event"):
-        by_pair.setdefault((a, b), []).append(e)
-    for (a, b), evs in by_pair.items():
-        rad = 0.0 if a == b else (0.35 if b > a else -0.35)
-        text = ",".join(f"α{e + 1}" + ("" if events is None else f"|{float(events[e]):.2g}")
-                        for e in sorted(evs))
-        if a == b:
-            ax.annotate(text, (a, 0.28), ha="center", fontsize=8)
-            ax.add_patch(plt.Circle((a, 0.16), 0.12, fill=False, lw=1))
-            continue
-        nx.draw_networkx_edges(g, pos, [(a, b)], ax=ax, connectionstyle=f"arc3,rad={rad}",
-                               arrows=True, node_size=900, arrowstyle="-|>")
-        ax.annotate(text, ((a + b) / 2, -rad * abs(b - a) * 0.5 + (0.06 if b > a else -0.1)),
-                    ha="center", fontsize=8)
-    ax.set_xlim(-0.6, n - 0.4)
-    ax.set_ylim(-0.7, 0.6)
-    ax.set_axis_off()
-    return ax

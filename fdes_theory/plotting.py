@@ -1,0 +1,91 @@
+"""Figures for the notebooks and the book. Importing this module draws nothing."""
+
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+
+from .errors import fuzzy_array
+
+__all__ = ["draw_structure", "plot_actions", "plot_memberships"]
+
+
+def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
+    """Draw a structure as a state graph, nodes coloured by the membership in ``state``.
+
+    States are labelled 1…N and events α¹…αᴱ as in the thesis. ``events``
+    (one possibility per event) adds ``|value`` to the edge labels. Returns the
+    matplotlib Axes.
+    """
+    import matplotlib.pyplot as plt
+
+    n = g.number_of_nodes()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(2.4 * n + 1, 3.2))
+    pos = {k: (float(k), 0.0) for k in g.nodes}
+    colours = [0.0] * n if state is None else [float(v) for v in fuzzy_array(state, "state")]
+    nx.draw_networkx_nodes(g, pos, ax=ax, node_color=colours, cmap=cmap, vmin=0, vmax=1,
+                           edgecolors="black", node_size=900)
+    labels = {k: f"{k + 1}" if state is None else f"{k + 1}|{colours[k]:.2g}" for k in g.nodes}
+    nx.draw_networkx_labels(g, pos, labels, ax=ax, font_size=9)
+    by_pair: dict[tuple[int, int], list[int]] = {}
+    for a, b, e in g.edges(data="event"):
+        by_pair.setdefault((a, b), []).append(e)
+    for (a, b), evs in by_pair.items():
+        rad = 0.0 if a == b else (0.35 if b > a else -0.35)
+        text = ",".join(f"α{e + 1}" + ("" if events is None else f"|{float(events[e]):.2g}")
+                        for e in sorted(evs))
+        if a == b:
+            ax.annotate(text, (a, 0.28), ha="center", fontsize=8)
+            ax.add_patch(plt.Circle((a, 0.16), 0.12, fill=False, lw=1))
+            continue
+        nx.draw_networkx_edges(g, pos, [(a, b)], ax=ax, connectionstyle=f"arc3,rad={rad}",
+                               arrows=True, node_size=900, arrowstyle="-|>")
+        ax.annotate(text, ((a + b) / 2, -rad * abs(b - a) * 0.5 + (0.06 if b > a else -0.1)),
+                    ha="center", fontsize=8)
+    ax.set_xlim(-0.6, n - 0.4)
+    ax.set_ylim(-0.7, 0.6)
+    ax.set_axis_off()
+    return ax
+
+
+def plot_memberships(mfs, lo, hi, *, ax=None, labels=None):
+    """Plot membership functions over the reading range [lo, hi]; returns the Axes."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 2.4))
+    z = np.linspace(lo, hi, 401)
+    for k, f in enumerate(mfs):
+        ax.plot(z, f(z), label=(labels or [f"$f^{{{k + 1}}}$" for k in range(len(mfs))])[k])
+    ax.set_ylim(-0.03, 1.05)
+    ax.set_xlabel("reading $z$")
+    ax.set_ylabel("possibility")
+    ax.legend(loc="center right", fontsize=8)
+    return ax
+
+
+def plot_actions(magnitudes, angles_deg, *, beta=None, names=None, ax=None):
+    """Draw behaviour actions |A_i|∠θ_i as arrows and, given β, their weighted sum (eq. 4.1)."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(3.6, 3.6))
+    mags = np.asarray(magnitudes, float)
+    th = np.radians(np.asarray(angles_deg, float))
+    w = np.ones_like(mags) if beta is None else np.asarray(beta, float)
+    for k in range(len(mags)):
+        x, y = w[k] * mags[k] * np.cos(th[k]), w[k] * mags[k] * np.sin(th[k])
+        ax.annotate("", (x, y), (0, 0), arrowprops=dict(arrowstyle="->", color=f"C{k}"))
+        ax.text(x, y, (names or [f"$\\beta_{k + 1}A_{k + 1}$" for k in range(len(mags))])[k],
+                color=f"C{k}", fontsize=9)
+    if beta is not None:
+        z = (w * mags * np.exp(1j * th)).sum()
+        ax.annotate("", (z.real, z.imag), (0, 0), arrowprops=dict(arrowstyle="-|>", lw=2))
+        ax.text(z.real, z.imag, "  $A$", fontsize=10)
+    r = max(1.0, float(np.abs((w * mags * np.exp(1j * th)).sum())) * 1.15)
+    ax.set_xlim(-0.1 * r, r)
+    ax.set_ylim(-0.1 * r, r)
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    return ax
