@@ -1,12 +1,11 @@
 """The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
 
 import numpy as np
-import pytest
+import reference as ref
 import sympy
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-import reference as ref
 from fdes_theory import strategies as fst
 from fdes_theory.behavior import (
     Behavior,

@@ -6,6 +6,7 @@ theorem or assumption of the thesis — not the implementation in other words.
 
 import numpy as np
 import pytest
+import reference as ref
 import sympy
 from hypothesis import assume, given
 from hypothesis import strategies as st
@@ -23,8 +24,6 @@ from fdes_theory.structure import (
     satisfies_assumption4,
     undesired_transitions,
 )
-
-import reference as ref
 
 N = st.integers(1, 5)
 

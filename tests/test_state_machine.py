@@ -6,11 +6,11 @@ steps each with plain Python loops (eq. 4.4–4.10, tests/reference.py).
 """
 
 import numpy as np
+import reference as ref
 from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
-import reference as ref
 from fdes_theory import strategies as fst
 from fdes_theory.automaton import controllability, event_next_states, observability
 

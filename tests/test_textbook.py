@@ -214,8 +214,8 @@ def test_example6_decision_tree_runs_anchoring_then_navigation():
 
 def test_example7_operation_counts():
     # Example 7: single level (M = 6, J = 18, N = 3): 810; two levels (M = 3, J = 9): 405.
-    from fdes_theory.textbook import example_modulator
     from fdes_theory.behavior import operation_count
+    from fdes_theory.textbook import example_modulator
 
     single, per_level = example_modulator(3, 6), example_modulator(3, 3)
     assert (operation_count(single), operation_count(per_level)) == PRINTED["ex7.operations"]
