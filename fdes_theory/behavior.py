@@ -255,10 +255,6 @@ class ModulatorState:
     """Shape (M, N): the states of F_1 … F_M."""
 
 
-def _crisp_state(s):
-    return crisp_possibilities(s) if s.dtype != object else s
-
-
 def initial_state(modulator: Modulator) -> ModulatorState:
     """The initial states of a modulator; crisp (one-hot at the argmax) for DES.
 
@@ -268,7 +264,7 @@ def initial_state(modulator: Modulator) -> ModulatorState:
     >>> initial_state(des(example_modulator())).behaviors[0].tolist()
     [0.0, 1.0, 0.0]
     """
-    conv = _crisp_state if modulator.crisp else (lambda s: s)
+    conv = crisp_possibilities if modulator.crisp else (lambda s: s)
     sensors = tuple(np.stack([conv(s.initial_state) for s in b.sensors])
                     for b in modulator.behaviors)
     behaviors = np.stack([conv(b.initial_state) for b in modulator.behaviors])
@@ -455,8 +451,7 @@ def _behavior_events(b: Behavior, gamma, crisp: bool):
     return event_matrices(b.structure, gamma)
 
 
-def decide(modulator: Modulator, state: ModulatorState, readings, angles,
-           magnitudes=None) -> Decision:
+def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Decision:
     """One decision cycle of the modulator (§4.4, Fig. 4.4).
 
     Parameters
@@ -467,9 +462,8 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles,
     readings
         ``readings[i][j]`` is z_ij, the reading of sensor FDES F_ij.
     angles
-        The heading ∠A_i of each behaviour's action, in degrees (Step 4).
-    magnitudes
-        Unused by the decision itself; accepted so a call can mirror eq. 4.1.
+        The heading ∠A_i of each behaviour's action, in degrees (Step 4);
+        combine the actions with :func:`weighted_action` and ``Decision.beta``.
 
     Examples
     --------

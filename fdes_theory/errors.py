@@ -102,6 +102,11 @@ def fuzzy_array(value, name: str, *, ndim: int | None = None, min_ndim: int = 1,
     ...
     fdes_theory.errors.FDESValueError: state: expected values in [0, 1], got 1.5 at index (0,)
     """
+    if (exact is not True and isinstance(value, np.ndarray) and value.dtype.kind in "fiu"):
+        arr = value.astype(float, copy=False)  # fast path: numeric arrays need no element checks
+        _check_shape(arr, name, ndim, min_ndim, square)
+        _check_range(arr, name)
+        return arr
     if isinstance(value, sympy.MatrixBase):
         value = value.tolist()
     if isinstance(value, str | bytes | dict | set) or value is None:
@@ -129,6 +134,12 @@ def fuzzy_array(value, name: str, *, ndim: int | None = None, min_ndim: int = 1,
             arr = raw.astype(float)
         except (TypeError, ValueError) as exc:
             raise FDESTypeError(f"{name}: expected real numbers ({exc})") from None
+    _check_shape(arr, name, ndim, min_ndim, square)
+    _check_range(arr, name)
+    return arr
+
+
+def _check_shape(arr, name, ndim, min_ndim, square):
     if arr.ndim < min_ndim or (ndim is not None and arr.ndim != ndim):
         want = f"{ndim}" if ndim is not None else f"at least {min_ndim}"
         raise FDESValueError(f"{name}: expected {want} dimensions, got shape {arr.shape}")
@@ -136,8 +147,6 @@ def fuzzy_array(value, name: str, *, ndim: int | None = None, min_ndim: int = 1,
         raise FDESValueError(f"{name}: expected a non-empty array, got shape {arr.shape}")
     if square and arr.shape[-1] != arr.shape[-2]:
         raise FDESValueError(f"{name}: expected square N×N matrices, got shape {arr.shape}")
-    _check_range(arr, name)
-    return arr
 
 
 def _check_range(arr: np.ndarray, name: str) -> None:

@@ -19,6 +19,7 @@ from .errors import FDESTypeError, FDESValueError, fuzzy_array
 __all__ = [
     "PiecewiseLinear",
     "crisp",
+    "inconsistency_from_memberships",
     "memberships",
     "overlap",
     "partition",
@@ -142,10 +143,10 @@ def crisp(possibilities):
     [0.0, 1.0, 0.0]
     """
     p = fuzzy_array(possibilities, "possibilities")
-    k = np.argmax(p, axis=-1)
-    out = np.zeros(p.shape)
-    np.put_along_axis(out, k[..., None], 1.0, axis=-1)
-    return np.where(p.max(axis=-1, keepdims=True) > 0, out, 0.0)
+    one, zero = (sympy.Integer(1), sympy.Integer(0)) if p.dtype == object else (1.0, 0.0)
+    out = np.full(p.shape, zero, dtype=p.dtype)
+    np.put_along_axis(out, np.argmax(p, axis=-1)[..., None], one, axis=-1)
+    return np.where(p.max(axis=-1, keepdims=True) > 0, out, zero)
 
 
 def overlap(f: PiecewiseLinear, g: PiecewiseLinear):
@@ -171,3 +172,20 @@ def overlap(f: PiecewiseLinear, g: PiecewiseLinear):
         if d0 * d1 < 0:  # they cross inside (x0, x1), where both are linear
             cands.append(x0 + (x1 - x0) * d0 / (d0 - d1))
     return max(min(ev(f, z), ev(g, z)) for z in cands)
+
+
+def inconsistency_from_memberships(mfs) -> np.ndarray:
+    """L of §4.5.3 for states whose membership functions are ``mfs`` (lowest state first).
+
+    The overlaps λ of neighbouring functions feed eq. 4.18–4.19.
+
+    Examples
+    --------
+    >>> inconsistency_from_memberships(partition(0, 1, 3))[0].tolist()
+    [0.0, 0.25, 0.75]
+    """
+    from .structure import inconsistency_matrix
+
+    lam = [overlap(f, g) for f, g in zip(mfs, mfs[1:], strict=False)]
+    exact = any(isinstance(v, sympy.Basic) for v in lam)
+    return inconsistency_matrix(np.array(lam, dtype=object if exact else float))

@@ -270,6 +270,7 @@ def test_a_crisp_state_defuzzifies_to_its_level(nk):
 def test_beta_is_bounded_and_scale_free(s, c):
     b = defuzzify(s)
     assert 0 <= b <= 1
+    assume(((c * s > 0) == (s > 0)).all())  # scaling must not underflow to zero
     assert defuzzify(c * s) == pytest.approx(b, abs=1e-9)
     assert b == pytest.approx(ref.defuzzify(s.tolist()), abs=1e-12)
 
