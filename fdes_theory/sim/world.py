@@ -1,0 +1,572 @@
+"""The lab: obstacles, moving obstacles, a map, and the pymunk world the robot drives in.
+
+Units are millimetres, seconds and degrees at every public interface (pymunk
+works in radians inside). The lab of the thesis (§3.2) is 9 m × 12 m, so a
+:class:`Map` defaults to 9000 × 12000 mm with its outer walls always present.
+
+A :class:`World` is deterministic: physics steps have a fixed ``dt`` on one
+thread, and all randomness comes from generators seeded by ``seed``, one per
+purpose (sonar, odometry), so adding a sensor never shifts another's stream.
+
+Examples
+--------
+>>> lab = Map(obstacles=(box(4500, 6000, 1000, 400),))
+>>> w = World(lab, (4500, 3000, 90), seed=1)
+>>> w.step(200, 0, 1.0)                      # 1 s at 200 mm/s, straight ahead
+>>> x, y, theta = w.pose
+>>> round(y), theta, w.collisions
+(3198, 90.0, 0)
+>>> w.sonar().shape
+(16,)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+
+from ..errors import FDESTypeError, FDESValueError
+from . import _checks
+from .geometry import (
+    is_convex,
+    outline_segments,
+    points_in_polygon,
+    rotate,
+    segment_distance,
+    signed_area,
+    triangulate,
+    wrap_deg,
+)
+from .robot import (
+    RobotSpec,
+    body_corners,
+    compose,
+    corrupt_ranges,
+    odometry_increment,
+    sonar_points,
+    sonar_rays,
+)
+
+__all__ = [
+    "Map",
+    "MovingObstacle",
+    "Polygon",
+    "RobotSpec",
+    "World",
+    "box",
+    "path_position",
+    "u_shape",
+]
+
+ROBOT, OBSTACLE = 1, 2          # pymunk collision types
+_ROBOT_GROUP = 1                # ShapeFilter group: sonar rays ignore the robot's own shapes
+_WALL_THICKNESS_MM = 200.0      # outer walls are boxes just outside the map
+_RAY_BACKOFF_MM = 20.0          # rays start this far inside the body (see World.sonar)
+_EPISODE_GAP_S = 0.1            # a contact episode ends after this long out of contact
+_STREAMS = {"sonar": 0, "odometry": 1}   # fixed spawn keys: one random stream per purpose
+
+
+# --------------------------------------------------------------------------- shapes
+
+@dataclass(frozen=True)
+class Polygon:
+    """A simple polygon (convex or not), vertices ``(x, y)`` in mm, either winding.
+
+    Physics needs convex pieces: a non-convex polygon is triangulated
+    (:meth:`convex_pieces`); the planner and the clearance use its outline
+    (:attr:`edges`).
+
+    Examples
+    --------
+    >>> sq = Polygon([(0, 0), (100, 0), (100, 100), (0, 100)])
+    >>> sq.area, len(sq.convex_pieces())
+    (10000.0, 1)
+    >>> sq.contains([[50, 50], [150, 50]])
+    array([ True, False])
+    >>> Polygon([(0, 0), (1, 0)])
+    Traceback (most recent call last):
+    ...
+    fdes_theory.errors.FDESValueError: points: expected at least 3 vertices, got 2
+    """
+
+    points: tuple
+
+    def __post_init__(self):
+        if not _is_sequence(self.points):
+            raise FDESTypeError(f"points: expected a sequence of (x, y), got "
+                                f"{type(self.points).__name__}")
+        pts = _checks.array(self.points, "points", (None, 2))
+        if len(pts) < 3:
+            raise FDESValueError(f"points: expected at least 3 vertices, got {len(pts)}")
+        object.__setattr__(self, "points", tuple((float(x), float(y)) for x, y in pts))
+        gaps = np.hypot(*(np.roll(pts, -1, axis=0) - pts).T)
+        if gaps.min() <= 1e-6 * np.ptp(pts, axis=0).max():
+            k = int(gaps.argmin())
+            raise FDESValueError(f"points: vertices {k} and {(k + 1) % len(pts)} coincide")
+        if abs(signed_area(pts)) <= 1e-9 * np.ptp(pts, axis=0).max() ** 2:
+            raise FDESValueError("points: the polygon has no area")
+        e = self.edges
+        n = len(e)
+        for i in range(n):
+            others = [j for j in range(i + 2, n) if not (i == 0 and j == n - 1)]
+            if others and (segment_distance(e[i, 0], e[i, 1], e[others, 0], e[others, 1])
+                           == 0).any():
+                raise FDESValueError("points: the outline crosses or touches itself")
+
+    @property
+    def area(self) -> float:
+        """Area in mm²."""
+        return abs(signed_area(self.points))
+
+    @property
+    def edges(self) -> np.ndarray:
+        """Outline segments (n, 2, 2): vertex k to vertex k + 1."""
+        return outline_segments(self.points)
+
+    def convex_pieces(self) -> tuple[np.ndarray, ...]:
+        """Convex pieces covering the polygon: itself if convex, else triangles."""
+        p = np.asarray(self.points)
+        return (p,) if is_convex(p) else tuple(triangulate(p))
+
+    def contains(self, points) -> np.ndarray:
+        """Which points (N, 2) are inside (the outline itself may fall either way)."""
+        return points_in_polygon(points, self.points)
+
+    def translated(self, dx: float, dy: float) -> Polygon:
+        """The same polygon moved by (dx, dy)."""
+        return Polygon(tuple((x + dx, y + dy) for x, y in self.points))
+
+
+def _is_sequence(v) -> bool:
+    return isinstance(v, list | tuple | np.ndarray)
+
+
+def box(cx: float, cy: float, w: float, h: float, angle_deg: float = 0.0) -> Polygon:
+    """A ``w × h`` rectangle centred on (cx, cy), turned by ``angle_deg``.
+
+    Examples
+    --------
+    >>> box(0, 0, 200, 100).points
+    ((-100.0, -50.0), (100.0, -50.0), (100.0, 50.0), (-100.0, 50.0))
+    """
+    cx, cy = _checks.real(cx, "cx"), _checks.real(cy, "cy")
+    w = _checks.real(w, "w", low=0, strict_low=True)
+    h = _checks.real(h, "h", low=0, strict_low=True)
+    corners = np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2
+    return Polygon(rotate(corners, _checks.real(angle_deg, "angle_deg")) + [cx, cy])
+
+
+def u_shape(cx: float, cy: float, width: float, depth: float, thickness: float,
+            opening_deg: float = 0.0) -> Polygon:
+    """A U-shaped obstacle (one non-convex polygon) whose mouth faces ``opening_deg``.
+
+    Its bounding box is ``depth`` along the opening direction by ``width``
+    across it, centred on (cx, cy); the walls are ``thickness`` thick.
+
+    Examples
+    --------
+    >>> u = u_shape(0, 0, width=1000, depth=800, thickness=100, opening_deg=0)
+    >>> len(u.points), u.area
+    (8, 240000.0)
+    >>> u.contains([[0, 0], [-350, 0]])          # in the mouth; in the base
+    array([False,  True])
+    """
+    cx, cy = _checks.real(cx, "cx"), _checks.real(cy, "cy")
+    w = _checks.real(width, "width", low=0, strict_low=True)
+    d = _checks.real(depth, "depth", low=0, strict_low=True)
+    t = _checks.real(thickness, "thickness", low=0, strict_low=True)
+    if t >= w / 2 or t >= d:
+        raise FDESValueError(f"thickness: expected less than width/2 = {w / 2:g} and depth = "
+                             f"{d:g}, got {t:g}")
+    hd, hw = d / 2, w / 2
+    local = np.array([[-hd, -hw], [hd, -hw], [hd, -hw + t], [-hd + t, -hw + t],
+                      [-hd + t, hw - t], [hd, hw - t], [hd, hw], [-hd, hw]])
+    return Polygon(rotate(local, _checks.real(opening_deg, "opening_deg")) + [cx, cy])
+
+
+# --------------------------------------------------------------------------- moving obstacles
+
+def path_position(waypoints, speed_mm_s: float, mode: str, t_s: float) -> np.ndarray:
+    """Where a point moving at constant speed along ``waypoints`` is at time ``t_s``.
+
+    ``"loop"`` returns from the last waypoint to the first and goes round
+    again; ``"pingpong"`` goes back and forth along the open path.
+
+    Examples
+    --------
+    >>> square = [(0, 0), (100, 0), (100, 100), (0, 100)]
+    >>> path_position(square, 50, "loop", 3.0), path_position(square, 50, "loop", 8.0)
+    (array([100.,  50.]), array([0., 0.]))
+    >>> path_position([(0, 0), (100, 0)], 50, "pingpong", 3.0)
+    array([50.,  0.])
+    """
+    p = np.asarray(waypoints, dtype=float)
+    if mode == "loop":
+        p = np.vstack([p, p[:1]])
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    total = seg.sum()
+    if total == 0 or speed_mm_s == 0:
+        return p[0].copy()
+    s = speed_mm_s * max(t_s, 0.0)
+    s = s % total if mode == "loop" else total - abs(s % (2 * total) - total)
+    k = min(int(np.searchsorted(np.cumsum(seg), s, side="right")), len(seg) - 1)
+    start = np.cumsum(seg)[k] - seg[k]
+    frac = 0.0 if seg[k] == 0 else (s - start) / seg[k]
+    return p[k] + frac * (p[k + 1] - p[k])
+
+
+@dataclass(frozen=True)
+class MovingObstacle:
+    """An obstacle that travels along waypoints at constant speed (a kinematic body).
+
+    Parameters
+    ----------
+    shape
+        Its outline relative to its own origin; the origin follows the path.
+    waypoints
+        ``(x, y)`` points in the map frame; the obstacle starts at the first.
+    speed_mm_s
+        Constant speed along the path (0: it stands still).
+    mode
+        ``"loop"`` (back to the first waypoint, round again) or ``"pingpong"``.
+    start_delay_s
+        It waits at the first waypoint this long.
+
+    Examples
+    --------
+    >>> m = MovingObstacle(box(0, 0, 300, 300), ((1000, 1000), (2000, 1000)), 100, "pingpong")
+    >>> m.position_at(5.0), m.position_at(15.0)
+    (array([1500., 1000.]), array([1500., 1000.]))
+    """
+
+    shape: Polygon
+    waypoints: tuple
+    speed_mm_s: float
+    mode: str = "loop"
+    start_delay_s: float = 0.0
+
+    def __post_init__(self):
+        if not isinstance(self.shape, Polygon):
+            raise FDESTypeError(f"shape: expected a Polygon, got {type(self.shape).__name__}")
+        wp = _checks.array(self.waypoints, "waypoints", (None, 2))
+        if len(wp) == 0:
+            raise FDESValueError("waypoints: expected at least one (x, y)")
+        object.__setattr__(self, "waypoints", tuple((float(x), float(y)) for x, y in wp))
+        _checks.real(self.speed_mm_s, "speed_mm_s", low=0)
+        if self.mode not in ("loop", "pingpong"):
+            raise FDESValueError(f"mode: expected 'loop' or 'pingpong', got {self.mode!r}")
+        _checks.real(self.start_delay_s, "start_delay_s", low=0)
+
+    def position_at(self, t_s: float) -> np.ndarray:
+        """The obstacle's origin at time ``t_s``."""
+        return path_position(self.waypoints, self.speed_mm_s, self.mode,
+                             t_s - self.start_delay_s)
+
+
+# --------------------------------------------------------------------------- map
+
+@dataclass(frozen=True)
+class Map:
+    """The lab: a ``width × height`` mm rectangle with walls, static and moving obstacles.
+
+    Examples
+    --------
+    >>> m = Map(obstacles=(box(4500, 6000, 1000, 1000),))
+    >>> m.static_segments().shape            # 4 walls + 4 box edges
+    (8, 2, 2)
+    >>> m.in_obstacle([[4500, 6000], [100, 100]])
+    array([ True, False])
+    """
+
+    width_mm: float = 9000.0
+    height_mm: float = 12000.0
+    obstacles: tuple = ()
+    moving: tuple = ()
+
+    def __post_init__(self):
+        _checks.real(self.width_mm, "width_mm", low=0, strict_low=True)
+        _checks.real(self.height_mm, "height_mm", low=0, strict_low=True)
+        for name, kind in (("obstacles", Polygon), ("moving", MovingObstacle)):
+            value = getattr(self, name)
+            if isinstance(value, kind):
+                value = (value,)
+            if not isinstance(value, list | tuple):
+                raise FDESTypeError(f"{name}: expected a tuple of {kind.__name__}, got "
+                                    f"{type(value).__name__}")
+            for k, v in enumerate(value):
+                if not isinstance(v, kind):
+                    raise FDESTypeError(f"{name}[{k}]: expected a {kind.__name__}, got "
+                                        f"{type(v).__name__}")
+            object.__setattr__(self, name, tuple(value))
+
+    @property
+    def walls(self) -> np.ndarray:
+        """The four inner faces of the outer walls, (4, 2, 2)."""
+        w, h = self.width_mm, self.height_mm
+        return outline_segments([[0, 0], [w, 0], [w, h], [0, h]])
+
+    def static_segments(self) -> np.ndarray:
+        """Walls and static obstacle outlines as segments (M, 2, 2)."""
+        return np.concatenate([self.walls] + [o.edges for o in self.obstacles])
+
+    def in_obstacle(self, points) -> np.ndarray:
+        """Which points (N, 2) lie inside a static obstacle or outside the walls."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        out = ~((p[:, 0] > 0) & (p[:, 0] < self.width_mm) & (p[:, 1] > 0)
+                & (p[:, 1] < self.height_mm))
+        for o in self.obstacles:
+            out |= o.contains(p)
+        return out
+
+
+# --------------------------------------------------------------------------- world
+
+class World:
+    """A pymunk simulation of one robot in a :class:`Map`.
+
+    The robot is a dynamic box driven, as in pymunk's tank example, by a
+    kinematic control body through a PivotJoint and a GearJoint with no
+    position correction (``max_bias = 0``) and large but finite forces: in
+    free space it follows the commanded (v, Ω) within one ``dt``; against an
+    obstacle the contact, whose force is unlimited, stops it.
+
+    Parameters
+    ----------
+    map
+        The lab.
+    start_pose
+        ``(x_mm, y_mm, theta_deg)``; the body must lie inside the walls,
+        clear of every obstacle.
+    seed
+        Seeds every random stream (sonar noise, odometry drift).
+    robot
+        The robot's spec.
+    dt
+        Physics time step, s. :meth:`step` runs whole multiples of it.
+
+    Examples
+    --------
+    >>> w = World(Map(), (1000, 1000, 0), seed=0, robot=RobotSpec().without_noise())
+    >>> w.step(0, 90, 1.0)                   # turn on the spot at 90 deg/s
+    >>> round(w.pose[2]), round(w.time_s, 6)
+    (89, 1.0)
+    >>> np.allclose(w.odometry(), w.pose)
+    True
+    """
+
+    def __init__(self, map: Map, start_pose, *, seed, robot: RobotSpec | None = None,
+                 dt: float = 0.01):
+        if not isinstance(map, Map):
+            raise FDESTypeError(f"map: expected a Map, got {type(map).__name__}")
+        robot = RobotSpec() if robot is None else robot
+        if not isinstance(robot, RobotSpec):
+            raise FDESTypeError(f"robot: expected a RobotSpec, got {type(robot).__name__}")
+        if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+            raise FDESTypeError(f"seed: expected an integer, got {type(seed).__name__} {seed!r}")
+        if seed < 0:
+            raise FDESValueError(f"seed: expected an integer ≥ 0, got {seed}")
+        self.map, self.robot, self.seed = map, robot, int(seed)
+        self.dt = _checks.real(dt, "dt", low=0, strict_low=True)
+        x, y, theta = _checks.pose(start_pose, "start_pose")
+
+        self.space = space = pymunk.Space()       # not threaded: Space.threads == 1
+        space.gravity = (0.0, 0.0)
+        self._static_segments = map.static_segments()
+        self._add_static(space)
+        self._moving = [self._add_moving(space, m) for m in map.moving]
+        self._body, self._control = self._add_robot(space, x, y, theta)
+
+        self._steps = 0
+        self._collisions = 0
+        self._touching = 0
+        self._contact_ended = -np.inf   # step at which the robot last stopped touching anything
+        space.on_collision(ROBOT, OBSTACLE, begin=self._on_begin, separate=self._on_separate)
+        self._rng = {name: np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(k,)))
+                     for name, k in _STREAMS.items()}
+        self._odometry = self.pose
+        self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
+
+        corners = body_corners(robot, self.pose)
+        if map.in_obstacle(corners).any() or self.clearance() <= 0:
+            raise FDESValueError(f"start_pose: the robot at {(x, y, theta)} overlaps a wall or "
+                                 "an obstacle")
+
+    # -- construction -------------------------------------------------------------------
+    def _add_static(self, space):
+        w, h, t = self.map.width_mm, self.map.height_mm, _WALL_THICKNESS_MM
+        walls = [box(w / 2, -t / 2, w + 2 * t, t), box(w / 2, h + t / 2, w + 2 * t, t),
+                 box(-t / 2, h / 2, t, h), box(w + t / 2, h / 2, t, h)]
+        for poly in walls + list(self.map.obstacles):
+            for piece in poly.convex_pieces():
+                space.add(self._shape(space.static_body, piece))
+
+    def _add_moving(self, space, m: MovingObstacle):
+        body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        body.position = tuple(m.position_at(0.0))
+        space.add(body, *[self._shape(body, p) for p in m.shape.convex_pieces()])
+        return body, m
+
+    @staticmethod
+    def _shape(body, vertices):
+        shape = pymunk.Poly(body, [tuple(v) for v in vertices])
+        shape.collision_type, shape.friction, shape.elasticity = OBSTACLE, 0.5, 0.0
+        return shape
+
+    def _add_robot(self, space, x, y, theta):
+        spec = self.robot
+        size = (spec.length_mm, spec.width_mm)
+        body = pymunk.Body(spec.mass_kg, pymunk.moment_for_box(spec.mass_kg, size))
+        body.position, body.angle = (x, y), np.radians(theta)
+        shape = pymunk.Poly.create_box(body, size)
+        shape.collision_type, shape.friction, shape.elasticity = ROBOT, 0.5, 0.0
+        shape.filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        control.position, control.angle = (x, y), np.radians(theta)
+        pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
+        pivot.max_bias = 0.0                          # match velocities only
+        pivot.max_force = spec.mass_kg * 1e5          # ≈ 10 g: a new speed within a few ms
+        gear = pymunk.GearJoint(control, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = body.moment * 1e4            # angular acceleration up to 1e4 rad/s²
+        space.add(body, shape, control, pivot, gear)
+        return body, control
+
+    def _on_begin(self, arbiter, space, data):
+        # A new episode needs a real gap: on impact the contact flickers (touch, bounce
+        # off by a hundredth of a mm, touch again) and that is one collision.
+        if self._touching == 0 and (self._steps - self._contact_ended) * self.dt > _EPISODE_GAP_S:
+            self._collisions += 1
+        self._touching += 1
+
+    def _on_separate(self, arbiter, space, data):
+        self._touching = max(0, self._touching - 1)
+        if self._touching == 0:
+            self._contact_ended = self._steps
+
+    # -- state ---------------------------------------------------------------------------
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """True pose ``(x_mm, y_mm, theta_deg)``, theta in (−180, 180]."""
+        p = self._body.position
+        return float(p.x), float(p.y), wrap_deg(np.degrees(self._body.angle))
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time: the number of physics steps times ``dt``."""
+        return self._steps * self.dt
+
+    @property
+    def collisions(self) -> int:
+        """Contact episodes so far.
+
+        An episode begins when the robot, after at least 0.1 s touching nothing,
+        touches a wall or an obstacle; touching several shapes at once, or
+        sliding from one piece of an obstacle to the next, is one episode.
+        """
+        return self._collisions
+
+    @property
+    def in_contact(self) -> bool:
+        """Whether the robot touches a wall or an obstacle now."""
+        return self._touching > 0
+
+    @property
+    def moving_positions(self) -> np.ndarray:
+        """Current origins (n, 2) of the moving obstacles."""
+        return np.array([[b.position.x, b.position.y] for b, _ in self._moving]).reshape(-1, 2)
+
+    def obstacle_outlines(self) -> list[np.ndarray]:
+        """Outlines (n_k, 2) of the static obstacles and, where they are now, the moving ones."""
+        static = [np.asarray(o.points) for o in self.map.obstacles]
+        moving = [np.asarray(m.shape.points) + [b.position.x, b.position.y]
+                  for b, m in self._moving]
+        return static + moving
+
+    # -- acting --------------------------------------------------------------------------
+    def step(self, v_mm_s: float, omega_deg_s: float, duration_s: float) -> None:
+        """Drive with (v, Ω) for ``round(duration_s / dt)`` physics steps (at least one).
+
+        Commands are clipped to the spec's ``max_speed_mm_s`` and
+        ``max_omega_deg_s``. The robot's velocity responds within one step;
+        read :attr:`time_s` for the time actually simulated.
+        """
+        spec = self.robot
+        v = float(np.clip(_checks.real(v_mm_s, "v_mm_s"), -spec.max_speed_mm_s,
+                          spec.max_speed_mm_s))
+        omega = np.radians(float(np.clip(_checks.real(omega_deg_s, "omega_deg_s"),
+                                         -spec.max_omega_deg_s, spec.max_omega_deg_s)))
+        n = max(1, round(_checks.real(duration_s, "duration_s", low=0, strict_low=True) / self.dt))
+        noise = self._rng["odometry"].standard_normal((n, 2))
+        body, control, dt = self._body, self._control, self.dt
+        for k in range(n):
+            t_next = (self._steps + 1) * dt
+            for mbody, m in self._moving:
+                target = m.position_at(t_next)
+                mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
+            (x0, y0), a0 = body.position, body.angle
+            c, s = np.cos(a0), np.sin(a0)
+            control.velocity = (v * c, v * s)
+            control.angular_velocity = omega
+            self.space.step(dt)
+            self._steps += 1
+            dx, dy = body.position.x - x0, body.position.y - y0
+            measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
+                                          np.degrees(body.angle - a0), noise[k])
+            self._odometry = compose(self._odometry, *measured)
+
+    # -- sensing -------------------------------------------------------------------------
+    def sonar(self) -> np.ndarray:
+        """Noisy ranges (S,) in mm, one per sonar, from each sonar's mount.
+
+        Each sonar casts ``rays_per_beam`` rays over its cone (segment queries
+        that ignore the robot's own shape) and reads the shortest hit, then
+        :func:`~fdes_theory.sim.robot.corrupt_ranges` adds the noise. Rays
+        start 20 mm inside the body so a robot pressed against a wall (a
+        fraction of a mm of overlap) still sees it at range ≈ 0.
+        """
+        spec = self.robot
+        origins, dirs = sonar_rays(spec, self.pose)
+        back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
+        true = np.full(len(origins), spec.sonar_range_mm)
+        for i, (o, ray_dirs) in enumerate(zip(origins, dirs)):
+            for d in ray_dirs:
+                start = o - back * d
+                hit = self.space.segment_query_first(tuple(start), tuple(start + reach * d), 0.0,
+                                                     self._query_filter)
+                if hit is not None:
+                    true[i] = min(true[i], max(0.0, hit.alpha * reach - back))
+        return corrupt_ranges(spec, true, self._rng["sonar"])
+
+    def sonar_points(self, ranges, pose=None) -> np.ndarray:
+        """Map-frame points (K, 2) of the echoes shorter than the maximum range.
+
+        ``pose`` defaults to the true pose; pass :meth:`odometry` to see the
+        echoes where the robot believes they are.
+        """
+        return sonar_points(self.robot, ranges, self.pose if pose is None else pose)
+
+    def odometry(self) -> tuple[float, float, float]:
+        """The odometry's estimate of the pose: the true motion integrated with drift."""
+        return self._odometry
+
+    def clearance(self) -> float:
+        """True distance (mm) from the robot's body to the nearest wall or obstacle.
+
+        The least distance between the body's outline and every wall and
+        obstacle outline (moving ones where they are now); 0 when they touch
+        or overlap. This is D_obs(k) of §5.5.
+        """
+        corners = body_corners(self.robot, self.pose)
+        body = outline_segments(corners)
+        outlines = self.obstacle_outlines()
+        moving = outlines[len(self.map.obstacles):]
+        segs = np.concatenate([self._static_segments] + [outline_segments(p) for p in moving])
+        d = segment_distance(body[:, None, 0], body[:, None, 1], segs[None, :, 0],
+                             segs[None, :, 1]).min()
+        centre = np.array(self.pose[:2])
+        if any(points_in_polygon(p, corners).any() or points_in_polygon(centre, p).any()
+               for p in outlines):       # one inside the other: no outlines cross
+            return 0.0
+        return float(d)
