@@ -1,0 +1,1 @@
+"""The thesis's applications: each chapter's controllers as pure functions."""
