@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .algebra import fuzzy_or, max_product, max_product_form, unobservable
-from .errors import FDESValueError, fuzzy_array
+from .errors import FDESValueError, count, fuzzy_array
 
 __all__ = [
     "FuzzyAutomaton",
@@ -30,20 +30,34 @@ __all__ = [
 ]
 
 
-def _check_model(state, events, degrees=None):
-    state = fuzzy_array(state, "state")
+def _check_model(state, events, degrees=None, state_name="state"):
+    state = fuzzy_array(state, state_name)
     events = fuzzy_array(events, "events", min_ndim=3, square=True)
     n = events.shape[-1]
     if state.shape[-1] != n:
-        raise FDESValueError(
-            f"state: expected {n} components to match the {n}×{n} events, got {state.shape[-1]}")
+        raise FDESValueError(f"{state_name}: expected {n} components to match the {n}×{n} "
+                             f"events, got {state.shape[-1]}")
+    batch = events.shape[:-3]
     if degrees is not None:
         degrees = fuzzy_array(degrees, "degrees")
         if degrees.shape[-1] != events.shape[-3]:
             raise FDESValueError(
                 f"degrees: expected one degree per event ({events.shape[-3]}), "
                 f"got {degrees.shape[-1]}")
+        batch = _broadcast("degrees", degrees.shape[:-1], "events", batch)
+    _broadcast(state_name, state.shape[:-1], "events", batch)
     return state, events, degrees
+
+
+def _broadcast(name, batch, other, other_batch):
+    """The common batch shape of two arguments' leading axes, or an error naming both."""
+    if batch == other_batch:  # the common case, without numpy
+        return batch
+    try:
+        return np.broadcast_shapes(batch, other_batch)
+    except ValueError:
+        raise FDESValueError(f"{name}: expected leading (batch) axes that broadcast with those "
+                             f"of {other}, got {batch} and {other_batch}") from None
 
 
 def observable_events(events, degrees):
@@ -117,6 +131,7 @@ def observability(event_states, L):
     event_states = fuzzy_array(event_states, "event_states", min_ndim=2)
     L = fuzzy_array(L, "L", min_ndim=2, square=True)
     _same_n(L, event_states.shape[-1], "L")
+    _broadcast("L", L.shape[:-2], "event_states", event_states.shape[:-1])
     num = max_product_form(event_states, L, event_states).sum(axis=-1)
     den = max_product_form(event_states, _ones_like(L), event_states).sum(axis=-1)
     return _one_minus_ratio(num, den)
@@ -137,7 +152,7 @@ def _ones_like(m):
 
 def _same_n(m, n, name):
     if m.shape[-1] != n:
-        raise FDESValueError(f"{name}: expected an {n}×{n} matrix, got shape {m.shape}")
+        raise FDESValueError(f"{name}: expected a {n}×{n} matrix, got shape {m.shape}")
 
 
 def controllability(state, next_state, W):
@@ -157,8 +172,13 @@ def controllability(state, next_state, W):
     state = fuzzy_array(state, "state")
     next_state = fuzzy_array(next_state, "next_state")
     W = fuzzy_array(W, "W", min_ndim=2, square=True)
-    _same_n(W, state.shape[-1], "W")
-    _same_n(W, next_state.shape[-1], "W")
+    n = state.shape[-1]
+    if next_state.shape[-1] != n:
+        raise FDESValueError(f"next_state: expected {n} components like state, "
+                             f"got {next_state.shape[-1]}")
+    _same_n(W, n, "W")
+    batch = _broadcast("next_state", next_state.shape[:-1], "state", state.shape[:-1])
+    _broadcast("W", W.shape[:-2], "state and next_state", batch)
     return 1 - max_product_form(state, W, next_state)
 
 
@@ -225,7 +245,7 @@ class FuzzyAutomaton:
     W: np.ndarray | None = None
 
     def __post_init__(self):
-        s, ev, d = _check_model(self.initial_state, self.events, self.degrees)
+        s, ev, d = _check_model(self.initial_state, self.events, self.degrees, "initial_state")
         n = ev.shape[-1]
         for name in ("L", "W"):
             m = getattr(self, name)
@@ -252,9 +272,8 @@ class FuzzyAutomaton:
 
     def run(self, n_steps: int, state=None) -> np.ndarray:
         """The trajectory s₀, s₁, …, s_n as an array of shape (n_steps + 1, N)."""
-        if not isinstance(n_steps, int | np.integer) or n_steps < 0:
-            raise FDESValueError(f"n_steps: expected a whole number ≥ 0, got {n_steps!r}")
-        s = self.initial_state if state is None else fuzzy_array(state, "state")
+        n_steps = count(n_steps, "n_steps")
+        s = self.initial_state if state is None else _check_model(state, self.events)[0]
         out = [s]
         for _ in range(n_steps):
             s = next_state(s, self.events, self.degrees)
@@ -264,4 +283,5 @@ class FuzzyAutomaton:
 
 def run(state, events, n_steps: int, degrees=None) -> np.ndarray:
     """Trajectory of repeated steps with fixed events; see :meth:`FuzzyAutomaton.run`."""
+    state, events, degrees = _check_model(state, events, degrees)
     return FuzzyAutomaton(events, state, degrees).run(n_steps)

@@ -19,16 +19,24 @@ modulator with ``crisp=True`` and ``cooperate=False``: see :func:`des` and
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from numbers import Real
 
 import numpy as np
 
 from .algebra import max_product
 from .automaton import controllability, observability, observable_events
-from .errors import FDESTypeError, FDESValueError, fuzzy_array
+from .errors import (
+    FDESTypeError,
+    FDESValueError,
+    boolean,
+    fuzzy_array,
+    is_sequence,
+    real_array,
+    real_number,
+    sequence,
+)
+from .membership import _memberships
 from .membership import crisp as crisp_possibilities
-from .membership import memberships
-from .structure import event_matrices, patterns
+from .structure import _as_patterns, event_matrices
 
 __all__ = [
     "Behavior",
@@ -49,25 +57,12 @@ __all__ = [
 ]
 
 
-def _patterns(structure, name):
-    if isinstance(structure, np.ndarray) and structure.dtype == bool:
-        p = structure
-    else:
-        try:
-            p = patterns(structure)
-        except FDESTypeError:
-            p = fuzzy_array(structure, name, ndim=3, square=True) != 0
-    if p.ndim != 3 or p.shape[1] != p.shape[2]:
-        raise FDESValueError(f"{name}: expected E×N×N patterns, got shape {p.shape}")
-    return p
-
-
 def _optional_matrix(m, name, n):
     if m is None:
         return None
     m = fuzzy_array(m, name, ndim=2, square=True)
     if m.shape[0] != n:
-        raise FDESValueError(f"{name}: expected an {n}×{n} matrix, got shape {m.shape}")
+        raise FDESValueError(f"{name}: expected a {n}×{n} matrix, got shape {m.shape}")
     return m
 
 
@@ -104,15 +99,14 @@ class SensorFDES:
     W: object = None
 
     def __post_init__(self):
-        p = _patterns(self.structure, "structure")
-        if len(self.mfs) != p.shape[0]:
+        p = _as_patterns(self.structure, "structure")
+        mfs = sequence(self.mfs, "mfs", "callables mapping a reading to [0, 1]", callable)
+        if len(mfs) != p.shape[0]:
             raise FDESValueError(f"mfs: expected one membership function per event "
-                                 f"({p.shape[0]}), got {len(self.mfs)}")
-        if not all(callable(f) for f in self.mfs):
-            raise FDESTypeError("mfs: expected callables mapping a reading to [0, 1]")
+                                 f"({p.shape[0]}), got {len(mfs)}")
         n = p.shape[-1]
         object.__setattr__(self, "structure", p)
-        object.__setattr__(self, "mfs", tuple(self.mfs))
+        object.__setattr__(self, "mfs", mfs)
         object.__setattr__(self, "initial_state", _state(self.initial_state, "initial_state", n))
         if self.degrees is not None:
             d = fuzzy_array(self.degrees, "degrees", ndim=1)
@@ -152,16 +146,17 @@ class Behavior:
     W: object = None
 
     def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise FDESTypeError(f"name: expected a string, got {self.name!r}")
         if isinstance(self.priority, bool) or not isinstance(self.priority, int | np.integer):
             raise FDESTypeError(f"priority: expected an integer, got {self.priority!r}")
-        p = _patterns(self.structure, "structure")
+        p = _as_patterns(self.structure, "structure")
         n = p.shape[-1]
         if p.shape[0] != n:
             raise FDESValueError(f"structure: F_i has one event per state (E = N = {n}), "
                                  f"got E = {p.shape[0]}")
-        sensors = tuple(self.sensors)
-        if not sensors or not all(isinstance(s, SensorFDES) for s in sensors):
-            raise FDESTypeError("sensors: expected one or more SensorFDES")
+        sensors = sequence(self.sensors, "sensors", "one or more SensorFDES",
+                           lambda s: isinstance(s, SensorFDES))
         for j, s in enumerate(sensors):
             if s.structure.shape[-1] != n:
                 raise FDESValueError(f"sensors[{j}]: expected {n} states like F_i, "
@@ -204,9 +199,8 @@ class Modulator:
     cooperate: bool = True
 
     def __post_init__(self):
-        bs = tuple(self.behaviors)
-        if not bs or not all(isinstance(b, Behavior) for b in bs):
-            raise FDESTypeError("behaviors: expected one or more Behavior")
+        bs = sequence(self.behaviors, "behaviors", "one or more Behavior",
+                      lambda b: isinstance(b, Behavior))
         n = bs[0].n_states
         for i, b in enumerate(bs):
             if b.n_states != n:
@@ -217,19 +211,39 @@ class Modulator:
             raise FDESValueError(f"behaviors: priorities must be distinct, got {prios}")
         if self.combine not in ("mean", "max"):
             raise FDESValueError(f"combine: expected 'mean' or 'max', got {self.combine!r}")
-        delta = np.asarray(self.delta, dtype=object)
-        if delta.shape not in ((), (len(bs), len(bs))):
-            raise FDESValueError(f"delta: expected a scalar or an {len(bs)}×{len(bs)} matrix, "
-                                 f"got shape {delta.shape}")
-        for v in delta.flat:
-            if isinstance(v, bool) or not isinstance(v, Real) or not (0 <= v < np.inf):
-                raise FDESValueError(f"delta: expected angles ≥ 0 in degrees, got {v!r}")
+        boolean(self.crisp, "crisp")
+        boolean(self.cooperate, "cooperate")
         object.__setattr__(self, "behaviors", bs)
-        object.__setattr__(self, "delta", delta.astype(float))
+        object.__setattr__(self, "delta", _delta(self.delta, len(bs)))
 
     @property
     def priorities(self) -> np.ndarray:
         return np.array([b.priority for b in self.behaviors])
+
+
+def _delta(delta, m):
+    """δ of Step 4 for M = ``m`` behaviours: a scalar or an M×M matrix of angles ≥ 0."""
+    d = real_array(delta, "delta", "angles ≥ 0 in degrees")
+    if d.shape not in ((), (m, m)):
+        raise FDESValueError(f"delta: expected a scalar or a {m}×{m} matrix, "
+                             f"got shape {d.shape}")
+    if (d < 0).any():
+        raise FDESValueError(f"delta: expected angles ≥ 0 in degrees, got {d[d < 0][0]}")
+    return d
+
+
+def _angles(angles, m):
+    """The action angles ∠A_i of M = ``m`` behaviours, in degrees."""
+    what = f"{m} finite angles in degrees"
+    a = real_array(angles, "angles", what)
+    if a.shape != (m,):
+        raise FDESValueError(f"angles: expected {what}, got shape {a.shape}")
+    return a
+
+
+def _check_modulator(modulator):
+    if not isinstance(modulator, Modulator):
+        raise FDESTypeError(f"modulator: expected a Modulator, got {type(modulator).__name__}")
 
 
 def des(modulator: Modulator) -> Modulator:
@@ -237,11 +251,13 @@ def des(modulator: Modulator) -> Modulator:
 
     Start it from :func:`initial_state`, which makes every initial state crisp.
     """
+    _check_modulator(modulator)
     return replace(modulator, crisp=True)
 
 
 def arbitration(modulator: Modulator) -> Modulator:
     """Behaviour arbitration of Remark 2: the DES coordinator where only B̂ acts."""
+    _check_modulator(modulator)
     return replace(modulator, crisp=True, cooperate=False)
 
 
@@ -264,6 +280,7 @@ def initial_state(modulator: Modulator) -> ModulatorState:
     >>> initial_state(des(example_modulator())).behaviors[0].tolist()
     [0.0, 1.0, 0.0]
     """
+    _check_modulator(modulator)
     conv = crisp_possibilities if modulator.crisp else (lambda s: s)
     sensors = tuple(np.stack([conv(s.initial_state) for s in b.sensors])
                     for b in modulator.behaviors)
@@ -299,7 +316,8 @@ def deactivating_events(structure, predicted):
     >>> ev.max(axis=(1, 2)).tolist()
     [0.42, 0.12, 0.12]
     """
-    p = _patterns(structure, "structure")
+    p = _as_patterns(structure, "structure")
+    predicted = fuzzy_array(predicted, "predicted", ndim=1)
     poss = np.full(p.shape[0], predicted.min(), dtype=predicted.dtype)
     poss[0] = predicted.max()
     return event_matrices(p, poss)
@@ -327,17 +345,24 @@ def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True):
     >>> int(win), coop.tolist()
     (1, [False, True, True])
     """
-    predicted = np.asarray(predicted)
+    predicted = fuzzy_array(predicted, "predicted", ndim=2)
+    m = predicted.shape[0]
+    what = f"{m} distinct priorities"
+    prios = real_array(priorities, "priorities", what)
+    if prios.shape != (m,) or len(set(prios.tolist())) != m:
+        raise FDESValueError(f"priorities: expected {what}, got {np.asarray(priorities).tolist()}")
+    return _arbitrate(predicted, prios, _angles(angles, m), _delta(delta, m),
+                      boolean(cooperate, "cooperate"))
+
+
+def _arbitrate(predicted, prios, angles, delta, cooperate):  # arbitrate() on checked input
     level = np.argmax(predicted, axis=-1)
     top = level.max()
-    prios = np.asarray(priorities)
     candidates = np.flatnonzero(level == top)
     winner = candidates[np.argmax(prios[candidates])]
     m = predicted.shape[0]
     if not cooperate:
         return winner, np.arange(m) == winner
-    angles = np.asarray(angles, dtype=float)
-    delta = np.asarray(delta, dtype=float)
     limit = delta[winner] if delta.ndim == 2 else np.full(m, float(delta))
     coop = np.abs(_wrap(angles - angles[winner])) <= limit + 1e-9
     coop[winner] = True
@@ -424,18 +449,36 @@ class Decision:
     sensor_controllability: tuple | None = field(default=None)
 
 
-def _check_readings(modulator, readings):
-    if len(readings) != len(modulator.behaviors):
-        raise FDESValueError(f"readings: expected one list per behaviour "
-                             f"({len(modulator.behaviors)}), got {len(readings)}")
-    for i, (b, z) in enumerate(zip(modulator.behaviors, readings, strict=True)):
-        if np.ndim(z) != 1 or len(z) != len(b.sensors):
+def _check_inputs(modulator, state, readings):
+    """decide()'s modulator, state and readings (short lists: checked one by one)."""
+    _check_modulator(modulator)
+    bs = modulator.behaviors
+    m, n = len(bs), bs[0].n_states
+    if not isinstance(state, ModulatorState):
+        raise FDESTypeError(f"state: expected a ModulatorState (from initial_state or the "
+                            f"previous Decision), got {type(state).__name__}")
+    want = [(len(b.sensors), n) for b in bs]
+    got = [np.shape(s) for s in state.sensors]
+    if got != want or np.shape(state.behaviors) != (m, n):
+        raise FDESValueError(f"state: expected the state of this modulator (sensor states of "
+                             f"shapes {want}, behaviour states {(m, n)}), got {got} and "
+                             f"{np.shape(state.behaviors)}")
+    if not is_sequence(readings):
+        raise FDESTypeError(f"readings: expected one list per behaviour ({m}), "
+                            f"got {type(readings).__name__}")
+    if len(readings) != m:
+        raise FDESValueError(f"readings: expected one list per behaviour ({m}), "
+                             f"got {len(readings)}")
+    for i, (b, z) in enumerate(zip(bs, readings, strict=True)):
+        if not is_sequence(z) or len(z) != len(b.sensors) or any(map(is_sequence, z)):
             raise FDESValueError(f"readings[{i}]: expected {len(b.sensors)} readings for "
                                  f"{b.name!r}, got {z!r}")
+        for j, v in enumerate(z):
+            real_number(v, f"readings[{i}][{j}]", "a finite reading")
 
 
 def _sensor_step(sensor: SensorFDES, state, z, crisp: bool):
-    poss = memberships(sensor.mfs, z)
+    poss = _memberships(sensor.mfs, z)
     if crisp:
         poss = crisp_possibilities(poss)
     events = event_matrices(sensor.structure, poss)
@@ -473,11 +516,8 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     >>> d.winner, d.beta.round(3).tolist()
     (2, [0.452, 0.452, 0.547])
     """
-    _check_readings(modulator, readings)
-    angles = np.asarray(angles, dtype=float)
-    if angles.shape != (len(modulator.behaviors),) or not np.isfinite(angles).all():
-        raise FDESValueError(f"angles: expected {len(modulator.behaviors)} finite angles in "
-                             f"degrees, got {angles.tolist()}")
+    _check_inputs(modulator, state, readings)
+    angles = _angles(angles, len(modulator.behaviors))
     new_sensors, outputs, gammas, predicted, per_event_f = [], [], [], [], []
     sens_obs, sens_ctl = [], []
     for b, s_ij, z in zip(modulator.behaviors, state.sensors, readings, strict=True):
@@ -495,8 +535,8 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     for b, s_i, g in zip(modulator.behaviors, state.behaviors, gamma, strict=True):
         predicted.append(max_product(s_i, _behavior_events(b, g, modulator.crisp)).max(axis=0))
     predicted = np.stack(predicted)
-    winner, coop = arbitrate(predicted, modulator.priorities, angles, modulator.delta,
-                             cooperate=modulator.cooperate)
+    winner, coop = _arbitrate(predicted, modulator.priorities, angles, modulator.delta,
+                              modulator.cooperate)
     executed = []
     for i, (b, s_i, g) in enumerate(zip(modulator.behaviors, state.behaviors, gamma,
                                         strict=True)):
@@ -534,6 +574,7 @@ def operation_count(modulator: Modulator, *, formula: bool = False) -> int:
     >>> operation_count(example_modulator()), operation_count(example_modulator(), formula=True)
     (324, 324)
     """
+    _check_modulator(modulator)
     bs = modulator.behaviors
     n = bs[0].n_states
     if formula:

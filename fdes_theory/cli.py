@@ -62,7 +62,7 @@ def _summary(doc) -> str:
         lines.append(f"  after event {e}  {vec(s)}")
     for key, matrix in (("observability", "L"), ("controllability", "W")):
         v = doc[key]
-        lines.append(f"{key:<17}" + (f"— (no {matrix} given)" if v is None else fmt(v)))
+        lines.append(f"{key:<17}" + (f"- (no {matrix} given)" if v is None else fmt(v)))
     return "\n".join(lines)
 
 

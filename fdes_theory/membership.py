@@ -8,13 +8,23 @@ arrays of readings at numpy speed, and evaluates exactly on sympy numbers.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from numbers import Real
 
 import numpy as np
 import sympy
 
-from .errors import FDESTypeError, FDESValueError, fuzzy_array
+from .errors import (
+    FDESTypeError,
+    FDESValueError,
+    count,
+    fuzzy_array,
+    is_sequence,
+    real_array,
+    real_number,
+    sequence,
+)
 
 __all__ = [
     "PiecewiseLinear",
@@ -26,6 +36,27 @@ __all__ = [
     "trapezoid",
     "triangle",
 ]
+
+_READINGS = "finite readings"
+_READING_TYPE = "a reading or an array of readings"
+_MFS = "callables mapping a reading to [0, 1]"
+
+
+def _is_finite_number(v) -> bool:
+    if isinstance(v, sympy.Basic):
+        return bool(v.is_real and v.is_number)
+    if isinstance(v, bool | np.bool_) or not isinstance(v, Real):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an integer beyond the float range
+        return False
+
+
+def _check_breakpoints(values, name):
+    for v in values:
+        if not _is_finite_number(v):
+            raise FDESTypeError(f"{name}: expected finite numbers, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -47,26 +78,26 @@ class PiecewiseLinear:
     ys: tuple
 
     def __post_init__(self):
+        for name, seq in (("xs", self.xs), ("ys", self.ys)):
+            if not is_sequence(seq):
+                raise FDESTypeError(f"{name}: expected a tuple of finite numbers, "
+                                    f"got {type(seq).__name__}")
         if len(self.xs) != len(self.ys) or len(self.xs) < 1:
             raise FDESValueError("xs, ys: expected the same number (≥ 1) of breakpoints, "
                                  f"got {len(self.xs)} and {len(self.ys)}")
-        for name, seq in (("xs", self.xs), ("ys", self.ys)):
-            for v in seq:
-                if isinstance(v, bool) or not isinstance(v, Real | sympy.Basic) or not (
-                        sympy.sympify(v).is_finite):
-                    raise FDESTypeError(f"{name}: expected finite numbers, got {v!r}")
+        _check_breakpoints(self.xs, "xs")
+        _check_breakpoints(self.ys, "ys")
         if any(b <= a for a, b in zip(self.xs, self.xs[1:], strict=False)):
             raise FDESValueError(f"xs: expected increasing breakpoints, got {self.xs}")
         fuzzy_array(list(self.ys), "ys")
 
     def __call__(self, z):
         if isinstance(z, sympy.Basic):
-            return self._exact(z)
-        if isinstance(z, bool) or not isinstance(z, Real | np.ndarray | list | tuple):
-            raise FDESTypeError(f"z: expected a reading or an array of readings, got {z!r}")
-        zz = np.asarray(z, dtype=float)
-        if not np.isfinite(zz).all():
-            raise FDESValueError(f"z: expected finite readings, got {z!r}")
+            return self._exact(real_number(z, "z", _READINGS, kind=_READING_TYPE))
+        if isinstance(z, Real):  # one reading: the common case, checked without numpy
+            zz = float(real_number(z, "z", _READINGS, kind=_READING_TYPE))
+        else:
+            zz = real_array(z, "z", _READINGS, kind=_READING_TYPE)
         out = np.interp(zz, np.asarray(self.xs, float), np.asarray(self.ys, float))
         return float(out) if out.ndim == 0 else out
 
@@ -96,6 +127,7 @@ def triangle(a, b, c) -> PiecewiseLinear:
 
 def trapezoid(a, b, c, d) -> PiecewiseLinear:
     """Trapezoid: 0 before ``a``, 1 on ``[b, c]``, 0 after ``d``."""
+    _check_breakpoints((a, b, c, d), "xs")
     xs, ys = [b, c], [1, 1]
     if a < b:
         xs, ys = [a, *xs], [0, *ys]
@@ -114,8 +146,9 @@ def partition(lo, hi, n: int) -> tuple[PiecewiseLinear, ...]:
     >>> [f(2.5) for f in partition(0, 10, 3)]
     [0.5, 0.5, 0.0]
     """
-    if isinstance(n, bool) or not isinstance(n, int) or n < 2:
-        raise FDESValueError(f"n: expected a whole number ≥ 2, got {n!r}")
+    n = count(n, "n", least=2)
+    real_number(lo, "lo")
+    real_number(hi, "hi", "hi > lo, a finite number", kind="a number")
     if not hi > lo:
         raise FDESValueError(f"hi: expected hi > lo, got lo={lo!r}, hi={hi!r}")
     step = (hi - lo) / sympy.Integer(n - 1) if isinstance(lo, sympy.Basic) else (hi - lo) / (n - 1)
@@ -126,6 +159,10 @@ def partition(lo, hi, n: int) -> tuple[PiecewiseLinear, ...]:
 
 def memberships(mfs, z):
     """Possibilities ``[f¹(z), …, fᴱ(z)]`` of the events of one reading (eq. 4.11)."""
+    return _memberships(sequence(mfs, "mfs", _MFS, callable), z)
+
+
+def _memberships(mfs, z):  # memberships() without checking mfs (SensorFDES checked them)
     vals = [f(z) for f in mfs]
     if isinstance(z, sympy.Basic):
         return np.array(vals, dtype=object)
@@ -162,6 +199,10 @@ def overlap(f: PiecewiseLinear, g: PiecewiseLinear):
     >>> overlap(f, g)
     0.5
     """
+    for name, h in (("f", f), ("g", g)):
+        if not isinstance(h, PiecewiseLinear):
+            raise FDESTypeError(f"{name}: expected a PiecewiseLinear membership function, "
+                                f"got {type(h).__name__}")
     exact = any(isinstance(v, sympy.Basic) for v in (*f.xs, *g.xs, *f.ys, *g.ys))
     conv = sympy.nsimplify if exact else float
     xs = sorted({conv(v) for v in (*f.xs, *g.xs)})
@@ -186,6 +227,8 @@ def inconsistency_from_memberships(mfs) -> np.ndarray:
     """
     from .structure import inconsistency_matrix
 
+    mfs = sequence(mfs, "mfs", "PiecewiseLinear membership functions",
+                   lambda f: isinstance(f, PiecewiseLinear))
     lam = [overlap(f, g) for f, g in zip(mfs, mfs[1:], strict=False)]
     exact = any(isinstance(v, sympy.Basic) for v in lam)
     return inconsistency_matrix(np.array(lam, dtype=object if exact else float))

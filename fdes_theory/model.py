@@ -19,7 +19,6 @@ from .errors import FDESTypeError, FDESValueError, fuzzy_array
 __all__ = ["load_model", "model_from_dict"]
 
 _FIELDS = {"state", "events", "observability_degrees", "L", "W"}
-_MAX_DEPTH = 32  # numpy cannot iterate over arrays with more dimensions
 
 
 def load_model(path, *, exact: bool = False) -> FuzzyAutomaton:
@@ -82,20 +81,10 @@ def model_from_dict(data, *, exact: bool = False) -> FuzzyAutomaton:
 def _array(value, name, ndim, exact):
     """``fuzzy_array`` for one field, checked as floats first.
 
-    The float check names the field for NaN and ±Infinity also under ``exact``,
-    and the two guards catch what JSON allows but numpy cannot hold: integers
-    too large for a float and lists nested deeper than numpy's dimension limit.
+    The float check gives the same messages with and without ``exact`` (an
+    integer too large for a float is reported as such, not printed in full).
     """
-    depth, v = 0, value
-    while isinstance(v, list) and v:
-        depth, v = depth + 1, v[0]
-    if depth > _MAX_DEPTH:
-        raise FDESValueError(f"{name}: expected {ndim} dimensions, got lists nested {depth} deep")
-    try:
-        arr = fuzzy_array(value, name, ndim=ndim)
-    except OverflowError:
-        raise FDESValueError(f"{name}: expected values in [0, 1], got an integer too large "
-                             f"for a float") from None
+    arr = fuzzy_array(value, name, ndim=ndim)
     return fuzzy_array(value, name, ndim=ndim, exact=True) if exact else arr
 
 

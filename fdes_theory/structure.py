@@ -20,7 +20,7 @@ from collections.abc import Iterable
 import networkx as nx
 import numpy as np
 
-from .errors import FDESTypeError, FDESValueError, fuzzy_array
+from .errors import FDESTypeError, FDESValueError, count, fuzzy_array, is_integer, is_sequence
 
 __all__ = [
     "event_matrices",
@@ -34,12 +34,6 @@ __all__ = [
 ]
 
 
-def _count(value, name, *, least=1):
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
-        raise FDESValueError(f"{name}: expected a whole number ≥ {least}, got {value!r}")
-    return int(value)
-
-
 def from_edges(n_states: int, edges: Iterable[tuple[int, int, int]], *,
                n_events: int | None = None) -> nx.MultiDiGraph:
     """A structure from explicit ``(from_state, to_state, event)`` triples (0-based).
@@ -50,17 +44,21 @@ def from_edges(n_states: int, edges: Iterable[tuple[int, int, int]], *,
     >>> g.graph["n_events"], sorted(g.edges(data="event"))
     (2, [(0, 1, 0), (1, 0, 1), (1, 1, 0)])
     """
-    n = _count(n_states, "n_states")
+    n = count(n_states, "n_states", least=1)
+    if not isinstance(edges, Iterable) or isinstance(edges, str | bytes | dict):
+        raise FDESTypeError(f"edges: expected an iterable of (from_state, to_state, event) "
+                            f"triples, got {type(edges).__name__}")
     edges = list(edges)
     for k, edge in enumerate(edges):
-        if len(edge) != 3 or not all(isinstance(v, int | np.integer) for v in edge):
+        if not (isinstance(edge, tuple | list | np.ndarray) and len(edge) == 3
+                and all(is_integer(v) for v in edge)):
             raise FDESTypeError(f"edges[{k}]: expected (from_state, to_state, event) integers, "
                                 f"got {edge!r}")
         if not (0 <= edge[0] < n and 0 <= edge[1] < n) or edge[2] < 0:
             raise FDESValueError(f"edges[{k}]: states must lie in 0…{n - 1} and events be ≥ 0, "
                                  f"got {edge!r}")
     used = 1 + max((int(e) for _, _, e in edges), default=-1)
-    n_events = used if n_events is None else _count(n_events, "n_events")
+    n_events = used if n_events is None else count(n_events, "n_events", least=1)
     if n_events < used or n_events < 1:
         raise FDESValueError(f"n_events: expected at least {max(used, 1)}, got {n_events}")
     g = nx.MultiDiGraph(n_events=n_events)
@@ -86,9 +84,9 @@ def reach_structure(n_states: int, *, down: int = 1, up: int = 1,
            [1, 0, 0],
            [0, 1, 0]])
     """
-    n = _count(n_states, "n_states")
-    down, up = _count(down, "down", least=0), _count(up, "up", least=0)
-    n_events = n if n_events is None else _count(n_events, "n_events")
+    n = count(n_states, "n_states", least=1)
+    down, up = count(down, "down"), count(up, "up")
+    n_events = n if n_events is None else count(n_events, "n_events", least=1)
     if n_events > n:
         raise FDESValueError(f"n_events: the reach rule has at most one event per state "
                              f"({n}), got {n_events}")
@@ -104,12 +102,43 @@ def patterns(g: nx.MultiDiGraph) -> np.ndarray:
     >>> patterns(from_edges(2, [(0, 1, 0)])).tolist()
     [[[False, True], [False, False]]]
     """
+    return _graph_patterns(g, "g")
+
+
+def _graph_patterns(g, name):
     if not isinstance(g, nx.MultiDiGraph) or "n_events" not in g.graph:
-        raise FDESTypeError("g: expected a structure (a MultiDiGraph from from_edges, "
+        raise FDESTypeError(f"{name}: expected a structure (a MultiDiGraph from from_edges, "
                             "reach_structure or from_patterns)")
-    p = np.zeros((g.graph["n_events"], g.number_of_nodes(), g.number_of_nodes()), dtype=bool)
+    n_events, n = g.graph["n_events"], g.number_of_nodes()
+    if not is_integer(n_events) or n_events < 1:
+        raise FDESValueError(f"{name}: expected the graph attribute n_events to be a whole "
+                             f"number ≥ 1, got {n_events!r}")
+    if not all(is_integer(v) and 0 <= v < n for v in g.nodes):
+        raise FDESValueError(f"{name}: expected the states 0…{n - 1} as nodes, "
+                             f"got {list(g.nodes)}")
+    p = np.zeros((n_events, n, n), dtype=bool)
     for a, b, e in g.edges(data="event"):
+        if not (is_integer(e) and 0 <= e < n_events):
+            raise FDESValueError(f"{name}: expected an event in 0…{n_events - 1} on every edge, "
+                                 f"got event={e!r} on the edge {a} → {b}")
         p[e, a, b] = True
+    return p
+
+
+def _as_patterns(structure, name: str) -> np.ndarray:
+    """Boolean E×N×N patterns from a structure, a boolean array or an array of 0/1 numbers.
+
+    The shared check of every argument that takes patterns; ``name`` is the
+    argument's name for messages.
+    """
+    if isinstance(structure, nx.Graph):
+        return _graph_patterns(structure, name)
+    if not (isinstance(structure, np.ndarray) and structure.dtype == bool):
+        return fuzzy_array(structure, name, ndim=3, square=True) != 0
+    p = structure
+    if p.ndim != 3 or p.shape[1] != p.shape[2] or 0 in p.shape:
+        raise FDESValueError(f"{name}: expected E×N×N patterns with E, N ≥ 1, "
+                             f"got shape {p.shape}")
     return p
 
 
@@ -122,10 +151,7 @@ def from_patterns(p) -> nx.MultiDiGraph:
     >>> bool((patterns(from_patterns(patterns(g))) == patterns(g)).all())
     True
     """
-    if not (isinstance(p, np.ndarray) and p.dtype == bool):
-        p = fuzzy_array(p, "p", ndim=3, square=True) != 0
-    if p.ndim != 3 or p.shape[1] != p.shape[2]:
-        raise FDESValueError(f"p: expected E×N×N patterns, got shape {p.shape}")
+    p = _as_patterns(p, "p")
     e, a, b = np.nonzero(p)
     return from_edges(p.shape[-1], zip(a.tolist(), b.tolist(), e.tolist(), strict=True),
                       n_events=p.shape[0])
@@ -145,14 +171,14 @@ def event_matrices(g_or_patterns, possibilities):
            [0. , 0.3, 0. ],
            [0. , 0.3, 0. ]])
     """
-    p = g_or_patterns if isinstance(g_or_patterns, np.ndarray) else patterns(g_or_patterns)
+    p = (_as_patterns(g_or_patterns, "g_or_patterns") if isinstance(g_or_patterns, np.ndarray)
+         else patterns(g_or_patterns))
     poss = fuzzy_array(possibilities, "possibilities")
     if poss.shape[-1] != p.shape[0]:
         raise FDESValueError(f"possibilities: expected one per event ({p.shape[0]}), "
                              f"got {poss.shape[-1]}")
-    mask = p.astype(bool)
     zero = 0 if poss.dtype != object else poss.flat[0] * 0
-    return np.where(mask, poss[..., :, None, None], zero)
+    return np.where(p, poss[..., :, None, None], zero)
 
 
 def undesired_transitions(g: nx.MultiDiGraph) -> np.ndarray:
@@ -186,7 +212,7 @@ def inconsistency_matrix(overlaps) -> np.ndarray:
            [0.25, 0.  , 0.25],
            [0.75, 0.25, 0.  ]])
     """
-    if np.ndim(overlaps) == 1 and len(overlaps) == 0:
+    if is_sequence(overlaps) and len(overlaps) == 0 and np.ndim(overlaps) == 1:
         return np.zeros((1, 1))  # a single state is consistent with itself
     lam = fuzzy_array(overlaps, "overlaps", ndim=1)
     n = lam.shape[0] + 1
