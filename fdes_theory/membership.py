@@ -136,25 +136,37 @@ def trapezoid(a, b, c, d) -> PiecewiseLinear:
     return PiecewiseLinear(tuple(xs), tuple(ys))
 
 
-def partition(lo, hi, n: int) -> tuple[PiecewiseLinear, ...]:
+def partition(lo, hi, n: int, *, overlap=0.5) -> tuple[PiecewiseLinear, ...]:
     """``n`` triangles splitting ``[lo, hi]`` equally, shoulders at both ends (§4.5.5).
 
-    Adjacent functions cross at height 0.5, so every overlap λ is 0.5.
+    The peaks are equally spaced and neighbouring functions cross half-way
+    between them at height ``overlap`` (λ of §4.5.3, 0 ≤ λ < 1). With the
+    default 0.5 the functions sum to 1 everywhere; below 0.5 only neighbours
+    overlap, so eq. 4.19's products hold for states further apart.
 
     Examples
     --------
     >>> [f(2.5) for f in partition(0, 10, 3)]
     [0.5, 0.5, 0.0]
+    >>> [round(f(2.5), 6) for f in partition(0, 10, 3, overlap=0.2)]
+    [0.2, 0.2, 0.0]
     """
     n = count(n, "n", least=2)
     real_number(lo, "lo")
     real_number(hi, "hi", "hi > lo, a finite number", kind="a number")
     if not hi > lo:
         raise FDESValueError(f"hi: expected hi > lo, got lo={lo!r}, hi={hi!r}")
-    step = (hi - lo) / sympy.Integer(n - 1) if isinstance(lo, sympy.Basic) else (hi - lo) / (n - 1)
+    real_number(overlap, "overlap", "a number in [0, 1)", kind="a number")
+    if not 0 <= overlap < 1:
+        raise FDESValueError(f"overlap: expected a number in [0, 1), got {overlap!r}")
+    exact = any(isinstance(v, sympy.Basic) for v in (lo, hi, overlap))
+    if exact:
+        overlap = sympy.Rational(repr(overlap)) if isinstance(overlap, float) else overlap
+    step = (hi - lo) / (sympy.Integer(n - 1) if exact else (n - 1))
+    half = step / (2 * (1 - overlap))          # the falling side passes (peak + step/2, λ)
     peaks = [lo + k * step for k in range(n)]
-    return tuple(triangle(peaks[max(k - 1, 0)], peaks[k], peaks[min(k + 1, n - 1)])
-                 for k in range(n))
+    return tuple(triangle(p if k == 0 else p - half, p, p if k == n - 1 else p + half)
+                 for k, p in enumerate(peaks))
 
 
 def memberships(mfs, z):

@@ -31,7 +31,8 @@ from . import _checks
 from .geometry import distance_to_segments, segment_distance
 from .world import Map
 
-__all__ = ["Subgoals", "plan", "roadmap", "segment_clearance", "shortcut", "static_clearance"]
+__all__ = ["Subgoals", "plan", "roadmap", "segment_clearance", "shortcut", "static_clearance",
+           "thin"]
 
 _LINKS = 6   # start and goal join the roadmap at up to this many nearest visible vertices
 
@@ -302,3 +303,30 @@ class Subgoals:
         if len(hit):
             self._next += int(hit[-1]) + 1
         return self.current()
+
+
+def thin(route, spacing_mm: float) -> np.ndarray:
+    """Keep the route's vertices at least ``spacing_mm`` apart along the route, and the goal.
+
+    The Voronoi vertices of a finely sampled map lie a few centimetres apart;
+    the thesis's subgoals are the vertices of a coarse map (20 mm pixels with
+    the obstacles' outlines), spaced roughly a robot length or more. Thinning
+    keeps vertices of the route (so every subgoal is still a Voronoi vertex)
+    while giving D₂ − D₁ of §5.3 a useful range.
+
+    Examples
+    --------
+    >>> thin([[0, 0], [100, 0], [600, 0], [1200, 0], [1300, 0]], 500).tolist()
+    [[600.0, 0.0], [1200.0, 0.0], [1300.0, 0.0]]
+    """
+    r = _checks.array(route, "route", (None, 2))
+    spacing = _checks.real(spacing_mm, "spacing_mm", low=0, strict_low=True)
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(r, axis=0).T))])
+    kept, last = [], 0.0
+    for k in range(len(r) - 1):
+        if along[k] - last >= spacing:
+            kept.append(k)
+            last = along[k]
+    if len(r) - 1 not in kept:
+        kept.append(len(r) - 1)
+    return r[kept]

@@ -1,0 +1,228 @@
+"""Chapter 5: FDES-based coordination of three navigation behaviours (§5.2–5.5).
+
+The behaviours are go-to-target B1 (towards the second nearest subgoal),
+route-follow B2 (towards the nearest subgoal) and avoid-obstacle B3 (along the
+obstacle, normal to the repulsive force), with priorities B1 < B2 < B3
+(§4.5.1: the behaviour that models dynamic change ranks highest). Everything
+here is a pure function of the robot's situation; the episode loop lives in
+:mod:`fdes_theory.apps.nav_episode`.
+
+The membership functions of Fig. 5.4 are lost. :data:`CH5` holds the one
+parameter set used for every case of the chapter, chosen by §4.5's guidelines:
+each input range is divided equally into low / medium / high (§4.5.5), and
+neighbouring sets cross at λ = 0.2, the overlap that the printed L of §5.3
+implies through eq. 4.18 (0.5 · (1 − λ) = 0.4).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..behavior import Behavior, Modulator, SensorFDES, arbitration, decide, des, initial_state
+from ..errors import FDESValueError
+from ..membership import partition
+from ..structure import reach_structure
+
+__all__ = [
+    "CH5",
+    "COORDINATORS",
+    "NavParams",
+    "Schemas",
+    "coordinator",
+    "inputs",
+    "modulator",
+    "schemas",
+    "velocity_command",
+    "wrap",
+]
+
+COORDINATORS = ("unmodulated", "des", "arbitration", "fdes")
+
+
+@dataclass(frozen=True)
+class NavParams:
+    """Chapter 5's parameters: the printed ones (§5.3, §5.5) and the chosen ones."""
+
+    # printed in §5.3
+    initial_state: tuple = (0.1, 0.9, 0.1)
+    degrees: float = 0.8                     # d_e of every F_ij
+    delta_deg: float = 15.0                  # cooperation threshold δ
+    L: tuple = ((0, 0.4, 0.8), (0.4, 0, 0.4), (0.8, 0.4, 0))
+    W: tuple = ((0, 0, 1), (0, 0, 0), (1, 0, 0))
+    # printed in §5.5
+    kappa: float = 1.0                       # Ω = κ θ
+    v_max_mm_s: float = 180.0                # v = 180 − |Ω|
+    t_p_s: float = 0.05                      # decision cycle
+    # chosen (Fig. 5.4 is lost): input ranges divided equally, adjacent overlap λ
+    obstacle_mm: tuple = (300.0, 2000.0)     # z11: closest obstacle (sonar range 5 m)
+    subgoal_gap_mm: tuple = (0.0, 2000.0)    # z12: D2 − D1
+    angle_deg: tuple = (0.0, 180.0)          # z13, z23: angle between behaviours
+    overlap: float = 0.2
+    # chosen: a decision cycle is never shorter than one physics step
+    t_p_min_s: float = 0.01
+    extra: dict = field(default_factory=dict, compare=False)
+
+
+CH5 = NavParams()
+
+
+def wrap(angle_deg):
+    """An angle (or array) in degrees wrapped to [−180, 180)."""
+    return (np.asarray(angle_deg, dtype=float) + 180.0) % 360.0 - 180.0
+
+
+def _abs_diff(a, b):
+    return float(np.abs(wrap(a - b)))
+
+
+def membership_sets(params: NavParams = CH5):
+    """The three base families of Fig. 5.4: f11 (obstacle distance), f12 (D2 − D1), f13 (angle).
+
+    Each is (low, medium, high) activity for *go-to-target*: f11 rises with the
+    obstacle distance, f12 and f13 fall with their inputs (§5.3).
+    """
+    near_far = partition(*params.obstacle_mm, 3, overlap=params.overlap)
+    gap = partition(*params.subgoal_gap_mm, 3, overlap=params.overlap)
+    angle = partition(*params.angle_deg, 3, overlap=params.overlap)
+    return near_far, gap[::-1], angle[::-1]
+
+
+def modulator(params: NavParams = CH5) -> Modulator:
+    """The FDES coordinator of §5.3 (Fig. 5.2–5.5).
+
+    Every F_ij and F_i has the 3-state structure of Fig. 5.3. The membership
+    mappings are the thesis's: f_21 = f_11, f_22^e = f_12^(3−e+1), f_23 = f_13;
+    f_31^e = f_11^(3−e+1), f_32^e = f_33^e = f_13^(3−e+1).
+    """
+    g = reach_structure(3)
+    f11, f12, f13 = membership_sets(params)
+    rev = lambda f: f[::-1]  # noqa: E731  f^(3−e+1)
+    s0, d = params.initial_state, [params.degrees] * 3
+
+    def fdes(mfs):
+        return SensorFDES(g, mfs, s0, degrees=d, L=params.L, W=params.W)
+
+    spec = {
+        "go-to-target": (1, (f11, f12, f13)),
+        "route-follow": (2, (f11, rev(f12), f13)),
+        "avoid-obstacle": (3, (rev(f11), rev(f13), rev(f13))),
+    }
+    behaviors = tuple(Behavior(name, prio, tuple(fdes(m) for m in mfs), g, s0,
+                               L=params.L, W=params.W)
+                      for name, (prio, mfs) in spec.items())
+    return Modulator(behaviors, delta=params.delta_deg)
+
+
+def coordinator(name: str, params: NavParams = CH5):
+    """The modulator for one of :data:`COORDINATORS` (None for unmodulated summation)."""
+    if name not in COORDINATORS:
+        raise FDESValueError(f"coordinator: expected one of {', '.join(COORDINATORS)}, "
+                             f"got {name!r}")
+    if name == "unmodulated":
+        return None
+    mod = modulator(params)
+    return {"fdes": mod, "des": des(mod), "arbitration": arbitration(mod)}[name]
+
+
+@dataclass(frozen=True)
+class Schemas:
+    """The three motor schemas of §5.2 as headings in degrees (world frame)."""
+
+    go_to_target: float
+    route_follow: float
+    avoid_obstacle: float
+
+    @property
+    def angles(self) -> np.ndarray:
+        return np.array([self.go_to_target, self.route_follow, self.avoid_obstacle])
+
+
+def _heading(frm, to):
+    d = np.asarray(to, float) - np.asarray(frm, float)
+    return float(np.degrees(np.arctan2(d[1], d[0])))
+
+
+def schemas(pose, nearest, second, points) -> Schemas:
+    """V1, V2, V3 of §5.2 for a robot at ``pose`` = (x, y, θ°) seeing obstacle ``points``.
+
+    V3 is normal to the resultant repulsive force Σ (r − o)/|r − o|³ (eq. 3.3,
+    pointing away from the obstacles), on the side of the robot's current
+    heading. With no obstacle in view V3 keeps the current heading.
+
+    Examples
+    --------
+    An obstacle straight ahead: avoid-obstacle turns the robot sideways.
+
+    >>> s = schemas((0, 0, 0), (1000, 0), (2000, 500), np.array([[500.0, 10.0]]))
+    >>> round(s.route_follow), round(s.go_to_target, 1), round(abs(s.avoid_obstacle))
+    (0, 14.0, 89)
+    """
+    x, y, th = pose
+    v1, v2 = _heading((x, y), second), _heading((x, y), nearest)
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(pts) == 0:
+        return Schemas(v1, v2, float(wrap(th)))
+    d = np.array([x, y]) - pts
+    r = np.hypot(d[:, 0], d[:, 1])
+    keep = r > 0
+    force = (d[keep] / r[keep, None] ** 3).sum(axis=0)
+    away = np.degrees(np.arctan2(force[1], force[0]))
+    normals = wrap(np.array([away + 90.0, away - 90.0]))
+    v3 = normals[np.argmin(np.abs(wrap(normals - th)))]
+    return Schemas(v1, v2, float(v3))
+
+
+def inputs(s: Schemas, obstacle_mm: float, d1_mm: float, d2_mm: float):
+    """The readings z_ij of §5.3, as ``readings[i][j]`` for B1, B2, B3.
+
+    z11 = z21 = z31 = closest obstacle distance; z12 = z22 = D2 − D1;
+    z13 = z32 = |∠V3 − ∠V1|; z23 = z33 = |∠V3 − ∠V2|.
+    """
+    z13 = _abs_diff(s.avoid_obstacle, s.go_to_target)
+    z23 = _abs_diff(s.avoid_obstacle, s.route_follow)
+    gap = float(d2_mm - d1_mm)
+    return ((obstacle_mm, gap, z13), (obstacle_mm, gap, z23), (obstacle_mm, z13, z23))
+
+
+def velocity_command(heading_error_deg, oc: float = 1.0, params: NavParams = CH5):
+    """The velocity law of §5.5: (v mm/s, Ω deg/s, t_p s) for a heading error θ.
+
+    Ω = O_a C_a κ θ, v = O_a C_a (180 − |Ω|), t_p = O_a C_a · 50 ms (never
+    below ``t_p_min_s``). ``oc`` = O_a·C_a is 1 for unmodulated summation.
+
+    Examples
+    --------
+    >>> velocity_command(30.0, 0.5)
+    (82.5, 15.0, 0.025)
+    """
+    omega = oc * params.kappa * float(wrap(heading_error_deg))
+    v = oc * max(params.v_max_mm_s - abs(omega), 0.0)
+    return v, omega, max(oc * params.t_p_s, params.t_p_min_s)
+
+
+def start(coord):
+    """The initial memory of a coordinator (None for unmodulated summation)."""
+    return None if coord is None else initial_state(coord)
+
+
+def step(coord, memory, s: Schemas, readings):
+    """One decision: (β, O_a·C_a, new memory, Decision or None)."""
+    if coord is None:
+        return np.ones(3), 1.0, None, None
+    d = decide(coord, memory, readings, s.angles)
+    oc = float(np.mean(d.observability) * np.mean(d.controllability))
+    return d.beta, oc, d.state, d
+
+
+def heading(beta, s: Schemas) -> float:
+    """∠V of eq. 5.1, V = Σ β_i V_i with unit vectors V_i, in degrees."""
+    th = np.radians(s.angles)
+    z = (np.asarray(beta, float) * np.exp(1j * th)).sum()
+    return float(np.degrees(np.angle(z)))
+
+
+def with_params(**changes) -> NavParams:
+    """:data:`CH5` with some values changed (for sensitivity studies)."""
+    return replace(CH5, **changes)
