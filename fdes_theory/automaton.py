@@ -23,6 +23,7 @@ __all__ = [
     "controllability",
     "event_next_states",
     "next_state",
+    "normalize",
     "observability",
     "observable_events",
     "run",
@@ -279,6 +280,24 @@ class FuzzyAutomaton:
             s = next_state(s, self.events, self.degrees)
             out.append(s)
         return np.stack(out)
+
+
+def normalize(state):
+    """Rescale state vectors so the most possible state has possibility 1.
+
+    An all-zero vector stays zero. Exact input stays exact.
+
+    Examples
+    --------
+    >>> normalize(np.array([0.1, 0.4, 0.2])).tolist()
+    [0.25, 1.0, 0.5]
+    """
+    top = state.max(axis=-1, keepdims=True)
+    if state.dtype == object:
+        return np.array([[v / t if t != 0 else v for v in row] for row, t in
+                         zip(state.reshape(-1, state.shape[-1]), top.reshape(-1))],
+                        dtype=object).reshape(state.shape)
+    return np.divide(state, top, out=np.zeros_like(state), where=top > 0)
 
 
 def run(state, events, n_steps: int, degrees=None) -> np.ndarray:

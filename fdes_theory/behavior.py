@@ -23,7 +23,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .algebra import max_product
-from .automaton import controllability, observability, observable_events
+from .automaton import controllability, normalize, observability, observable_events
 from .errors import (
     FDESTypeError,
     FDESValueError,
@@ -190,6 +190,12 @@ class Modulator:
         The DES coordinator of Remark 1: crisp memberships and crisp events.
     cooperate
         ``False`` is behaviour arbitration (Remark 2): only B̂ acts.
+    normalize
+        Rescale every state vector the modulator keeps to a largest component
+        of 1 after each cycle (:func:`~fdes_theory.automaton.normalize`). The
+        thesis is silent; without it the max-product multiplies possibilities
+        below 1 at every cycle and the F_i states decay to zero within a few
+        dozen cycles. β, O and the Arbiter's choice do not depend on the scale.
     """
 
     behaviors: tuple
@@ -197,6 +203,7 @@ class Modulator:
     combine: str = "mean"
     crisp: bool = False
     cooperate: bool = True
+    normalize: bool = True
 
     def __post_init__(self):
         bs = sequence(self.behaviors, "behaviors", "one or more Behavior",
@@ -213,6 +220,7 @@ class Modulator:
             raise FDESValueError(f"combine: expected 'mean' or 'max', got {self.combine!r}")
         boolean(self.crisp, "crisp")
         boolean(self.cooperate, "cooperate")
+        boolean(self.normalize, "normalize")
         object.__setattr__(self, "behaviors", bs)
         object.__setattr__(self, "delta", _delta(self.delta, len(bs)))
 
@@ -514,7 +522,7 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     >>> mod = example_modulator()
     >>> d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90])
     >>> d.winner, d.beta.round(3).tolist()
-    (2, [0.452, 0.452, 0.547])
+    (2, [0.489, 0.489, 0.502])
     """
     _check_inputs(modulator, state, readings)
     angles = _angles(angles, len(modulator.behaviors))
@@ -524,6 +532,8 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
         steps = [_sensor_step(f, s, zj, modulator.crisp)
                  for f, s, zj in zip(b.sensors, s_ij, z, strict=True)]
         out = np.stack([nxt for _, nxt in steps])
+        if modulator.normalize:
+            out = normalize(out)
         new_sensors.append(out)
         outputs.append(out)
         sens_obs.append([None if f.L is None else observability(pe, f.L)
@@ -546,6 +556,7 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
         per_event_f.append(pe)
         executed.append(pe.max(axis=0))
     executed = np.stack(executed)
+    kept = normalize(executed) if modulator.normalize else executed
     beta = defuzzify(executed)
     if not modulator.cooperate:
         beta = np.where(np.arange(len(beta)) == winner, beta, 0 * beta)
@@ -554,8 +565,8 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
            np.stack([observability(pe, b.L) for pe, b in zip(per_event_f, bs, strict=True)]))
     ctl = (None if any(b.W is None for b in bs) else
            np.stack([controllability(s, x, b.W)
-                     for s, x, b in zip(state.behaviors, executed, bs, strict=True)]))
-    return Decision(ModulatorState(tuple(new_sensors), executed), tuple(outputs), gamma,
+                     for s, x, b in zip(state.behaviors, kept, bs, strict=True)]))
+    return Decision(ModulatorState(tuple(new_sensors), kept), tuple(outputs), gamma,
                     predicted, int(winner), coop, executed, beta, obs, ctl,
                     tuple(sens_obs), tuple(sens_ctl))
 

@@ -84,7 +84,11 @@ def decide(mod, state, readings, angles):
             events = [[[poss[e] if f.structure[e][a][c] else 0 for c in range(n)]
                        for a in range(n)] for e in range(len(poss))]
             d = None if f.degrees is None else list(f.degrees)
-            outs.append(step(list(s), events, d)[0])
+            out = step(list(s), events, d)[0]
+            if mod.normalize:  # largest possibility rescaled to 1 (zero stays zero)
+                top = max(out)
+                out = [v / top for v in out] if top > 0 else out
+            outs.append(out)
         sensor_states.append(outs)
         if mod.combine == "mean":
             gammas.append([sum(o[k] for o in outs) / len(outs) for k in range(n)])

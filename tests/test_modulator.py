@@ -177,3 +177,26 @@ def test_mean_and_max_combination_differ_as_eq_4_13_says():
     mean = decide(mod, initial_state(mod), z, [0, 0, 0]).gamma
     top = decide(replace(mod, combine="max"), initial_state(mod), z, [0, 0, 0]).gamma
     assert (top >= mean).all() and (top > mean).any()
+
+
+def test_without_normalisation_the_states_decay_to_zero():
+    # Why Modulator(normalize=True) is the default (a choice the thesis leaves open): the
+    # max-product multiplies possibilities below 1 every cycle, and F_i's events take their
+    # possibilities from the already shrinking F_ij states, so the decay compounds.
+    from dataclasses import replace
+
+    from fdes_theory.textbook import example_modulator
+
+    raw = replace(example_modulator(), normalize=False)
+    state = initial_state(raw)
+    for _ in range(60):
+        state = decide(raw, state, [[0.3, 0.7]] * 3, [0, 10, 90]).state
+    assert state.behaviors.max() < 1e-30
+
+
+@given(fst.modulators(), st.data())
+def test_normalised_states_keep_a_fully_possible_state(mod, data):
+    for d, _, _ in run(mod, data, 4):
+        for s in (d.state.behaviors, *d.state.sensors):
+            top = s.max(axis=-1)
+            assert ((top == 0) | np.isclose(top, 1)).all()

@@ -56,8 +56,8 @@ class NavParams:
     v_max_mm_s: float = 180.0                # v = 180 − |Ω|
     t_p_s: float = 0.05                      # decision cycle
     # chosen (Fig. 5.4 is lost): input ranges divided equally, adjacent overlap λ
-    obstacle_mm: tuple = (300.0, 2000.0)     # z11: closest obstacle (sonar range 5 m)
-    subgoal_gap_mm: tuple = (0.0, 2000.0)    # z12: D2 − D1
+    obstacle_mm: tuple = (0.0, 1000.0)       # z11: closest obstacle (sonar range 5 m)
+    subgoal_gap_mm: tuple = (0.0, 1000.0)    # z12: D2 − D1 (subgoals ~1 m apart)
     angle_deg: tuple = (0.0, 180.0)          # z13, z23: angle between behaviours
     overlap: float = 0.2
     # chosen: a decision cycle is never shorter than one physics step
