@@ -17,7 +17,7 @@ from ..errors import FDESValueError
 from ..sim.planner import plan, thin
 from ..sim.world import Map, MovingObstacle, Polygon, box, u_shape
 
-__all__ = ["Case", "GOAL", "START", "ch5_case", "lab", "route"]
+__all__ = ["Case", "GOAL", "START", "case", "ch3_case", "ch5_case", "lab", "route"]
 
 START = (2000.0, 2000.0, 60.0)    # x mm, y mm, heading deg
 GOAL = (6500.0, 9500.0)
@@ -111,3 +111,51 @@ def ch5_case(n: int) -> Case:
         return Case("moving", "an obstacle that periodically approaches the route and "
                     "moves away (§5.7, Fig. 5.13)", known, _with(known, moving=(mover,)))
     raise FDESValueError(f"case: expected 1, 2, 3 or 4, got {n!r}")
+
+
+def ch3_case(n: int) -> Case:
+    """Cases I–IV of §3.4.2.
+
+    I: a U-shaped obstacle on the way, its mouth towards the robot; II: two
+    closely spaced obstacles across the way (a 700 mm gap); III: a wall along
+    the route that ends in a block across it, a sudden change of shape; IV: a
+    narrow corridor (900 mm) along the route.
+
+    Examples
+    --------
+    >>> [ch3_case(k).name for k in (1, 2, 3, 4)]
+    ['I', 'II', 'III', 'IV']
+    """
+    known = lab()
+    r = route(known)
+    p, heading = _along(r, 0.45)
+    ahead = np.array([np.cos(np.radians(heading)), np.sin(np.radians(heading))])
+    side = np.array([-ahead[1], ahead[0]])
+    if n == 1:
+        trap = u_shape(*(p + 300 * ahead), width=1600, depth=1200, thickness=150,
+                       opening_deg=heading + 180)
+        return Case("I", "a U-shaped obstacle on the way to the target", known,
+                    _with(known, trap))
+    if n == 2:
+        gap, w = 700.0, 900.0
+        pair = [box(*(p + s * (gap + w) / 2 * side), w, 500, heading + 90) for s in (-1, 1)]
+        return Case("II", "two closely spaced obstacles (700 mm apart) across the way", known,
+                    _with(known, *pair))
+    if n == 3:
+        wall = box(*(p + 600 * side), 2000, 200, heading)
+        block = box(*(p + 1000 * ahead + 250 * side), 400, 900, heading)
+        return Case("III", "a wall along the route ending in a block: a sudden change of "
+                    "shape", known, _with(known, wall, block))
+    if n == 4:
+        gap, t = 900.0, 200.0
+        walls = [box(*(p + s * (gap + t) / 2 * side), 2400, t, heading) for s in (-1, 1)]
+        return Case("IV", "a narrow corridor (900 mm wide) along the route", known,
+                    _with(known, *walls))
+    raise FDESValueError(f"case: expected 1, 2, 3 or 4, got {n!r}")
+
+
+def case(chapter: int, n: int) -> Case:
+    """The case ``n`` of Chapter 3 or 5."""
+    if chapter not in (3, 5):
+        raise FDESValueError(f"chapter: expected 3 or 5, got {chapter!r}")
+    return ch3_case(n) if chapter == 3 else ch5_case(n)

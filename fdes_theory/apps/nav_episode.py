@@ -1,9 +1,11 @@
-"""One navigation episode of Chapter 5 in the simulator, and the metrics of §5.5.
+"""One navigation episode of Chapter 3 or 5 in the simulator, and the metrics of §5.5.
 
 Each decision cycle the robot reads its sonar ring and its odometry, updates
-its subgoals, forms the three schemas, lets the coordinator weigh them, and
-drives with the velocity law of §5.5 for one cycle t_p. Everything is seeded:
-the same case, coordinator and seed give the same trajectory to the last digit.
+its subgoals, lets a *controller* weigh the motor schemas into a heading, and
+drives for one cycle t_p with the velocity law of §3.4.2 / §5.5 (Ω = κθ,
+v = 180 − |Ω|, both scaled by O_a·C_a for the FDES-based coordinators).
+Everything is seeded: the same case, controller and seed give the same
+trajectory to the last digit.
 """
 
 from __future__ import annotations
@@ -17,18 +19,72 @@ from ..errors import FDESValueError
 from ..sim.metrics import episode_metrics
 from ..sim.planner import Subgoals
 from ..sim.world import World
+from . import fuzzy_schemas as fs
 from . import navigation as nav
-from .cases import Case, ch5_case
+from .cases import Case, case
 from .cases import route as planned_route
 
-__all__ = ["Episode", "max_time_s", "run_episode"]
+__all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller",
+           "max_time_s", "run_episode"]
 
 SUBGOAL_RADIUS_MM = 400.0
+CH3_CONTROLLERS = {"schema": 1, "unmodulated": 2, "fuzzy": 3}
 
 
 def max_time_s(default: float = 300.0) -> float:
     """Robot-time limit of an episode; ``FDES_QUICK=1`` (set by the tests) shortens it."""
     return 20.0 if os.environ.get("FDES_QUICK") else default
+
+
+@dataclass(frozen=True)
+class Ch5Controller:
+    """A Chapter 5 coordinator: ``unmodulated``, ``des``, ``arbitration`` or ``fdes``."""
+
+    name: str
+    params: nav.NavParams = nav.CH5
+    coord: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "coord", nav.coordinator(self.name, self.params))
+
+    def start(self):
+        return nav.start(self.coord)
+
+    def decide(self, memory, est, nearest, second, points, ranges):
+        s = nav.schemas(est, nearest, second, points)
+        d1 = float(np.hypot(*(np.asarray(nearest) - est[:2])))
+        d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
+        z = nav.inputs(s, float(ranges.min()), d1, d2)
+        beta, oc, memory, decision = nav.step(self.coord, memory, s, z)
+        heading = nav.heading(beta, s) if np.any(beta) else None
+        return heading, oc, memory, beta, (-1 if decision is None else decision.winner)
+
+
+@dataclass(frozen=True)
+class Ch3Controller:
+    """A Chapter 3 method: ``schema`` (1), ``unmodulated`` (2) or ``fuzzy`` (3), §3.4.2."""
+
+    name: str
+    params: fs.Ch3Params = fs.CH3_PARAMS
+
+    def start(self):
+        return None
+
+    def decide(self, memory, est, nearest, second, points, ranges):
+        args = (est[:2], est[2], nearest, second, points)
+        weights = fs.METHODS[CH3_CONTROLLERS[self.name]](*args, params=self.params)
+        v = (weights[:, None] * fs.motor_schemas(*args)).sum(axis=0)
+        heading = None if not v.any() else float(np.degrees(np.arctan2(v[1], v[0])))
+        return heading, 1.0, None, weights, -1
+
+
+def controller(chapter: int, name: str):
+    """The controller ``name`` of Chapter 3 or 5."""
+    names = CH3_CONTROLLERS if chapter == 3 else nav.COORDINATORS
+    if name not in names:
+        raise FDESValueError(f"coordinator: chapter {chapter} has {', '.join(names)}; "
+                             f"got {name!r}")
+    return Ch3Controller(name) if chapter == 3 else Ch5Controller(name)
 
 
 @dataclass
@@ -60,30 +116,27 @@ class Episode:
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
-def run_episode(case: Case | int, coordinator: str, seed: int, *,
-                params: nav.NavParams = nav.CH5, time_limit_s: float | None = None,
-                robot=None) -> Episode:
+def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
+                robot=None, velocity=nav.CH5) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
 
     Parameters
     ----------
-    case
-        A :class:`~fdes_theory.apps.cases.Case` or the number of a Chapter 5 case.
-    coordinator
-        One of ``"unmodulated"``, ``"des"``, ``"arbitration"``, ``"fdes"``.
+    scenario
+        A :class:`~fdes_theory.apps.cases.Case` (see :func:`~fdes_theory.apps.cases.case`).
+    ctl
+        A controller from :func:`controller`.
     seed
         Seeds the sensor and odometry noise.
     """
-    case = ch5_case(case) if isinstance(case, int) else case
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
-    coord = nav.coordinator(coordinator, params)
     limit = max_time_s() if time_limit_s is None else time_limit_s
-    route = planned_route(case.known)
-    world = World(case.world, case.start, seed=int(seed), robot=robot)
+    route = planned_route(scenario.known)
+    world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     goals = Subgoals(route, SUBGOAL_RADIUS_MM)
-    memory = nav.start(coord)
-    ep = Episode(case.name, coordinator, int(seed), route)
+    memory = ctl.start()
+    ep = Episode(scenario.name, ctl.name, int(seed), route)
     while world.time_s < limit:
         est = world.odometry()
         nearest, second = goals.update(est[:2])
@@ -91,13 +144,11 @@ def run_episode(case: Case | int, coordinator: str, seed: int, *,
             ep.reached = True
             break
         ranges = world.sonar()
-        s = nav.schemas(est, nearest, second, world.sonar_points(ranges, est))
-        d1 = float(np.hypot(*(np.asarray(nearest) - est[:2])))
-        d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
-        z = nav.inputs(s, float(ranges.min()), d1, d2)
-        beta, oc, memory, decision = nav.step(coord, memory, s, z)
-        err = nav.heading(beta, s) - est[2] if np.any(beta) else 0.0
-        v, omega, t_p = nav.velocity_command(err, oc, params)
+        points = world.sonar_points(ranges, est)
+        heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,
+                                                       ranges)
+        err = 0.0 if heading is None else heading - est[2]
+        v, omega, t_p = nav.velocity_command(err, oc, velocity)
         ep.time_s.append(world.time_s)
         ep.pose.append(world.pose)
         ep.estimate.append(est)
@@ -107,7 +158,7 @@ def run_episode(case: Case | int, coordinator: str, seed: int, *,
         ep.v.append(v)
         ep.t_p.append(t_p)
         ep.clearance.append(world.clearance())
-        ep.winner.append(-1 if decision is None else decision.winner)
+        ep.winner.append(winner)
         world.step(v, omega, t_p)
     ep.collisions = world.collisions
     a = ep.arrays()
@@ -115,3 +166,7 @@ def run_episode(case: Case | int, coordinator: str, seed: int, *,
                                  ep.collisions, ep.reached, world.time_s)
     return ep
 
+
+def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
+    """Shorthand: ``run(5, 1, "fdes", 0)`` runs Chapter 5's Case I with the FDES coordinator."""
+    return run_episode(case(chapter, n), controller(chapter, name), seed, **kw)
