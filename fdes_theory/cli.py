@@ -3,6 +3,10 @@
 ``step MODEL.json [--json] [--exact]`` applies one transition to a model file
 (see :mod:`fdes_theory.model`) and prints the next state, the next state per
 event, and the observability and controllability when L and W are given.
+
+``nav --chapter {3,5} --case N --coordinator NAME --seed S [--json] [--plot FILE]``
+runs one simulated navigation episode and prints its metrics (§5.5).
+
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
 
@@ -30,6 +34,17 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print the result as JSON")
     s.add_argument("--exact", action="store_true",
                    help="compute with exact rationals (printed as strings such as '63/100')")
+    n = sub.add_parser("nav", help="one simulated navigation episode (Chapters 3 and 5)")
+    n.add_argument("--chapter", type=int, choices=(3, 5), required=True)
+    n.add_argument("--case", type=int, required=True, help="3: 1-4; 5: 1-3, 4 = moving obstacle")
+    n.add_argument("--coordinator", required=True,
+                   help="chapter 3: schema, unmodulated, fuzzy; "
+                        "chapter 5: unmodulated, des, arbitration, fdes")
+    n.add_argument("--seed", type=int, default=0)
+    n.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
+    n.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    n.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
+    n.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     return p
 
 
@@ -66,9 +81,39 @@ def _summary(doc) -> str:
     return "\n".join(lines)
 
 
+def _nav(args) -> int:
+    from pathlib import Path
+
+    from .apps.cases import case
+    from .apps.nav_episode import controller, run_episode
+
+    if args.plot and Path(args.plot).exists() and not args.force:
+        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
+    if args.seed < 0:
+        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    scenario = case(args.chapter, args.case)
+    ep = run_episode(scenario, controller(args.chapter, args.coordinator), args.seed,
+                     time_limit_s=args.time_limit)
+    doc = {"chapter": args.chapter, "case": args.case, "coordinator": args.coordinator,
+           "seed": args.seed, **{k: (None if isinstance(v, float) and v != v else v)
+                                 for k, v in ep.metrics.items()}}
+    if args.plot:
+        from .plotting import plot_episode
+
+        fig = plot_episode(ep, scenario)
+        fig.savefig(args.plot, dpi=100)
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print("\n".join(f"{k:<12} {v}" for k, v in doc.items()))
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
+        if args.command == "nav":
+            return _nav(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact)
     except FDESError as exc:
         sys.stderr.write(f"error: {exc}\n")

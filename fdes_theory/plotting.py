@@ -7,7 +7,7 @@ import numpy as np
 
 from .errors import fuzzy_array
 
-__all__ = ["draw_structure", "plot_actions", "plot_memberships"]
+__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_memberships"]
 
 
 def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
@@ -89,3 +89,52 @@ def plot_actions(magnitudes, angles_deg, *, beta=None, names=None, ax=None):
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
     return ax
+
+
+def draw_map(world_map, *, ax=None, known=None):
+    """Draw a :class:`~fdes_theory.sim.world.Map`: walls and obstacles; ``known`` ones dark."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(4, 5))
+    known_set = set() if known is None else {p.points for p in known.obstacles}
+    for poly in world_map.obstacles:
+        pts = np.array(poly.points + (poly.points[0],))
+        dark = poly.points in known_set or known is None
+        ax.fill(*pts.T, color="0.35" if dark else "tab:orange", alpha=0.9 if dark else 0.7)
+    ax.plot([0, world_map.width_mm, world_map.width_mm, 0, 0],
+            [0, 0, world_map.height_mm, world_map.height_mm, 0], color="k", lw=2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return ax
+
+
+def plot_episode(ep, scenario, *, names=None):
+    """Trajectory on the map, the weights β over time, and O_a·C_a with the speed."""
+    import matplotlib.pyplot as plt
+
+    a = ep.arrays()
+    fig, (m, b, o) = plt.subplots(1, 3, figsize=(13, 4.6),
+                                  gridspec_kw={"width_ratios": [1, 1.3, 1.3]})
+    draw_map(scenario.world, ax=m, known=scenario.known)
+    m.plot(*ep.route.T, "r.", ms=5, label="subgoals")
+    m.plot(*a["pose"][:, :2].T, "b-", lw=1.2, label="robot")
+    m.plot(*scenario.start[:2], "go")
+    m.plot(*scenario.goal, "r*", ms=12)
+    m.set_title(f"case {ep.case}, {ep.coordinator}: "
+                f"{'reached' if ep.reached else 'not reached'}, {ep.collisions} collisions",
+                fontsize=9)
+    labels = names or [f"$\\beta_{k + 1}$" for k in range(a["beta"].shape[1])]
+    for k in range(a["beta"].shape[1]):
+        b.plot(a["time_s"], a["beta"][:, k], lw=0.8, label=labels[k])
+    b.set_xlabel("time (s)")
+    b.set_ylabel("weight")
+    b.legend(fontsize=8, loc="upper right")
+    o.plot(a["time_s"], a["oc"], lw=0.8, label="$O_a C_a$")
+    o.plot(a["time_s"], a["v"] / 180, lw=0.8, label="v / 180 mm/s")
+    o.set_xlabel("time (s)")
+    o.set_ylim(-0.05, 1.05)
+    o.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    return fig

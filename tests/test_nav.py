@@ -1,0 +1,121 @@
+"""Chapters 3 and 5 in the simulator: the coordinators' laws, determinism and the command."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fdes_theory.apps import navigation as nav
+from fdes_theory.apps.cases import ch3_case, ch5_case, lab, route
+from fdes_theory.apps.nav_episode import run
+from fdes_theory.sim.planner import static_clearance
+
+SHORT = 6.0  # robot seconds: enough for a few hundred decision cycles
+
+
+def test_same_seed_same_trajectory_to_the_last_digit():
+    a = run(5, 1, "fdes", 3, time_limit_s=SHORT).arrays()
+    b = run(5, 1, "fdes", 3, time_limit_s=SHORT).arrays()
+    for key in a:
+        assert np.array_equal(a[key], b[key]), key
+    c = run(5, 1, "fdes", 4, time_limit_s=SHORT).arrays()
+    assert not np.array_equal(a["pose"], c["pose"])
+
+
+@pytest.mark.parametrize("chapter,name", [(3, "schema"), (3, "unmodulated"), (3, "fuzzy"),
+                                          (5, "unmodulated"), (5, "des"), (5, "arbitration"),
+                                          (5, "fdes")])
+def test_every_coordinator_drives(chapter, name):
+    ep = run(chapter, 1, name, 0, time_limit_s=3.0)
+    a = ep.arrays()
+    assert len(a["time_s"]) > 20
+    assert np.hypot(*(a["pose"][-1, :2] - a["pose"][0, :2])) > 50   # it moved
+    assert ((0 < a["oc"]) & (a["oc"] <= 1)).all()
+    assert (a["v"] >= 0).all() and (np.abs(a["omega"]) <= 180).all()
+    assert set(ep.metrics) >= {"D_obs_mm", "D_tra_mm", "t_nav_ms", "COL", "dv_deg_s2",
+                               "R_cur_mm", "reached"}
+
+
+def test_des_in_the_simulator_has_three_weights_and_no_modulation():
+    # §5.6.2: β ∈ {0, 0.5, 1} and O_a = C_a = 1, so the DES robot never slows down.
+    a = run(5, 2, "des", 1, time_limit_s=SHORT).arrays()
+    assert set(np.unique(a["beta"])) <= {0.0, 0.5, 1.0}
+    assert (a["oc"] == 1).all()
+
+
+def test_arbitration_lets_one_behaviour_act():
+    a = run(5, 2, "arbitration", 1, time_limit_s=SHORT).arrays()
+    assert ((a["beta"] > 0).sum(axis=1) <= 1).all()
+
+
+def test_fdes_modulates_speed_and_cycle_length():
+    # §5.5: v, Ω and t_p scale with O_a·C_a ≤ 1.
+    a = run(5, 2, "fdes", 1, time_limit_s=SHORT).arrays()
+    assert (a["oc"] < 1).any()
+    assert np.allclose(a["t_p"], np.maximum(0.05 * a["oc"], nav.CH5.t_p_min_s))
+    assert np.allclose(a["v"], a["oc"] * (180 - np.abs(a["omega"])))
+
+
+def test_membership_mappings_of_section_5_3():
+    mod = nav.modulator()
+    b1, b2, b3 = mod.behaviors
+    z = np.linspace(0, 2500, 11)
+    ev = lambda mfs: np.array([[f(x) for f in mfs] for x in z])  # noqa: E731
+    assert np.array_equal(ev(b2.sensors[0].mfs), ev(b1.sensors[0].mfs))          # f21 = f11
+    assert np.array_equal(ev(b2.sensors[1].mfs), ev(b1.sensors[1].mfs)[:, ::-1])  # f22 = f12^(4−e)
+    assert np.array_equal(ev(b3.sensors[0].mfs), ev(b1.sensors[0].mfs)[:, ::-1])  # f31 = f11^(4−e)
+    a = np.linspace(0, 180, 7)
+    ang = lambda mfs: np.array([[f(x) for f in mfs] for x in a])  # noqa: E731
+    assert np.array_equal(ang(b3.sensors[1].mfs), ang(b1.sensors[2].mfs)[:, ::-1])
+    # f11 rises with the obstacle distance: far means high activity of go-to-target
+    assert ev(b1.sensors[0].mfs)[-1].argmax() == 2 and ev(b1.sensors[0].mfs)[0].argmax() == 0
+    assert [b.priority for b in mod.behaviors] == [1, 2, 3]
+    assert mod.delta == 15 and (b1.sensors[0].degrees == 0.8).all()
+
+
+def test_avoid_obstacle_runs_along_the_obstacle_on_the_heading_side():
+    # §5.2: V3 ⟂ the repulsive force, directed towards the robot's current orientation.
+    for heading in (30.0, 150.0):
+        s = nav.schemas((0, 0, heading), (1000, 0), (2000, 0), np.array([[0.0, 600.0]]))
+        assert abs(abs(nav.wrap(s.avoid_obstacle - 90)) - 90) < 1e-9   # along the x axis
+        assert abs(nav.wrap(s.avoid_obstacle - heading)) <= 90
+
+
+def test_inputs_follow_section_5_3():
+    s = nav.Schemas(go_to_target=10.0, route_follow=40.0, avoid_obstacle=100.0)
+    z = nav.inputs(s, 700.0, 500.0, 1300.0)
+    assert z == ((700.0, 800.0, 90.0), (700.0, 800.0, 60.0), (700.0, 90.0, 60.0))
+
+
+def test_velocity_law():
+    v, omega, t_p = nav.velocity_command(-200.0)     # a heading error of −200° is +160°
+    assert (v, omega, t_p) == (20.0, 160.0, 0.05)
+    assert nav.velocity_command(90.0, 0.0)[2] == nav.CH5.t_p_min_s
+
+
+def test_the_planned_route_keeps_its_clearance():
+    r = route()
+    assert (static_clearance(lab(), r) >= 450 - 1e-6).all()
+    assert np.allclose(r[-1], (6500, 9500))
+
+
+@pytest.mark.parametrize("make,n", [(ch3_case, k) for k in (1, 2, 3, 4)]
+                         + [(ch5_case, k) for k in (1, 2, 3, 4)])
+def test_cases_add_unmodelled_obstacles_only(make, n):
+    c = make(n)
+    assert c.world.obstacles[:len(c.known.obstacles)] == c.known.obstacles
+    assert len(c.world.obstacles) > len(c.known.obstacles) or c.world.moving
+
+
+def test_nav_command_prints_metrics_as_json(tmp_path):
+    out = tmp_path / "run.png"
+    cmd = [sys.executable, "-m", "fdes_theory", "nav", "--chapter", "5", "--case", "1",
+           "--coordinator", "fdes", "--seed", "2", "--time-limit", "2", "--json",
+           "--plot", str(out)]
+    r = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    doc = json.loads(r.stdout)
+    assert doc["coordinator"] == "fdes" and doc["seed"] == 2 and out.stat().st_size > 1000
+    again = subprocess.run(cmd, capture_output=True, text=True)
+    assert again.returncode == 2 and "--force" in again.stderr and not again.stdout
