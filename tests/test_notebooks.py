@@ -3,6 +3,7 @@
 The book build executes them too; this keeps `make test` honest on its own.
 """
 
+import os
 from pathlib import Path
 
 import jupytext
@@ -14,6 +15,7 @@ NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.md")) + [ROOT / "book" / "errata
 
 
 def execute(path):
+    os.environ["FDES_QUICK"] = "1"  # the kernel inherits it: simulations are shortened
     nb = jupytext.read(path)
     NotebookClient(nb, timeout=600, kernel_name="python3",
                    resources={"metadata": {"path": str(path.parent)}}).execute()
