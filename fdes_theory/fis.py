@@ -35,7 +35,7 @@ from numbers import Integral, Real
 
 import numpy as np
 
-from .errors import FDESTypeError, FDESValueError
+from .errors import FDESTypeError, FDESValueError, real_array
 from .membership import PiecewiseLinear
 
 __all__ = [
@@ -408,18 +408,9 @@ def _linear_pieces(outputs, lo, hi):
 
 
 def _readings(fis, z):
-    if isinstance(z, str | bytes | dict | set) or z is None:
-        raise FDESTypeError(f"z: expected an array of readings, got {type(z).__name__}")
-    try:
-        zz = np.asarray(z, dtype=float)
-    except (TypeError, ValueError):
-        raise FDESTypeError(f"z: expected real readings, got {z!r}") from None
-    if np.asarray(z).dtype == bool:
-        raise FDESTypeError("z: expected real readings, got booleans")
+    zz = real_array(z, "z", "finite readings", kind="an array of real readings")
     j = len(fis.inputs)
     if zz.ndim < 1 or zz.shape[-1] != j:
         raise FDESValueError(f"z: expected shape (..., {j}), one reading per input, "
                              f"got shape {zz.shape}")
-    if not np.isfinite(zz).all():
-        raise FDESValueError("z: expected finite readings")
     return zz

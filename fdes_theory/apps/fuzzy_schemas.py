@@ -39,7 +39,7 @@ from numbers import Real
 
 import numpy as np
 
-from ..errors import FDESTypeError, FDESValueError
+from ..errors import FDESTypeError, FDESValueError, real_array
 from ..fis import FIS, infer, rules_fs_o, rules_fs_r, rules_fs_t, rules_fs_w
 from ..membership import PiecewiseLinear, partition
 
@@ -439,17 +439,7 @@ def _towards(p, goal, name):
 
 
 def _finite(value, name):
-    if isinstance(value, str | bytes | dict | set) or value is None:
-        raise FDESTypeError(f"{name}: expected numbers, got {type(value).__name__}")
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise FDESTypeError(f"{name}: expected real numbers, got {value!r}") from None
-    if np.asarray(value).dtype == bool:
-        raise FDESTypeError(f"{name}: expected real numbers, got booleans")
-    if not np.isfinite(arr).all():
-        raise FDESValueError(f"{name}: expected finite numbers")
-    return arr
+    return real_array(value, name, "finite numbers", kind="real numbers")
 
 
 def _point(value, name, what="a point (x, y)"):

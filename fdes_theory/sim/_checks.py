@@ -11,7 +11,7 @@ from numbers import Integral, Real
 
 import numpy as np
 
-from ..errors import FDESTypeError, FDESValueError
+from ..errors import FDESTypeError, FDESValueError, real_array
 
 
 def real(value, name: str, *, low: float | None = None, high: float | None = None,
@@ -67,18 +67,11 @@ def array(value, name: str, shape: tuple) -> np.ndarray:
     ...
     fdes_theory.errors.FDESValueError: pose: expected shape (2,), got (3,)
     """
-    if isinstance(value, str | bytes | dict | set) or value is None:
-        raise FDESTypeError(f"{name}: expected an array of numbers, got {type(value).__name__}")
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise FDESTypeError(f"{name}: expected an array of numbers, got {value!r}") from None
+    arr = real_array(value, name, "finite numbers", kind="an array of numbers")
     dims = ", ".join("K" if s is None else str(s) for s in shape)
     want = f"({dims},)" if len(shape) == 1 else f"({dims})"
     if arr.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, arr.shape)):
         raise FDESValueError(f"{name}: expected shape {want}, got {arr.shape}")
-    if not np.isfinite(arr).all():
-        raise FDESValueError(f"{name}: expected finite numbers")
     return arr
 
 
