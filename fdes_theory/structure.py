@@ -29,6 +29,7 @@ __all__ = [
     "inconsistency_matrix",
     "patterns",
     "reach_structure",
+    "response_delays",
     "satisfies_assumption4",
     "undesired_transitions",
 ]
@@ -248,3 +249,32 @@ def satisfies_assumption4(g: nx.MultiDiGraph) -> bool:
         if not (reach == expected).all():
             return False
     return True
+
+
+def response_delays(g: nx.MultiDiGraph) -> tuple[int, int]:
+    """Decision cycles to activate (state 1 → N) and deactivate (N → 1) a behaviour (§5.9).
+
+    Counted on the crisp structure with the driving event alone (event N to
+    activate, event 1 to deactivate): the length of the shortest path of that
+    event's edges. Fig. 5.18(a) (successive states only) is the slowest,
+    N − 1 cycles each way; Fig. 5.18(b) activates in one cycle and deactivates
+    in N − 1. Raises when the target cannot be reached.
+
+    Examples
+    --------
+    >>> response_delays(reach_structure(5)), response_delays(reach_structure(5, up=5))
+    ((4, 4), (1, 4))
+    """
+    p = patterns(g)
+    n = p.shape[-1]
+    if p.shape[0] < n:
+        raise FDESValueError(f"g: expected one event per state (E = N = {n}), got E = {p.shape[0]}")
+    out = []
+    for event, start, target in ((n - 1, 0, n - 1), (0, n - 1, 0)):
+        h = nx.DiGraph([(a, b) for a, b, e in g.edges(data="event") if e == event])
+        try:
+            out.append(nx.shortest_path_length(h, start, target) if n > 1 else 0)
+        except (nx.NetworkXNoPath, nx.NodeNotFound):
+            raise FDESValueError(f"g: event {event} never leads from state {start} to "
+                                 f"{target}") from None
+    return tuple(out)

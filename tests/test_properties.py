@@ -316,3 +316,19 @@ def test_repeated_deactivation_reaches_the_lowest_state(g, data):
 
 def test_fuzzy_or_is_elementwise_max():
     assert (fuzzy_or(np.array([0.1, 0.5]), np.array([0.3, 0.2])) == [0.3, 0.5]).all()
+
+
+@given(fst.reach_structures())
+def test_response_delays_of_reach_structures(g):
+    # §5.9: with steps of at most `up` levels up and `down` levels down, activating takes
+    # ⌈(N − 1)/up⌉ cycles and deactivating ⌈(N − 1)/down⌉ (Fig. 5.18: (4, 4) and (1, 4)).
+    from math import ceil
+
+    from fdes_theory.structure import response_delays
+
+    n = g.number_of_nodes()
+    p = patterns(g)
+    up = max(int(np.argmax(p[n - 1][0])), 1)     # how far event N lifts state 1
+    down = max(n - 1 - int(np.argmax(p[0][n - 1])), 1)
+    assert response_delays(g) == (ceil((n - 1) / up) if n > 1 else 0,
+                                  ceil((n - 1) / down) if n > 1 else 0)
