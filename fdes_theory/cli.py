@@ -7,6 +7,9 @@ event, and the observability and controllability when L and W are given.
 ``nav --chapter {3,5} --case N --coordinator NAME --seed S [--json] [--plot FILE]``
 runs one simulated navigation episode and prints its metrics (§5.5).
 
+``reproduce table-5.1 --trials T --seed S [--json]`` runs every case and
+coordinator of Table 5.1 over T seeded trials.
+
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
 
@@ -45,6 +48,12 @@ def _parser() -> argparse.ArgumentParser:
     n.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
     n.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
     n.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    r = sub.add_parser("reproduce", help="reproduce a table of the thesis over seeded trials")
+    r.add_argument("table", choices=("table-5.1",))
+    r.add_argument("--trials", type=int, default=3)
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
+    r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
     return p
 
 
@@ -109,11 +118,32 @@ def _nav(args) -> int:
     return 0
 
 
+def _reproduce(args) -> int:
+    from .apps.nav_episode import table_5_1
+
+    if args.seed < 0:
+        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit)
+    clean = [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
+             for row in rows]
+    if args.json:
+        print(json.dumps({"rows": clean}))
+    else:
+        keys = list(clean[0])
+        print("  ".join(keys))
+        for row in clean:
+            print("  ".join(f"{row[k]:.4g}" if isinstance(row[k], float) else str(row[k])
+                            for k in keys))
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "nav":
             return _nav(args)
+        if args.command == "reproduce":
+            return _reproduce(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact)
     except FDESError as exc:
         sys.stderr.write(f"error: {exc}\n")

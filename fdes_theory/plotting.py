@@ -118,6 +118,8 @@ def plot_episode(ep, scenario, *, names=None):
     fig, (m, b, o) = plt.subplots(1, 3, figsize=(13, 4.6),
                                   gridspec_kw={"width_ratios": [1, 1.3, 1.3]})
     draw_map(scenario.world, ax=m, known=scenario.known)
+    for mover in scenario.world.moving:
+        m.plot(*np.array(mover.waypoints).T, "m--", lw=1.5, label="moving obstacle's path")
     m.plot(*ep.route.T, "r.", ms=5, label="subgoals")
     m.plot(*a["pose"][:, :2].T, "b-", lw=1.2, label="robot")
     m.plot(*scenario.start[:2], "go")

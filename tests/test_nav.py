@@ -119,3 +119,32 @@ def test_nav_command_prints_metrics_as_json(tmp_path):
     assert doc["coordinator"] == "fdes" and doc["seed"] == 2 and out.stat().st_size > 1000
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 2 and "--force" in again.stderr and not again.stdout
+
+
+def test_reproduce_table_5_1_rows():
+    from fdes_theory.apps.nav_episode import table_5_1
+
+    rows = table_5_1(1, 0, time_limit_s=1.0)
+    assert [(r["case"], r["coordinator"]) for r in rows] == [
+        (c, k) for c in ("I", "II", "III") for k in nav.COORDINATORS]
+    assert all(0 <= r["success_rate"] <= 1 and r["trials"] == 1 for r in rows)
+
+
+def test_reproduce_command_json():
+    r = subprocess.run([sys.executable, "-m", "fdes_theory", "reproduce", "table-5.1",
+                        "--trials", "1", "--time-limit", "0.5", "--json"],
+                       capture_output=True, text=True, check=True)
+    rows = json.loads(r.stdout)["rows"]
+    assert len(rows) == 12 and set(rows[0]) == {
+        "case", "coordinator", "trials", "success_rate", "collisions_mean", "D_obs_mm",
+        "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm"}
+
+
+def test_switching_modulation_off_drives_at_full_speed():
+    # Fig. 5.13(a): the same coordinator without velocity and frequency modulation.
+    from fdes_theory.apps.nav_episode import Ch5Controller, run_episode
+
+    a = run_episode(ch5_case(4), Ch5Controller("fdes", modulate=False), 0,
+                    time_limit_s=SHORT).arrays()
+    assert (a["oc"] == 1).all() and np.allclose(a["t_p"], 0.05)
+    assert np.allclose(a["v"], 180 - np.abs(a["omega"]))

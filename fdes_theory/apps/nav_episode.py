@@ -25,7 +25,7 @@ from .cases import Case, case
 from .cases import route as planned_route
 
 __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller",
-           "max_time_s", "run_episode"]
+           "max_time_s", "run_episode", "table_5_1"]
 
 SUBGOAL_RADIUS_MM = 400.0
 CH3_CONTROLLERS = {"schema": 1, "unmodulated": 2, "fuzzy": 3}
@@ -42,6 +42,7 @@ class Ch5Controller:
 
     name: str
     params: nav.NavParams = nav.CH5
+    modulate: bool = True     # False: drive as if O_a·C_a = 1 (Fig. 5.13a)
     coord: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -56,6 +57,7 @@ class Ch5Controller:
         d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
         z = nav.inputs(s, float(ranges.min()), d1, d2)
         beta, oc, memory, decision = nav.step(self.coord, memory, s, z)
+        oc = oc if self.modulate else 1.0
         heading = nav.heading(beta, s) if np.any(beta) else None
         return heading, oc, memory, beta, (-1 if decision is None else decision.winner)
 
@@ -170,3 +172,29 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
 def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
     """Shorthand: ``run(5, 1, "fdes", 0)`` runs Chapter 5's Case I with the FDES coordinator."""
     return run_episode(case(chapter, n), controller(chapter, name), seed, **kw)
+
+
+def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None) -> list[dict]:
+    """Table 5.1 over ``trials`` seeded episodes per case and coordinator (seeds seed…).
+
+    One row per case and coordinator: success rate, mean collisions, and the
+    means of the other metrics over the episodes that reached the goal (NaN
+    when none did).
+    """
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
+    rows = []
+    for n in (1, 2, 3):
+        for name in nav.COORDINATORS:
+            eps = [run(5, n, name, seed + k, time_limit_s=time_limit_s) for k in range(trials)]
+            m = [e.metrics for e in eps]
+            ok = [x for x in m if x["reached"]]
+            mean = (lambda key: float(np.mean([x[key] for x in ok])) if ok  # noqa: E731
+                    else float("nan"))
+            rows.append({"case": eps[0].case, "coordinator": name, "trials": trials,
+                         "success_rate": len(ok) / trials,
+                         "collisions_mean": float(np.mean([x["COL"] for x in m])),
+                         "D_obs_mm": mean("D_obs_mm"), "D_tra_mm": mean("D_tra_mm"),
+                         "t_nav_ms": mean("t_nav_ms"), "dv_deg_s2": mean("dv_deg_s2"),
+                         "R_cur_mm": mean("R_cur_mm")})
+    return rows
