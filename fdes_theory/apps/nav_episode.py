@@ -189,12 +189,10 @@ def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None) 
             eps = [run(5, n, name, seed + k, time_limit_s=time_limit_s) for k in range(trials)]
             m = [e.metrics for e in eps]
             ok = [x for x in m if x["reached"]]
-            mean = (lambda key: float(np.mean([x[key] for x in ok])) if ok  # noqa: E731
-                    else float("nan"))
-            rows.append({"case": eps[0].case, "coordinator": name, "trials": trials,
-                         "success_rate": len(ok) / trials,
-                         "collisions_mean": float(np.mean([x["COL"] for x in m])),
-                         "D_obs_mm": mean("D_obs_mm"), "D_tra_mm": mean("D_tra_mm"),
-                         "t_nav_ms": mean("t_nav_ms"), "dv_deg_s2": mean("dv_deg_s2"),
-                         "R_cur_mm": mean("R_cur_mm")})
+            row = {"case": eps[0].case, "coordinator": name, "trials": trials,
+                   "success_rate": len(ok) / trials,
+                   "collisions_mean": float(np.mean([x["COL"] for x in m]))}
+            for key in ("D_obs_mm", "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm"):
+                row[key] = float(np.mean([x[key] for x in ok])) if ok else float("nan")
+            rows.append(row)
     return rows

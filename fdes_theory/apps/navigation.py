@@ -16,7 +16,7 @@ implies through eq. 4.18 (0.5 · (1 − λ) = 0.4).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -62,7 +62,6 @@ class NavParams:
     overlap: float = 0.2
     # chosen: a decision cycle is never shorter than one physics step
     t_p_min_s: float = 0.01
-    extra: dict = field(default_factory=dict, compare=False)
 
 
 CH5 = NavParams()
@@ -222,7 +221,3 @@ def heading(beta, s: Schemas) -> float:
     z = (np.asarray(beta, float) * np.exp(1j * th)).sum()
     return float(np.degrees(np.angle(z)))
 
-
-def with_params(**changes) -> NavParams:
-    """:data:`CH5` with some values changed (for sensitivity studies)."""
-    return replace(CH5, **changes)
