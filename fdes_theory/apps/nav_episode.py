@@ -25,7 +25,7 @@ from .cases import Case, case
 from .cases import route as planned_route
 
 __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller",
-           "max_time_s", "run_episode", "table_5_1"]
+           "max_time_s", "run_episode", "table_5_1", "table_rows"]
 
 SUBGOAL_RADIUS_MM = 400.0
 CH3_CONTROLLERS = {"schema": 1, "unmodulated": 2, "fuzzy": 3}
@@ -175,24 +175,28 @@ def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
 
 
 def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None) -> list[dict]:
-    """Table 5.1 over ``trials`` seeded episodes per case and coordinator (seeds seed…).
-
-    One row per case and coordinator: success rate, mean collisions, and the
-    means of the other metrics over the episodes that reached the goal (NaN
-    when none did).
-    """
+    """Table 5.1 over ``trials`` seeded episodes per case and coordinator (seeds seed…)."""
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
+    return table_rows({(n, name): [run(5, n, name, seed + k, time_limit_s=time_limit_s)
+                                   for k in range(trials)]
+                       for n in (1, 2, 3) for name in nav.COORDINATORS})
+
+
+def table_rows(episodes: dict) -> list[dict]:
+    """One row per (case, coordinator) key of ``episodes`` (lists of :class:`Episode`).
+
+    Success rate, mean collisions, and the means of the other metrics over the
+    episodes that reached the goal (NaN when none did).
+    """
     rows = []
-    for n in (1, 2, 3):
-        for name in nav.COORDINATORS:
-            eps = [run(5, n, name, seed + k, time_limit_s=time_limit_s) for k in range(trials)]
-            m = [e.metrics for e in eps]
-            ok = [x for x in m if x["reached"]]
-            row = {"case": eps[0].case, "coordinator": name, "trials": trials,
-                   "success_rate": len(ok) / trials,
-                   "collisions_mean": float(np.mean([x["COL"] for x in m]))}
-            for key in ("D_obs_mm", "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm"):
-                row[key] = float(np.mean([x[key] for x in ok])) if ok else float("nan")
-            rows.append(row)
+    for eps in episodes.values():
+        m = [e.metrics for e in eps]
+        ok = [x for x in m if x["reached"]]
+        row = {"case": eps[0].case, "coordinator": eps[0].coordinator, "trials": len(eps),
+               "success_rate": len(ok) / len(eps),
+               "collisions_mean": float(np.mean([x["COL"] for x in m]))}
+        for key in ("D_obs_mm", "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm"):
+            row[key] = float(np.mean([x[key] for x in ok])) if ok else float("nan")
+        rows.append(row)
     return rows
