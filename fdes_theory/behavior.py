@@ -14,15 +14,23 @@ One decision cycle (Fig. 4.4) is the pure function :func:`decide`:
 The DES coordinator (Remark 1) and pure arbitration (Remark 2) are the same
 modulator with ``crisp=True`` and ``cooperate=False``: see :func:`des` and
 :func:`arbitration`.
+
+:func:`decide` has two paths with the same results. The general one
+(``_decide_general``) follows the figure behaviour by behaviour and sensor by
+sensor, and computes exactly with sympy input. Float input takes a batched
+fast path (``_decide_float``, about ten times quicker): the Modulator stacks
+its constant arrays once, and every F_ij, then every F_i, steps at once.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import sympy
 
-from .algebra import max_product
+from .algebra import fuzzy_or, max_product, max_product_form, unobservable
 from .automaton import controllability, normalize, observability, observable_events
 from .errors import (
     FDESTypeError,
@@ -34,7 +42,7 @@ from .errors import (
     real_number,
     sequence,
 )
-from .membership import _memberships
+from .membership import PiecewiseLinear, _memberships
 from .membership import crisp as crisp_possibilities
 from .structure import _as_patterns, event_matrices
 
@@ -196,6 +204,10 @@ class Modulator:
         thesis is silent; without it the max-product multiplies possibilities
         below 1 at every cycle and the F_i states decay to zero within a few
         dozen cycles. β, O and the Arbiter's choice do not depend on the scale.
+
+    A modulator is immutable: it stacks the constant arrays of its F_ij and
+    F_i once, when it is built, for the fast path of :func:`decide` (so
+    arrays changed in place afterwards are not seen; build a new one).
     """
 
     behaviors: tuple
@@ -223,6 +235,7 @@ class Modulator:
         boolean(self.normalize, "normalize")
         object.__setattr__(self, "behaviors", bs)
         object.__setattr__(self, "delta", _delta(self.delta, len(bs)))
+        object.__setattr__(self, "_stacked", _stack(bs))  # not a field: no repr, no ==
 
     @property
     def priorities(self) -> np.ndarray:
@@ -242,6 +255,8 @@ def _delta(delta, m):
 
 def _angles(angles, m):
     """The action angles ∠A_i of M = ``m`` behaviours, in degrees."""
+    if _finite_floats(angles, m):  # the common case, checked without the general helpers
+        return np.array(angles, dtype=float)
     what = f"{m} finite angles in degrees"
     a = real_array(angles, "angles", what)
     if a.shape != (m,):
@@ -364,17 +379,19 @@ def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True):
 
 
 def _arbitrate(predicted, prios, angles, delta, cooperate):  # arbitrate() on checked input
-    level = np.argmax(predicted, axis=-1)
-    top = level.max()
-    candidates = np.flatnonzero(level == top)
-    winner = candidates[np.argmax(prios[candidates])]
-    m = predicted.shape[0]
+    # A handful of behaviours: plain Python on short lists, with numpy's float arithmetic.
+    level = predicted.argmax(axis=-1).tolist()                         # Step 1
+    top = max(level)                                                   # Step 2
+    prio = prios.tolist()
+    winner = max((i for i, k in enumerate(level) if k == top), key=prio.__getitem__)  # Step 3
+    m = len(level)
     if not cooperate:
-        return winner, np.arange(m) == winner
-    limit = delta[winner] if delta.ndim == 2 else np.full(m, float(delta))
-    coop = np.abs(_wrap(angles - angles[winner])) <= limit + 1e-9
-    coop[winner] = True
-    return winner, coop
+        return np.intp(winner), np.arange(m) == winner
+    limits = delta[winner].tolist() if delta.ndim == 2 else [float(delta)] * m    # Step 4
+    a = angles.tolist()
+    coop = [i == winner or abs((a[i] - a[winner] + 180.0) % 360.0 - 180.0) <= limits[i] + 1e-9
+            for i in range(m)]
+    return np.intp(winner), np.array(coop)
 
 
 def defuzzify(state):
@@ -457,8 +474,11 @@ class Decision:
     sensor_controllability: tuple | None = field(default=None)
 
 
-def _check_inputs(modulator, state, readings):
-    """decide()'s modulator, state and readings (short lists: checked one by one)."""
+def _check_inputs(modulator, state, readings) -> bool:
+    """decide()'s modulator, state and readings (short lists: checked one by one).
+
+    Returns whether every reading is a float (the common case, checked quickly).
+    """
     _check_modulator(modulator)
     bs = modulator.behaviors
     m, n = len(bs), bs[0].n_states
@@ -471,18 +491,29 @@ def _check_inputs(modulator, state, readings):
         raise FDESValueError(f"state: expected the state of this modulator (sensor states of "
                              f"shapes {want}, behaviour states {(m, n)}), got {got} and "
                              f"{np.shape(state.behaviors)}")
-    if not is_sequence(readings):
+    if not (isinstance(readings, list | tuple) or is_sequence(readings)):
         raise FDESTypeError(f"readings: expected one list per behaviour ({m}), "
                             f"got {type(readings).__name__}")
     if len(readings) != m:
         raise FDESValueError(f"readings: expected one list per behaviour ({m}), "
                              f"got {len(readings)}")
+    floats = True
     for i, (b, z) in enumerate(zip(bs, readings, strict=True)):
+        if _finite_floats(z, len(b.sensors)):
+            continue  # the common case, checked without the general helpers
+        floats = False
         if not is_sequence(z) or len(z) != len(b.sensors) or any(map(is_sequence, z)):
             raise FDESValueError(f"readings[{i}]: expected {len(b.sensors)} readings for "
                                  f"{b.name!r}, got {z!r}")
         for j, v in enumerate(z):
             real_number(v, f"readings[{i}][{j}]", "a finite reading")
+    return floats
+
+
+def _finite_floats(z, k):
+    """True if ``z`` is a list or tuple of ``k`` finite floats (numpy floats included)."""
+    return (isinstance(z, list | tuple) and len(z) == k
+            and all(isinstance(v, float) and math.isfinite(v) for v in z))
 
 
 def _sensor_step(sensor: SensorFDES, state, z, crisp: bool):
@@ -516,6 +547,10 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
         The heading ∠A_i of each behaviour's action, in degrees (Step 4);
         combine the actions with :func:`weighted_action` and ``Decision.beta``.
 
+    Float models, states and readings take a batched fast path; exact (sympy)
+    input, and anything the fast path does not cover, the general one. Both
+    give the same numbers.
+
     Examples
     --------
     >>> from fdes_theory.textbook import example_modulator
@@ -524,8 +559,20 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     >>> d.winner, d.beta.round(3).tolist()
     (2, [0.489, 0.489, 0.502])
     """
-    _check_inputs(modulator, state, readings)
+    floats = _check_inputs(modulator, state, readings)
     angles = _angles(angles, len(modulator.behaviors))
+    states = _float_states(modulator, state, readings, floats)
+    if states is not None:
+        return _decide_float(modulator, states, readings, angles)
+    return _decide_general(modulator, state, readings, angles)
+
+
+def _decide_general(modulator, state, readings, angles) -> Decision:
+    """:func:`decide` on checked input, behaviour by behaviour and sensor by sensor.
+
+    Works for every input, exact (sympy) as well as float; it is the
+    definition that :func:`_decide_float` batches.
+    """
     new_sensors, outputs, gammas, predicted, per_event_f = [], [], [], [], []
     sens_obs, sens_ctl = [], []
     for b, s_ij, z in zip(modulator.behaviors, state.sensors, readings, strict=True):
@@ -569,6 +616,309 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     return Decision(ModulatorState(tuple(new_sensors), kept), tuple(outputs), gamma,
                     predicted, int(winner), coop, executed, beta, obs, ctl,
                     tuple(sens_obs), tuple(sens_ctl))
+
+
+# --- The float fast path of decide() -------------------------------------------------------
+#
+# _decide_float() computes what _decide_general() computes, in a few dozen numpy calls
+# instead of several hundred: all F_ij of all behaviours step at once, as one stack of
+# J = Σ J_i automata, then all F_i at once, as a stack of M. What does not change between
+# cycles (patterns, d_e, L, W, the breakpoints of the membership functions) is stacked
+# once, when the Modulator is built (_stack). The results are the same numbers, not
+# merely close ones (up to the sign of a zero): the fast path does the same float
+# operations, and where it rearranges a formula (marked "exactly"), the rearranged form
+# rounds to the same value, for states and possibilities in [0, 1].
+
+
+@dataclass(frozen=True)
+class _PiecewiseTable:
+    """Every membership function f_ij^e (all PiecewiseLinear) as a table of segments.
+
+    Arrays of shape (J, E, K + 1), K = the most breakpoints of any function. A
+    function with breakpoints x_0 … x_{k−1} has k + 1 segments: segment 0 before
+    x_0 and segment k after x_{k−1} are flat; segment s in between starts at
+    x_{s−1}. Unused segments start at +inf, so no reading falls in them.
+    """
+
+    edges: np.ndarray
+    """Where each segment starts: −inf, then x_0 … x_{k−1}."""
+    starts: np.ndarray
+    """The x each segment's line is measured from: x_0, then x_0 … x_{k−1}."""
+    heights: np.ndarray
+    """The value there: y_0, then y_0 … y_{k−1}."""
+    slopes: np.ndarray
+    """(y_s − y_{s−1}) / (x_s − x_{s−1}) in segment s (as np.interp computes it), 0 if flat."""
+    before: np.ndarray
+    """(J, E): the flat index of row (j, e)'s segment 0, minus 1, for take()."""
+
+
+@dataclass(frozen=True)
+class _Stacked:
+    """A float modulator's constant arrays, stacked for :func:`_decide_float`.
+
+    The J axis runs over every F_ij of every behaviour in order (F_11 … F_1J₁,
+    F_21 …); behaviour i's sensors are ``sensors[slices[i]]``. Every F_ij has
+    E = N events, like every F_i, so L and W stack all J + M automata: the
+    F_ij first, then the F_i. Patterns are stored as 0/1 floats.
+    """
+
+    sensors: tuple
+    """The F_ij, flat, in J order."""
+    slices: tuple
+    per_behavior: int | None
+    """J_i when every behaviour has as many sensors, else None."""
+    observed: np.ndarray
+    """(J, N, N, N): d_e·P_e, the structure P of each F_ij event times its degree of
+    observability d_e (1 where not given)."""
+    unobserved: np.ndarray | None
+    """(J, N, N, N): (1 − d_e)·I; None (and the next) when no F_ij has degrees."""
+    unobserved_paths: np.ndarray | None
+    """(J, N, N, N): (1 − d_e)·R_e, R_e where P_e's paths lead (unobservable(P_e) > 0)."""
+    memberships: _PiecewiseTable | None
+    """All f_ij^e, or None: then they are called one by one."""
+    behavior_patterns: np.ndarray
+    """(M, N, N, N): the structure of each F_i."""
+    L: np.ndarray | None
+    """(J + M, E, N, N): every L (once per event), zero where an automaton has none;
+    None if none has."""
+    W: np.ndarray | None
+    """(J + M, N, N): every W, zero where an automaton has none; None if none has."""
+    sensor_has_L: tuple
+    """J bools: which F_ij have an L (the observability of the others is None)."""
+    sensor_has_W: tuple
+    behaviors_have_L: bool
+    """Whether every F_i has an L (else Decision.observability is None)."""
+    behaviors_have_W: bool
+    priorities: np.ndarray
+    first_event: np.ndarray
+    """(N,) bool, True for event 1 only: the deactivating events (eq. 4.14–4.15)."""
+    levels: np.ndarray
+    """(N,): the activity level of each state, for β (eq. 4.16)."""
+
+
+def _stack(behaviors) -> _Stacked | None:
+    """The constant arrays of a modulator, or None when :func:`_decide_float` does not apply.
+
+    It does not apply to exact models (sympy d_e, L or W) nor to models with
+    an F_ij whose number of events E differs from N (every model of the thesis
+    has E = N); both take :func:`_decide_general`.
+    """
+    sensors = tuple(f for b in behaviors for f in b.sensors)
+    automata = [*sensors, *behaviors]
+    if any(x is not None and x.dtype == object
+           for x in [*(f.degrees for f in sensors), *(g.L for g in automata),
+                     *(g.W for g in automata)]):
+        return None
+    n = behaviors[0].n_states
+    if any(f.structure.shape[0] != n for f in sensors):
+        return None
+    counts = [len(b.sensors) for b in behaviors]
+    ends = np.cumsum(counts).tolist()
+    patterns = np.stack([f.structure for f in sensors]).astype(float)
+    paths = (unobservable(patterns) > 0).astype(float)
+    degrees = np.stack([np.ones(n) if f.degrees is None else f.degrees for f in sensors])
+    d = degrees[..., None, None]
+    weighted = any(f.degrees is not None for f in sensors)
+    L = _stack_optional([g.L for g in automata])
+    return _Stacked(
+        sensors=sensors,
+        slices=tuple(slice(a, b) for a, b in zip([0, *ends], ends, strict=False)),
+        per_behavior=counts[0] if len(set(counts)) == 1 else None,
+        observed=d * patterns,
+        unobserved=(1 - d) * np.eye(n) if weighted else None,
+        unobserved_paths=(1 - d) * paths if weighted else None,
+        memberships=_piecewise_table(sensors),
+        behavior_patterns=np.stack([b.structure for b in behaviors]).astype(float),
+        L=None if L is None else np.repeat(L[:, None], n, axis=1),  # the same for every event
+        W=_stack_optional([g.W for g in automata]),
+        sensor_has_L=tuple(f.L is not None for f in sensors),
+        sensor_has_W=tuple(f.W is not None for f in sensors),
+        behaviors_have_L=all(b.L is not None for b in behaviors),
+        behaviors_have_W=all(b.W is not None for b in behaviors),
+        priorities=np.array([b.priority for b in behaviors]),
+        first_event=np.arange(n) == 0,
+        levels=np.ones(1) if n == 1 else np.arange(n) / (n - 1),  # as defuzzify()
+    )
+
+
+def _stack_optional(matrices):
+    """Stack N×N matrices, zeros for the missing (None) ones; None if all are missing."""
+    present = [m for m in matrices if m is not None]
+    if not present:
+        return None
+    zero = np.zeros_like(present[0])
+    return np.stack([zero if m is None else m for m in matrices])
+
+
+def _piecewise_table(sensors) -> _PiecewiseTable | None:
+    """The membership functions of all F_ij as one table, or None.
+
+    None unless every function is a PiecewiseLinear whose segments have finite
+    slopes (breakpoints less than ~1e-308 apart do not): the functions are then
+    called one by one.
+    """
+    mfs = [f.mfs for f in sensors]
+    if not all(type(mf) is PiecewiseLinear for row in mfs for mf in row):
+        return None
+    # the breakpoints as PiecewiseLinear.__call__ converts them for np.interp
+    points = [[(np.asarray(mf.xs, float), np.asarray(mf.ys, float)) for mf in row]
+              for row in mfs]
+    shape = (len(mfs), len(mfs[0]), 1 + max(len(x) for row in points for x, _ in row))
+    edges, starts = np.full(shape, np.inf), np.zeros(shape)
+    heights, slopes = np.zeros(shape), np.zeros(shape)
+    with np.errstate(over="ignore"):
+        for j, row in enumerate(points):
+            for e, (x, y) in enumerate(row):
+                k = len(x)
+                edges[j, e, :k + 1] = -np.inf, *x
+                starts[j, e, :k + 1] = x[0], *x
+                heights[j, e, :k + 1] = y[0], *y
+                slopes[j, e, 1:k] = (y[1:] - y[:-1]) / (x[1:] - x[:-1])
+    if not np.isfinite(slopes).all():
+        return None
+    before = np.arange(shape[0] * shape[1]).reshape(shape[:2]) * shape[2] - 1
+    return _PiecewiseTable(edges, starts, heights, slopes, before)
+
+
+def _interp(table: _PiecewiseTable, z):
+    """f_ij^e(z_j) for every sensor j and event e: ``np.interp`` on each row of ``table``.
+
+    In segment s a reading takes ``slopes[s] · (z − starts[s]) + heights[s]``,
+    np.interp's arithmetic: the line between two breakpoints, their value on
+    a breakpoint, and the end value beyond the ends (where the slope is 0; a
+    reading so far out that z − x overflows gives NaN, see the caller).
+    """
+    z = z[:, None]                                                     # (J, 1)
+    at = table.before + (table.edges <= z[..., None]).sum(axis=-1)     # (J, E): the segments
+    slope, start, height = (table.slopes.take(at), table.starts.take(at),
+                            table.heights.take(at))
+    return slope * (z - start) + height
+
+
+def _float_states(modulator, state, readings, floats=False):
+    """The states of all F_ij and F_i, stacked (J + M, N), if :func:`_decide_float` applies.
+
+    It applies to a float model (see :func:`_stack`), float states in [0, 1]
+    (as :func:`initial_state` and :func:`decide` make them) and readings that
+    are not sympy numbers (``floats``: all are known to be floats). Otherwise
+    this returns None and :func:`_decide_general` runs, which also handles
+    states out of range as it always did.
+    """
+    if (getattr(modulator, "_stacked", None) is None
+            or not (_is_float(state.behaviors) and all(map(_is_float, state.sensors)))
+            or (not floats and any(isinstance(v, sympy.Basic) for z in readings for v in z))):
+        return None
+    states = np.concatenate([*state.sensors, state.behaviors])
+    return states if 0 <= states.min() and states.max() <= 1 else None  # NaN fails too
+
+
+def _is_float(a):
+    return isinstance(a, np.ndarray) and a.dtype == np.float64
+
+
+def _sensor_possibilities(stacked: _Stacked, readings):
+    """(J, E): f_ij^e(z_ij) of eq. 4.11 for every F_ij, checked as event_matrices() does."""
+    z = [v for zi in readings for v in zi]
+    if stacked.memberships is not None:
+        poss = _interp(stacked.memberships, np.array(z, dtype=float))
+        if 0 <= poss.min() and poss.max() <= 1:  # NaN fails, as may rounding by a hair
+            return poss
+    # one by one, as _decide_general() does: this also reports values out of [0, 1]
+    return np.stack([fuzzy_array(_memberships(f.mfs, zj), "possibilities", ndim=1)
+                     for f, zj in zip(stacked.sensors, z, strict=True)])
+
+
+def _ratio(num, den):
+    """num / den (broadcast), 0 where den = 0, for den ≥ 0: the zero-safe divisions of
+    normalize(), defuzzify() and observability(), with the same numbers."""
+    if den.all():
+        return num / den
+    return np.divide(num, den, out=np.zeros_like(num), where=den != 0)
+
+
+def _normalize(states):
+    """:func:`~fdes_theory.automaton.normalize` of float states ≥ 0: the same numbers."""
+    return _ratio(states, states.max(axis=-1, keepdims=True))
+
+
+def _sensor_events(stacked: _Stacked, poss):
+    """(J, E, N, N): the events of every F_ij (eq. 4.11–4.12), observability-weighted (eq. 4.8).
+
+    An event with possibility c and pattern P is α = c·P. Its max-min powers
+    only ever pick c or 0, so its unobservable form (eq. 4.6) is ᾱ = I ∪ c·R,
+    with R where P's paths lead, and eq. 4.8's d·α ∪ (1 − d)·ᾱ is
+    c·(d·P) ∪ (1 − d)·I ∪ c·((1 − d)·R): observable_events() with ᾱ in closed
+    form and the constant factors multiplied once, exactly (P and R are 0 or 1).
+    """
+    c = poss[..., None, None]
+    if stacked.unobserved is None:
+        return c * stacked.observed
+    return fuzzy_or(c * stacked.observed, stacked.unobserved, c * stacked.unobserved_paths)
+
+
+def _decide_float(modulator: Modulator, states, readings, angles) -> Decision:
+    """:func:`decide` on checked float input: :func:`_decide_general` batched.
+
+    ``states`` stacks the states of all F_ij and then all F_i (from
+    :func:`_float_states`). Shapes: J sensor FDESs F_ij in all (behaviour by
+    behaviour), M behaviours F_i, N states and N events each.
+    """
+    c: _Stacked = modulator._stacked
+    crisp = crisp_possibilities if modulator.crisp else (lambda p: p)
+    j, m, n = len(c.sensors), len(c.slices), states.shape[1]
+
+    # 1. Prediction. Every F_ij steps on the events of its reading (eq. 4.11, 4.8, 4.4);
+    # the same max-product takes every F_i through its patterns P: its events are
+    # possibilities times P, and s ∘ (c·P) = c·(s ∘ P) exactly, so s_i ∘ P serves both
+    # its prediction and its execution.
+    events = _sensor_events(c, crisp(_sensor_possibilities(c, readings)))  # (J, N, N, N)
+    steps = max_product(states[:, None, :], np.concatenate([events, c.behavior_patterns]))
+    per_event_ij, reach_i = steps[:j], steps[j:]                       # (J, N, N), (M, N, N)
+    next_ij = per_event_ij.max(axis=1)                                 # (J, N), eq. 4.5
+    outputs = _normalize(next_ij) if modulator.normalize else next_ij
+    # ... their outputs combine into the events of F_i (eq. 4.13; the same sums either way) ...
+    if c.per_behavior is not None:
+        gamma = combine_outputs(outputs.reshape(m, c.per_behavior, n), modulator.combine)
+    else:
+        gamma = np.stack([combine_outputs(outputs[sl], modulator.combine) for sl in c.slices])
+    # ... and every F_i predicts its next state.
+    own = crisp(gamma)                                                 # (M, N), eq. 4.17
+    predicted = (own[:, :, None] * reach_i).max(axis=1)                # (M, N)
+
+    # 2. Control: the Arbiter; the F_i outside [B̂] get deactivating events (eq. 4.14–4.15).
+    winner, coop = _arbitrate(predicted, c.priorities, angles, modulator.delta,
+                              modulator.cooperate)
+    deactivating = np.where(c.first_event, predicted.max(axis=1, keepdims=True),
+                            predicted.min(axis=1, keepdims=True))
+    chosen = np.where(coop[:, None], own, deactivating)                # (M, N)
+
+    # 3. Action execution.
+    per_event_i = chosen[:, :, None] * reach_i                         # (M, N, N)
+    executed = per_event_i.max(axis=1)                                 # (M, N)
+    kept = _normalize(executed) if modulator.normalize else executed
+    beta = _ratio((executed * c.levels).sum(axis=-1), executed.sum(axis=-1))  # eq. 4.16
+    if not modulator.cooperate:
+        beta = np.where(np.arange(m) == winner, beta, 0 * beta)
+
+    # Observability and controllability (eq. 4.9, 4.10) of all J + M automata at once:
+    # every F_ij on its step, every F_i on its executed step.
+    obs_ij, ctl_ij, obs, ctl = [None] * j, [None] * j, None, None
+    if c.L is not None:
+        x = np.concatenate([per_event_ij, per_event_i])                # (J + M, N, N)
+        num = max_product_form(x, c.L, x).sum(axis=-1)                 # Σ_e x∘L∘xᵀ
+        den = np.square(x.max(axis=-1)).sum(axis=-1)                   # Σ_e x∘1∘xᵀ, exactly
+        o = 1 - _ratio(num, den)                                       # O = 1 where den = 0
+        obs_ij = [v if has else None for v, has in zip(o[:j], c.sensor_has_L, strict=True)]
+        obs = o[j:] if c.behaviors_have_L else None
+    if c.W is not None:
+        x = 1 - max_product_form(states, c.W, np.concatenate([next_ij, kept]))
+        ctl_ij = [v if has else None for v, has in zip(x[:j], c.sensor_has_W, strict=True)]
+        ctl = x[j:] if c.behaviors_have_W else None
+
+    sensors = tuple(outputs[sl] for sl in c.slices)
+    return Decision(ModulatorState(sensors, kept), sensors, gamma, predicted, int(winner),
+                    coop, executed, beta, obs, ctl,
+                    tuple(obs_ij[sl] for sl in c.slices), tuple(ctl_ij[sl] for sl in c.slices))
 
 
 def operation_count(modulator: Modulator, *, formula: bool = False) -> int:

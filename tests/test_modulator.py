@@ -10,6 +10,7 @@ from fdes_theory import strategies as fst
 from fdes_theory.behavior import (
     Behavior,
     Modulator,
+    ModulatorState,
     SensorFDES,
     arbitration,
     decide,
@@ -200,3 +201,60 @@ def test_normalised_states_keep_a_fully_possible_state(mod, data):
         for s in (d.state.behaviors, *d.state.sensors):
             top = s.max(axis=-1)
             assert ((top == 0) | np.isclose(top, 1)).all()
+
+
+def numbers(x):
+    """Every number in a Decision field, flat, None as NaN (fields hold arrays, tuples, None)."""
+    if x is None:
+        return [np.nan]
+    if isinstance(x, ModulatorState):
+        return numbers((x.sensors, x.behaviors))
+    if isinstance(x, tuple | list):
+        return [v for item in x for v in numbers(item)]
+    return np.asarray(x, dtype=float).ravel().tolist()
+
+
+@given(fst.modulators(), st.data(), st.sampled_from(["fdes", "des", "arbitration"]),
+       st.sampled_from(["mean", "max"]), st.booleans())
+def test_float_fast_path_gives_the_same_numbers_as_the_general_path(mod, data, kind, combine,
+                                                                     norm):
+    # decide() sends float input through a batched fast path; the behaviour-by-behaviour
+    # general path (the one exact input takes) defines it: every number must be identical.
+    from dataclasses import fields, replace
+
+    from fdes_theory.behavior import Decision, _angles, _decide_general, _float_states
+
+    mod = replace(mod, combine=combine, normalize=norm)
+    mod = {"fdes": mod, "des": des(mod), "arbitration": arbitration(mod)}[kind]
+    state = initial_state(mod)
+    for _ in range(3):
+        z, angles = data.draw(fst.readings(mod, lo=-0.5, hi=1.5))
+        assert _float_states(mod, state, z) is not None  # the fast path runs
+        fast = decide(mod, state, z, angles)
+        general = _decide_general(mod, state, z, _angles(angles, len(mod.behaviors)))
+        for f in fields(Decision):
+            a, b = numbers(getattr(fast, f.name)), numbers(getattr(general, f.name))
+            assert np.array_equal(a, b, equal_nan=True), f.name
+        state = fast.state
+
+
+def test_membership_functions_other_than_piecewise_linear_are_called_one_by_one():
+    # The fast path evaluates PiecewiseLinear functions as one table; any other callable is
+    # called as the general path calls it. Wrapping the functions must change nothing.
+    from fdes_theory.textbook import example_modulator
+
+    table = example_modulator()
+    called = Modulator(tuple(
+        Behavior(b.name, b.priority,
+                 tuple(SensorFDES(f.structure, tuple((lambda z, g=g: g(z)) for g in f.mfs),
+                                  f.initial_state, f.degrees, f.L, f.W) for f in b.sensors),
+                 b.structure, b.initial_state, b.L, b.W)
+        for b in table.behaviors), delta=table.delta)
+    s1, s2 = initial_state(table), initial_state(called)
+    for z in ([[0.2, 0.9]] * 3, [[0.0, 1.0], [0.5, 0.25], [-3.0, 7.0]], [[1 / 3, 2 / 3]] * 3):
+        a, b = decide(table, s1, z, [0, 10, 90]), decide(called, s2, z, [0, 10, 90])
+        assert a.winner == b.winner
+        for x, y in ((a.executed, b.executed), (a.beta, b.beta), (a.gamma, b.gamma),
+                     (a.observability, b.observability)):
+            assert (x == y).all()
+        s1, s2 = a.state, b.state
