@@ -18,17 +18,13 @@ from pathlib import Path
 import pytest
 
 from fdes_theory.cli import main
+from fdes_theory.textbook import EXAMPLE1
 
 ROOT = Path(__file__).resolve().parents[1]
 
 # Examples 1–3 of the thesis (§4.3.1, Fig. 4.2).
-S0 = [0.4, 0.7, 0.2]
-EV = [[[0.9, 0, 0], [0.9, 0, 0], [0, 0.9, 0]],
-      [[0, 0.3, 0], [0, 0.3, 0], [0, 0.3, 0]],
-      [[0, 0.1, 0], [0, 0, 0.1], [0, 0, 0.1]]]
-D = [0.8, 0.8, 0.8]
-L = [[0, 0.35, 0.85], [0.35, 0, 0.35], [0.85, 0.35, 0]]
-W = [[0, 0, 1], [0, 0, 0], [1, 0, 0]]
+S0, EV, D = EXAMPLE1.state.tolist(), EXAMPLE1.events.tolist(), EXAMPLE1.degrees.tolist()
+L, W = EXAMPLE1.L.tolist(), EXAMPLE1.W.tolist()
 EXAMPLE2_EVENT_STATES = [[0.504, 0.144, 0.04], [0.08, 0.168, 0.04], [0.08, 0.14, 0.056]]
 KEYS = {"next_state", "event_next_states", "observability", "controllability"}
 

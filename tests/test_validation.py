@@ -55,19 +55,14 @@ from fdes_theory.structure import (
     reach_structure,
     undesired_transitions,
 )
-from fdes_theory.textbook import example_modulator
+from fdes_theory.textbook import EXAMPLE1, example_modulator
 
 NAN, INF = float("nan"), float("inf")
 TE, VE = FDESTypeError, FDESValueError
 
 # Examples 1–3 (§4.3.1): every row starts from this valid model and breaks one thing.
-S0 = [0.4, 0.7, 0.2]
-EV = [[[0.9, 0, 0], [0.9, 0, 0], [0, 0.9, 0]],
-      [[0, 0.3, 0], [0, 0.3, 0], [0, 0.3, 0]],
-      [[0, 0.1, 0], [0, 0, 0.1], [0, 0, 0.1]]]
-D = [0.8, 0.8, 0.8]
-L = [[0, 0.35, 0.85], [0.35, 0, 0.35], [0.85, 0.35, 0]]
-W = [[0, 0, 1], [0, 0, 0], [1, 0, 0]]
+S0, EV, D = EXAMPLE1.state.tolist(), EXAMPLE1.events.tolist(), EXAMPLE1.degrees.tolist()
+L, W = EXAMPLE1.L.tolist(), EXAMPLE1.W.tolist()
 ES = [[0.504, 0.144, 0.04], [0.08, 0.168, 0.04], [0.08, 0.14, 0.056]]  # ṡᵉ of Example 2
 S1 = [0.504, 0.168, 0.056]
 EV_1 = [EV[0], [[0, 0.3, 0], [0, 0.3], [0, 0.3, 0]], EV[2]]  # events[1] ragged
