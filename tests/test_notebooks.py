@@ -23,13 +23,14 @@ def execute(path):
 
 
 def text_outputs(nb):
+    """Per cell: all printed text joined (the kernel may split one print into several
+    stream messages), then each displayed value's text."""
     out = []
     for cell in nb.cells:
-        for o in cell.get("outputs", []):
-            if o.get("output_type") == "stream":
-                out.append(o["text"])
-            elif "data" in o and "text/plain" in o["data"]:
-                out.append(o["data"]["text/plain"])
+        outputs = cell.get("outputs", [])
+        out.append("".join(o["text"] for o in outputs if o.get("output_type") == "stream"))
+        out += [o["data"]["text/plain"] for o in outputs
+                if "data" in o and "text/plain" in o["data"]]
     return out
 
 
@@ -39,7 +40,7 @@ def test_notebook_runs_and_is_reproducible(path):
     errors = [o for c in first.cells for o in c.get("outputs", [])
               if o.get("output_type") == "error"]
     assert not errors
-    assert text_outputs(first), f"{path.name} printed nothing"
+    assert any(text_outputs(first)), f"{path.name} printed nothing"
     assert text_outputs(execute(path)) == text_outputs(first)
 
 
