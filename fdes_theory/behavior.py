@@ -346,10 +346,6 @@ def deactivating_events(structure, predicted):
     return event_matrices(p, poss)
 
 
-def _wrap(angle):
-    return (angle + 180.0) % 360.0 - 180.0
-
-
 def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True):
     """Steps 1–4 of the Arbiter: the winner B̂ and the mask of its cooperative behaviours.
 

@@ -42,6 +42,7 @@ import numpy as np
 from ..errors import FDESTypeError, FDESValueError, real_array
 from ..fis import FIS, infer, rules_fs_o, rules_fs_r, rules_fs_t, rules_fs_w
 from ..membership import PiecewiseLinear, partition
+from ..sim.geometry import wrap_deg
 
 __all__ = [
     "CH3_PARAMS",
@@ -273,7 +274,7 @@ def angle_difference(a, b):
     >>> angle_difference(170, -170), angle_difference([0, 90], 270).tolist()
     (20.0, [90.0, 180.0])
     """
-    d = np.abs(_wrap(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))
+    d = np.abs(wrap_deg(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))
     return float(d) if d.ndim == 0 else d
 
 
@@ -410,16 +411,11 @@ def coordinate(weights, schemas, *, heading: float = 0.0):
     v = (w[..., :, None] * s).sum(axis=-2)
     h = _angle(heading, "heading")
     zero = (v[..., 0] == 0) & (v[..., 1] == 0)
-    theta = np.where(zero, 0.0, _wrap(np.degrees(np.arctan2(v[..., 1], v[..., 0])) - h))
+    theta = np.where(zero, 0.0, wrap_deg(np.degrees(np.arctan2(v[..., 1], v[..., 0])) - h))
     return float(theta) if theta.ndim == 0 else theta
 
 
 # --- helpers ---------------------------------------------------------------------------------
-
-def _wrap(deg):
-    """Angles to (−180, 180]."""
-    return 180.0 - np.mod(180.0 - deg, 360.0)
-
 
 def _deg(v):
     return float(np.degrees(np.arctan2(v[1], v[0])))
