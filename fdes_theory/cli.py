@@ -1,8 +1,9 @@
 """The ``python -m fdes_theory`` commands.
 
-``step MODEL.json [--json] [--exact]`` applies one transition to a model file
+``step MODEL.json [--json] [--exact] [--explain]`` applies one transition to a model file
 (see :mod:`fdes_theory.model`) and prints the next state, the next state per
-event, and the observability and controllability when L and W are given.
+event, and the observability and controllability when L and W are given;
+``--explain`` adds the maximising term of each next-state component.
 
 ``nav --chapter {3,5} --case N --coordinator NAME --seed S [--json] [--plot FILE]``
 runs one simulated navigation episode and prints its metrics (§5.5).
@@ -37,6 +38,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print the result as JSON")
     s.add_argument("--exact", action="store_true",
                    help="compute with exact rationals (printed as strings such as '63/100')")
+    s.add_argument("--explain", action="store_true",
+                   help="add, for each next-state component, the maximising (from_state, event)")
     n = sub.add_parser("nav", help="one simulated navigation episode (Chapters 3 and 5)")
     n.add_argument("--chapter", type=int, choices=(3, 5), required=True)
     n.add_argument("--case", type=int, required=True, help="3: 1-4; 5: 1-3, 4 = moving obstacle")
@@ -67,15 +70,26 @@ def _plain(x, exact):
     return str(x) if exact else float(x)
 
 
-def step_result(model, *, exact=False) -> dict:
-    """The ``step`` command's JSON document for a loaded model."""
+def step_result(model, *, exact=False, explain=False) -> dict:
+    """The ``step`` command's JSON document for a loaded model.
+
+    ``explain`` adds ``"explanation"``: per component of ``next_state`` the
+    maximising term ``{"from_state", "event", "value"}`` (0-based), or None
+    where the component is 0 (see :mod:`fdes_theory.explain`).
+    """
     r = model.step()
-    return {
+    doc = {
         "next_state": _plain(r.next_state, exact),
         "event_next_states": _plain(r.event_next_states, exact),
         "observability": _plain(r.observability, exact),
         "controllability": _plain(r.controllability, exact),
     }
+    if explain:
+        from .explain import explain_next_state
+
+        terms = explain_next_state(model.initial_state, model.events, model.degrees)
+        doc["explanation"] = [None if t is None else t.as_dict(exact=exact) for t in terms]
+    return doc
 
 
 def _summary(doc) -> str:
@@ -87,6 +101,9 @@ def _summary(doc) -> str:
     for key, matrix in (("observability", "L"), ("controllability", "W")):
         v = doc[key]
         lines.append(f"{key:<17}" + (f"- (no {matrix} given)" if v is None else fmt(v)))
+    for m, t in enumerate(doc.get("explanation", ())):
+        lines.append(f"  component {m}  " + ("0: no term" if t is None else
+                     f"= state {t['from_state']} x event {t['event']}: {fmt(t['value'])}"))
     return "\n".join(lines)
 
 
@@ -144,7 +161,8 @@ def main(argv=None) -> int:
             return _nav(args)
         if args.command == "reproduce":
             return _reproduce(args)
-        doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact)
+        doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact,
+                          explain=args.explain)
     except FDESError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2

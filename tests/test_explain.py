@@ -1,0 +1,213 @@
+"""Explanations (fdes_theory.explain) and ``step --explain``.
+
+The law of an explanation: the reported term reproduces its component exactly
+(exact Rationals: equality; floats: the very same number), no other term of the
+max-product is larger, and a component is unexplained (None) exactly when it is 0.
+"""
+
+import json
+
+import numpy as np
+import pytest
+import sympy
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fdes_theory import strategies as fst
+from fdes_theory.algebra import unobservable
+from fdes_theory.automaton import next_state, observable_events
+from fdes_theory.behavior import des, initial_state
+from fdes_theory.cli import main
+from fdes_theory.errors import FDESError
+from fdes_theory.explain import explain_decision, explain_next_state
+from fdes_theory.textbook import example1, example_modulator
+
+R = sympy.Rational
+
+
+def test_example1_terms():
+    # §4.3.1, Example 1: ṡ¹[1] = max{0.36, 0.63, 0} = 0.63, the term of state 2 (index 1)
+    # under α¹; ṡ[2] = max{0.18, 0.21, 0.04} = 0.21 from state 2 under α²; ṡ[3] = 0.07
+    # from state 2 under α³ (0.7 · 0.1). Exact equality.
+    ex = example1(exact=True)
+    terms = explain_next_state(ex.state, ex.events)
+    assert [(t.from_state, t.event, t.value) for t in terms] == [
+        (1, 0, R(63, 100)), (1, 1, R(21, 100)), (1, 2, R(7, 100))]
+    assert all(t.part == "event" for t in terms)
+    assert terms[0].state_value == R(7, 10) and terms[0].possibility == R(9, 10)
+
+
+def test_example2_observable_and_unobservable_parts():
+    # §4.3.1, Example 2 (eq. 4.8, d_e = 0.8): ṡ¹[1] = 0.504 = 0.7 · 0.72, the observable
+    # part d·α¹; ṡ²[1] = 0.08 = 0.4 · 0.2 through the identity of ά² weighted by d^c = 0.2.
+    ex = example1(exact=True)
+    first = explain_next_state(ex.state, ex.events[:1], ex.degrees[:1])
+    assert (first[0].from_state, first[0].value, first[0].part) == (1, R(504, 1000),
+                                                                      "observable")
+    second = explain_next_state(ex.state, ex.events[1:2], ex.degrees[1:2])
+    assert (second[0].from_state, second[0].value, second[0].part) == (0, R(8, 100),
+                                                                         "unobservable")
+    # the overall next state [0.504, 0.168, 0.056] (eq. 4.5 after eq. 4.8; see the errata)
+    overall = explain_next_state(ex.state, ex.events, ex.degrees)
+    assert [t.value for t in overall] == [R(504, 1000), R(168, 1000), R(56, 1000)]
+
+
+def test_zero_component_has_no_explanation():
+    terms = explain_next_state([1.0, 0.0], [[[0.0, 0.5], [0.0, 0.0]]])
+    assert terms[0] is None and terms[1].value == 0.5
+
+
+def test_tie_takes_a_maximiser():
+    terms = explain_next_state([0.5, 0.5], [[[0.4, 0], [0.4, 0]], [[0.4, 0], [0, 0]]])
+    assert terms[0].value == 0.2 and terms[1] is None
+
+
+@pytest.mark.parametrize("args, pattern", [
+    (([0.5, 1.5], [[[0, 1], [1, 0]]]), r"state: expected values in \[0, 1\]"),
+    (([0.5, 0.5, 0.5], [[[0, 1], [1, 0]]]), r"state: expected 2 components"),
+    (([[0.5, 0.5]], [[[0, 1], [1, 0]]]), r"expected one state"),
+    (([0.5, 0.5], [[[0, 1], [1, 0]]], [0.5, 0.5]), r"degrees: expected one degree per event"),
+])
+def test_bad_input(args, pattern):
+    with pytest.raises(FDESError, match=pattern):
+        explain_next_state(*args)
+
+
+def _check_terms(g):
+    s_next = next_state(g.initial_state, g.events, g.degrees)
+    matrices = (g.events if g.degrees is None
+                else observable_events(g.events, g.degrees))
+    terms = explain_next_state(g.initial_state, g.events, g.degrees)
+    assert len(terms) == g.n_states
+    for m, t in enumerate(terms):
+        if t is None:
+            assert s_next[m] == 0
+            continue
+        assert t.value == s_next[m]                              # reproduces it exactly
+        assert t.value == g.initial_state[t.from_state] * matrices[t.event, t.from_state, m]
+        assert t.possibility == matrices[t.event, t.from_state, m]
+        assert all(g.initial_state[n] * matrices[e, n, m] <= t.value
+                   for e in range(g.n_events) for n in range(g.n_states))
+        if g.degrees is not None:
+            d = g.degrees[t.event]
+            part = (d * g.events[t.event] if t.part == "observable"
+                    else (1 - d) * unobservable(g.events[t.event]))
+            assert part[t.from_state, m] == t.possibility
+
+
+@given(fst.automata(max_states=4, max_events=3, exact=True))
+@settings(max_examples=25)
+def test_explanation_reproduces_component_exactly(g):
+    _check_terms(g)
+
+
+@given(fst.automata(max_states=5, max_events=4, observability=False))
+def test_explanation_reproduces_component_floats(g):
+    _check_terms(g)
+
+
+@given(fst.automata(max_states=5, max_events=4))
+def test_explanation_reproduces_component_with_degrees(g):
+    _check_terms(g)
+
+
+# --- the decision cycle -----------------------------------------------------------------
+
+def _values(terms, like):
+    return [0 * like if t is None else t.value for t in terms]
+
+
+def _check_decision(mod, state, z, angles):
+    x = explain_decision(mod, state, z, angles)
+    d = x.decision
+    assert x.winner == d.winner
+    for i, b in enumerate(x.behaviors):
+        assert _values(b.predicted_terms, b.predicted[0]) == list(d.predicted[i])
+        assert _values(b.executed_terms, b.executed[0]) == list(d.executed[i])
+        assert list(b.gamma) == list(d.gamma[i])
+        assert b.beta == d.beta[i]
+        assert b.cooperative == bool(d.cooperative[i])
+        for j, s in enumerate(b.sensors):
+            assert list(s.output) == list(d.sensor_outputs[i][j])
+    # Steps 1–3: the winner sits at the top level and outranks the other contenders
+    w = x.behaviors[x.winner]
+    assert w.level == x.top_level == max(b.level for b in x.behaviors)
+    assert x.winner in x.contenders
+    assert w.priority == max(x.behaviors[i].priority for i in x.contenders)
+    assert x.summary().startswith(f"winner {w.name}")
+    return x
+
+
+@given(fst.modulators(max_behaviors=3, max_states=3, max_sensors=2), st.data(),
+       st.sampled_from(["fdes", "des"]))
+@settings(max_examples=30)
+def test_decision_explanation_reproduces_decide(mod, data, kind):
+    mod = des(mod) if kind == "des" else mod
+    state = initial_state(mod)
+    for _ in range(2):
+        z, angles = data.draw(fst.readings(mod))
+        x = _check_decision(mod, state, z, angles)
+        state = x.decision.state
+
+
+def test_decision_explanation_exact():
+    # The general path of decide(): sympy readings, terms equal to decide()'s numbers.
+    mod = example_modulator()
+    z = [[R(1, 5), R(9, 10)]] * 3
+    x = _check_decision(mod, initial_state(mod), z, [0, 10, 90])
+    k, term, j, st_ = x.behaviors[x.winner].strongest()
+    assert term.value == x.decision.executed[x.winner][k]
+    assert st_ is not None and j is not None
+
+
+def test_decision_chain_follows_the_sensor_reading():
+    # The chain of the winner: its strongest executed component comes from event e of F_i
+    # whose γ^e is led by sensor j; that sensor's component e comes from MF e' at its reading.
+    mod = example_modulator()
+    x = explain_decision(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90])
+    b = x.behaviors[x.winner]
+    k, term, j, st_ = b.strongest()
+    assert term.possibility == b.gamma[term.event]
+    out = np.array([s.output[term.event] for s in b.sensors])
+    assert out[j] == out.max()
+    assert st_.possibility <= 1 and b.sensors[j].possibilities[st_.event] > 0
+
+
+# --- the command ---------------------------------------------------------------------------
+
+def _run(tmp_path, capsys, doc, *flags):
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(doc), encoding="utf-8")
+    code = main(["step", str(path), *flags])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_explain_json(tmp_path, capsys):
+    ex = example1()
+    doc = {"state": ex.state.tolist(), "events": ex.events.tolist(),
+           "observability_degrees": ex.degrees.tolist()}
+    code, out, _ = _run(tmp_path, capsys, doc, "--explain", "--json")
+    assert code == 0
+    r = json.loads(out)
+    assert len(r["explanation"]) == len(r["next_state"])
+    for v, e in zip(r["next_state"], r["explanation"], strict=True):
+        assert set(e) == {"from_state", "event", "value"} and e["value"] == v
+    assert r["explanation"][0] == {"from_state": 1, "event": 0, "value": r["next_state"][0]}
+
+
+def test_cli_explain_exact_and_null(tmp_path, capsys):
+    doc = {"state": [0.4, 0], "events": [[[0, 0.5], [0.3, 0]]]}
+    code, out, _ = _run(tmp_path, capsys, doc, "--explain", "--json", "--exact")
+    assert code == 0
+    r = json.loads(out)
+    assert r["next_state"] == ["0", "1/5"]
+    assert r["explanation"] == [None, {"from_state": 0, "event": 0, "value": "1/5"}]
+
+
+def test_cli_explain_text_and_without_flag(tmp_path, capsys):
+    doc = {"state": [0.4, 0], "events": [[[0, 0.5], [0.3, 0]]]}
+    code, out, _ = _run(tmp_path, capsys, doc, "--explain")
+    assert code == 0 and "component 1  = state 0 x event 0: 0.2" in out
+    code, out, _ = _run(tmp_path, capsys, doc, "--json")
+    assert "explanation" not in json.loads(out)
