@@ -1,0 +1,189 @@
+"""The crisp skeleton of an FDES (Remark 1), its libFAUDES cross-check and the supervisory
+reading of the Arbiter.
+
+The toolkit's own crisp evaluation (networkx, plain Python) and libFAUDES (the optional
+``faudes`` package) must agree on reachable and co-reachable states, on the language up to
+a length, and on controllability, for hypothesis-generated models.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fdes_theory import crisp
+from fdes_theory import strategies as fst
+from fdes_theory.automaton import next_state, observable_events
+from fdes_theory.behavior import decide, des, initial_state
+from fdes_theory.errors import FDESError
+from fdes_theory.structure import event_matrices, reach_structure
+from fdes_theory.textbook import example1
+
+needs_faudes = pytest.mark.skipif(not crisp.faudes_available(),
+                                  reason="the optional package faudes is not installed")
+
+
+def test_example1_skeleton_is_the_reach_structure():
+    # Example 1 (Fig. 4.2) is the reach structure of Fig. 5.3: 9 transitions, all 3 states
+    # initially possible; with d_e = 0.8 (eq. 4.8) every event also gets its unobservable
+    # closure (self-loops and paths), and the events become unobservable.
+    ex = example1()
+    sk = crisp.skeleton(ex.events, ex.state)
+    assert sk.graph.edges == reach_structure(3).edges
+    assert sk.initial == {0, 1, 2} and sk.observable == (True, True, True)
+    weighted = crisp.skeleton(ex.events, ex.state, ex.degrees)
+    assert sk.transitions < weighted.transitions
+    assert all((k, e, k) in weighted.transitions for k in range(3) for e in range(3))
+    assert weighted.observable == (False, False, False)
+
+
+@pytest.mark.parametrize("call, pattern", [
+    (lambda: crisp.skeleton([[[1]]], [1], marked=[3]), r"marked: expected states in 0…0"),
+    (lambda: crisp.skeleton([[[1]]], [1], marked="0"), r"marked: expected an iterable"),
+    (lambda: crisp.language(crisp.skeleton([[[1]]], [1]), -1), r"max_length"),
+    (lambda: crisp.reachable("sk"), r"sk: expected a Skeleton"),
+    (lambda: crisp.arbiter_plant(reach_structure(3), 3), r"initial: expected a state"),
+])
+def test_bad_input(call, pattern):
+    with pytest.raises(FDESError, match=pattern):
+        call()
+
+
+def _support(s):
+    return frozenset(np.nonzero(s != 0)[0].tolist())
+
+
+@given(fst.automata(max_states=4, max_events=3, exact=True), st.data())
+@settings(max_examples=30)
+def test_skeleton_tracks_the_support_of_every_run(g, data):
+    # Remark 1's crisp reading: a product of positive possibilities is positive, so after
+    # any word the FDES puts possibility exactly on the states its skeleton reaches.
+    sk = crisp.skeleton_of(g)
+    weighted = g.events if g.degrees is None else observable_events(g.events, g.degrees)
+    assert crisp.post(sk, _support(g.initial_state)) == _support(
+        next_state(g.initial_state, g.events, g.degrees))
+    word = data.draw(st.lists(st.integers(0, g.n_events - 1), max_size=4))
+    s, states = g.initial_state, sk.initial
+    for e in word:
+        s = next_state(s, weighted[e:e + 1])
+        states = sk.successors(states, e)
+        assert _support(s) == states
+    assert (tuple(word) in crisp.language(sk, len(word))) == bool(states)
+
+
+def _marked(n):
+    return st.sets(st.integers(0, n - 1))
+
+
+@needs_faudes
+@given(fst.automata(max_states=5, max_events=3), st.data())
+@settings(max_examples=40)
+def test_reachability_and_language_agree_with_libfaudes(g, data):
+    sk = crisp.skeleton_of(g, marked=data.draw(_marked(g.n_states)))
+    assert crisp.reachable(sk) == crisp.faudes_reachable(sk)
+    assert crisp.coreachable(sk) == crisp.faudes_coreachable(sk)
+    k = data.draw(st.integers(0, 4))
+    assert crisp.language(sk, k) == crisp.faudes_bounded_language(sk, k)
+    assert crisp.language(sk, k, marked=True) == crisp.faudes_bounded_language(sk, k,
+                                                                               marked=True)
+
+
+@st.composite
+def deterministic(draw, n_events, max_states=4):
+    n = draw(st.integers(1, max_states))
+    trans = set()
+    for a in range(n):
+        for e in range(n_events):
+            b = draw(st.none() | st.integers(0, n - 1))
+            if b is not None:
+                trans.add((a, e, b))
+    return crisp.Skeleton(n, n_events, frozenset(trans), frozenset({0}), frozenset(range(n)),
+                          (True,) * n_events)
+
+
+@needs_faudes
+@given(st.integers(1, 3).flatmap(lambda e: st.tuples(
+    deterministic(e), deterministic(e), st.sets(st.integers(0, e - 1)))))
+@settings(max_examples=60)
+def test_controllability_agrees_with_libfaudes(args):
+    plant, spec, cont = args
+    assert crisp.is_controllable(plant, spec, cont) == crisp.faudes_is_controllable(
+        plant, spec, cont)
+
+
+# --- the supervisory reading of the Arbiter (§4.4 Step 5, eq. 4.14–4.15) ------------------
+#
+# Under the DES coordinator one event of F_i fires per cycle. For a behaviour outside [B̂]
+# the Arbiter withholds every event but α¹ (eq. 4.15 gives them the smallest, i.e. 0,
+# possibility) and keeps α¹ (eq. 4.14 gives it the largest): α² … α^N are the controllable
+# events, α¹ is never withheld, so it is uncontrollable. The specification "a deactivated
+# behaviour never gains activity" is then controllable, and the supervisor that enables α¹
+# alone stays within its supremal controllable sublanguage.
+
+def _no_rise(n, e, m):
+    return m <= n
+
+
+@given(fst.reach_structures(max_states=5), st.data())
+@settings(max_examples=30)
+def test_deactivation_is_a_controllable_specification(g, data):
+    n = g.number_of_nodes()
+    start = data.draw(st.integers(0, n - 1))
+    cont = range(1, n)
+    plant = crisp.arbiter_plant(g, start)
+    spec = crisp.arbiter_plant(g, start, allowed=_no_rise)
+    arbiter = crisp.arbiter_plant(g, start, allowed=lambda a, e, b: e == 0)
+    assert crisp.is_controllable(plant, spec, cont)
+    assert crisp.is_controllable(plant, arbiter, cont)
+    # Holding the top activity state is not: α¹ always leads down and cannot be withheld.
+    top = crisp.arbiter_plant(g, n - 1, allowed=lambda a, e, b: b == n - 1)
+    assert crisp.is_controllable(crisp.arbiter_plant(g, n - 1), top, cont) == (n == 1)
+    if crisp.faudes_available():
+        assert crisp.faudes_is_controllable(plant, spec, cont)
+        sup = crisp.faudes_supcon(plant, spec, cont)
+        assert crisp.language(sup, n + 1) == crisp.language(spec, n + 1)
+        assert crisp.language(arbiter, n + 1) <= crisp.language(sup, n + 1)
+
+
+@given(fst.modulators(max_behaviors=3, max_states=4, max_sensors=2, crisp=True), st.data())
+@settings(max_examples=30)
+def test_des_coordinator_keeps_the_specification(mod, data):
+    # decide() itself: under the DES coordinator a behaviour outside [B̂] moves to a state no
+    # higher than the one it was in (the crisp specification above).
+    mod = des(mod)
+    state = initial_state(mod)
+    for _ in range(3):
+        z, angles = data.draw(fst.readings(mod))
+        d = decide(mod, state, z, angles)
+        for i in np.nonzero(~d.cooperative)[0]:
+            if d.executed[i].any():
+                assert d.executed[i].argmax() <= state.behaviors[i].argmax()
+        state = d.state
+
+
+@needs_faudes
+def test_export_names_and_attributes():
+    ex = example1()
+    sk = crisp.skeleton(ex.events, [0.4, 0, 0], [1, 0.8, 1], marked=[2])
+    g = crisp.to_faudes(sk, controllable=[1, 2])
+    assert g.Size() == 3 and g.TransRelSize() == len(sk.transitions)
+    assert sorted(g.EventName(e) for e in g.ControllableEvents()) == ["a2", "a3"]
+    assert sorted(g.EventName(e) for e in g.UnobservableEvents()) == ["a2"]
+    back = crisp.from_faudes(g, 3, 3)
+    assert back.transitions == sk.transitions and back.initial == {0} and back.marked == {2}
+
+
+def test_without_faudes_message(monkeypatch):
+    import builtins
+
+    real = builtins.__import__
+
+    def no_faudes(name, *args, **kw):
+        if name == "faudes":
+            raise ImportError(name)
+        return real(name, *args, **kw)
+
+    monkeypatch.setattr(builtins, "__import__", no_faudes)
+    assert not crisp.faudes_available()
+    with pytest.raises(FDESError, match="faudes: the optional package is not installed"):
+        crisp.to_faudes(crisp.skeleton(event_matrices(reach_structure(2), [1, 0]), [1, 0]))
