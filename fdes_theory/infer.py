@@ -360,9 +360,10 @@ def textbook_verdicts() -> list[dict]:
                  "every reach structure with any current state",
         verdict=(f"Patterns reproducing the printed ṡ¹, ṡ², ṡ³: {counts[0]}, {counts[1]}, "
                  f"{counts[2]} (Fig. 4.2's own among them: {', '.join(map(str, own))}). "
-                 + ("No pattern of α² gives 0.12 from this state, " if counts[1] == 0 else "")
-                 + (f"and no reach structure with any state gives all three: the printed ṡ² "
-                    f"is a slip, not a lost figure." if not free else
+                 + ("No pattern of α² gives the printed ṡ² from this state, "
+                    if counts[1] == 0 else "")
+                 + ("and no reach structure with any state gives all three: the printed ṡ² "
+                    "is a slip, not a lost figure." if not free else
                     f"reach structures that fit with some state: {', '.join(free)}."))))
 
     # Example 2: the overall next state (eq. 4.5).
@@ -405,8 +406,8 @@ def textbook_verdicts() -> list[dict]:
         searched="every reach structure with any state; every structure at all",
         verdict=(f"Reach structures that fit: {', '.join(reach4) or 'none'}. "
                  + (f"Some other structure does, from a state such as s = {_fmt(s_any)}: "
-                    f"0.196 needs a membership 0.196/0.51 = {0.196 / 0.51:.4f}, not a number "
-                    f"a figure would print, so a slip is likelier than a lost diagram."
+                    f"{t4[1]} needs a membership {t4[1]}/{gamma[1]} = {t4[1] / gamma[1]:.4f}, "
+                    f"not a number a figure would print, so a slip is likelier than a lost diagram."
                     if s_any is not None else "No structure at all does."))))
 
     # Example 5: B₁'s executed state under the deactivating events (eq. 4.14–4.15).
