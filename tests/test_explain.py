@@ -211,3 +211,22 @@ def test_cli_explain_text_and_without_flag(tmp_path, capsys):
     assert code == 0 and "component 1  = state 0 x event 0: 0.2" in out
     code, out, _ = _run(tmp_path, capsys, doc, "--json")
     assert "explanation" not in json.loads(out)
+
+
+# --- the per-cycle trace of the Chapter 5 simulation ---------------------------------------
+
+def test_nav_trace_explains_every_cycle_without_changing_the_run():
+    from fdes_theory.apps.cases import case
+    from fdes_theory.apps.nav_episode import controller, run_episode
+
+    scenario = case(5, 1)
+    plain = run_episode(scenario, controller(5, "fdes"), 0, time_limit_s=1.5)
+    traced = run_episode(scenario, controller(5, "fdes", trace=True), 0, time_limit_s=1.5)
+    assert plain.trace == []
+    assert np.array_equal(np.array(plain.pose), np.array(traced.pose))   # same to the last digit
+    assert len(traced.trace) == len(traced.winner) > 0
+    for x, w, beta in zip(traced.trace, traced.winner, traced.beta, strict=True):
+        assert x.winner == w
+        assert [b.beta for b in x.behaviors] == list(beta)
+    assert controller(5, "unmodulated", trace=True).explain(None, None, None, None, None,
+                                                             None) is None

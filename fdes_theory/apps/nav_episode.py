@@ -43,6 +43,7 @@ class Ch5Controller:
     name: str
     params: nav.NavParams = nav.CH5
     modulate: bool = True     # False: drive as if O_a·C_a = 1 (Fig. 5.13a)
+    trace: bool = False       # True: run_episode records explain() for every cycle
     coord: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -60,6 +61,19 @@ class Ch5Controller:
         oc = oc if self.modulate else 1.0
         heading = nav.heading(beta, s) if np.any(beta) else None
         return heading, oc, memory, beta, (-1 if decision is None else decision.winner)
+
+    def explain(self, memory, est, nearest, second, points, ranges):
+        """Why this cycle's decision (``decide``'s inputs): a
+        :class:`~fdes_theory.explain.DecisionExplanation`, None when unmodulated."""
+        if self.coord is None:
+            return None
+        from ..explain import explain_decision
+
+        s = nav.schemas(est, nearest, second, points)
+        d1 = float(np.hypot(*(np.asarray(nearest) - est[:2])))
+        d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
+        return explain_decision(self.coord, memory, nav.inputs(s, float(ranges.min()), d1, d2),
+                                s.angles)
 
 
 @dataclass(frozen=True)
@@ -80,13 +94,13 @@ class Ch3Controller:
         return heading, 1.0, None, weights, -1
 
 
-def controller(chapter: int, name: str):
-    """The controller ``name`` of Chapter 3 or 5."""
+def controller(chapter: int, name: str, *, trace: bool = False):
+    """The controller ``name`` of Chapter 3 or 5; ``trace`` (Chapter 5) records explanations."""
     names = CH3_CONTROLLERS if chapter == 3 else nav.COORDINATORS
     if name not in names:
         raise FDESValueError(f"coordinator: chapter {chapter} has {', '.join(names)}; "
                              f"got {name!r}")
-    return Ch3Controller(name) if chapter == 3 else Ch5Controller(name)
+    return Ch3Controller(name) if chapter == 3 else Ch5Controller(name, trace=trace)
 
 
 @dataclass
@@ -110,6 +124,7 @@ class Episode:
     collisions: int = 0
     reached: bool = False
     metrics: dict = field(default_factory=dict)
+    trace: list = field(default_factory=list)         # explanations, with trace=True
 
     def arrays(self) -> dict:
         """The log as numpy arrays."""
@@ -147,6 +162,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
             break
         ranges = world.sonar()
         points = world.sonar_points(ranges, est)
+        if getattr(ctl, "trace", False):  # "why did this behaviour win at cycle k?"
+            ep.trace.append(ctl.explain(memory, est, nearest, second, points, ranges))
         heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,
                                                        ranges)
         err = 0.0 if heading is None else heading - est[2]
