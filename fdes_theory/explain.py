@@ -46,6 +46,7 @@ __all__ = [
     "DecisionExplanation",
     "SensorExplanation",
     "Term",
+    "draw_explanation",
     "explain_decision",
     "explain_next_state",
 ]
@@ -298,3 +299,40 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
     top = max(levels)
     return DecisionExplanation(d, tuple(behaviors), int(d.winner), int(top),
                                tuple(i for i, k in enumerate(levels) if k == top))
+
+
+def draw_explanation(g, state, terms, *, ax=None, events=None, color="tab:red"):
+    """A state graph (:func:`~fdes_theory.plotting.draw_structure`) with the explaining
+    transitions highlighted: one arrow per non-zero component, from its term's state,
+    labelled with the event and the value it gives. Returns the matplotlib Axes.
+
+    ``g`` is the structure of the events the terms came from (with eq. 4.8's
+    unobservable part a term may use a path or a self-loop that ``g`` lacks;
+    it is drawn all the same, dashed).
+    """
+    import matplotlib.pyplot as plt
+    import networkx as nx
+
+    from .plotting import draw_structure
+
+    ax = draw_structure(g, state, ax=ax, events=events)
+    pos = {k: (float(k), 0.0) for k in g.nodes}
+    for m, t in enumerate(terms):
+        if t is None:
+            continue
+        a = t.from_state
+        style = "dashed" if t.part == "unobservable" else "solid"
+        label = f"α{t.event + 1}: {float(t.value):.3g}"
+        if a == m:
+            ax.add_patch(plt.Circle((a, 0.16), 0.12, fill=False, lw=2.5, color=color,
+                                    ls=style))
+            ax.annotate(label, (a, 0.4), ha="center", fontsize=8, color=color)
+            continue
+        rad = 0.35 if m > a else -0.35
+        h = nx.DiGraph([(a, m)])
+        nx.draw_networkx_edges(h, pos, [(a, m)], ax=ax, connectionstyle=f"arc3,rad={rad}",
+                               arrows=True, node_size=900, arrowstyle="-|>", width=2.5,
+                               edge_color=color, style=style)
+        ax.annotate(label, ((a + m) / 2, -rad * abs(m - a) * 0.5 - 0.2 * np.sign(rad)),
+                    ha="center", fontsize=8, color=color)
+    return ax
