@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import networkx as nx
 import numpy as np
 
 from .algebra import unobservable
@@ -67,6 +68,10 @@ class Term:
     part: str
     """``"event"`` (no degrees of observability given: eq. 4.4), ``"observable"``
     (d_e·α^e of eq. 4.8) or ``"unobservable"`` (d_e^c·ά^e of eq. 4.8)."""
+    path: tuple | None = None
+    """For an unobservable term, the states of a chain of undetected occurrences of
+    the event that realises ά^e[from_state, to_state] (eq. 4.6–4.7: its weakest link
+    is that entry; ``(n,)`` for the identity part); None otherwise."""
 
     def as_dict(self, *, exact: bool = False) -> dict:
         """``{"from_state", "event", "value"}``, the ``step --explain`` entry."""
@@ -115,7 +120,8 @@ def explain_next_state(state, events, degrees=None) -> tuple:
         matrices, parts = events, None
     else:
         d = degrees[:, None, None]
-        seen, unseen = d * events, (1 - d) * unobservable(events)
+        closure = unobservable(events)
+        seen, unseen = d * events, (1 - d) * closure
         matrices = np.maximum(seen, unseen)   # eq. 4.8, as observable_events() computes it
         parts = seen >= unseen
     n = events.shape[-1]
@@ -130,8 +136,26 @@ def explain_next_state(state, events, degrees=None) -> tuple:
         e, frm = divmod(k, n)
         part = "event" if parts is None else ("observable" if parts[e, frm, m] else
                                               "unobservable")
-        out.append(Term(int(frm), int(e), column[k], state[frm], matrices[e, frm, m], part))
+        path = (None if part != "unobservable"
+                else _widest_path(events[e], int(frm), m, closure[e, frm, m]))
+        out.append(Term(int(frm), int(e), column[k], state[frm], matrices[e, frm, m], part,
+                        path))
     return tuple(out)
+
+
+def _widest_path(a, start, end, width):
+    """States of a path start → end whose every transition in ``a`` is ≥ ``width``.
+
+    ά[n, m] of eq. 4.6 is the widest (max-min) path from n to m, so such a path
+    exists; the shortest one is returned.
+    """
+    if start == end:
+        return (start,)
+    g = nx.DiGraph()
+    g.add_nodes_from(range(a.shape[-1]))
+    g.add_edges_from((x, y) for x in range(a.shape[-1]) for y in range(a.shape[-1])
+                     if a[x, y] != 0 and a[x, y] >= width)
+    return tuple(nx.shortest_path(g, start, end))
 
 
 # --- the decision cycle -----------------------------------------------------------------
@@ -311,7 +335,6 @@ def draw_explanation(g, state, terms, *, ax=None, events=None, color="tab:red"):
     it is drawn all the same, dashed).
     """
     import matplotlib.pyplot as plt
-    import networkx as nx
 
     from .plotting import draw_structure
 

@@ -47,6 +47,10 @@ def test_example2_observable_and_unobservable_parts():
     second = explain_next_state(ex.state, ex.events[1:2], ex.degrees[1:2])
     assert (second[0].from_state, second[0].value, second[0].part) == (0, R(8, 100),
                                                                          "unobservable")
+    assert second[0].path == (0,)    # the identity part: no occurrence at all
+    # ṡ¹[1] under eq. 4.8 from state 3 would run 3 → 2 → 1 (ά¹[3, 1] = 0.9, Example 2)
+    third = explain_next_state([R(0), R(0), R(1)], ex.events[:1], [R(0)])
+    assert third[0].path == (2, 1, 0) and third[0].value == R(9, 10)
     # the overall next state [0.504, 0.168, 0.056] (eq. 4.5 after eq. 4.8; see the errata)
     overall = explain_next_state(ex.state, ex.events, ex.degrees)
     assert [t.value for t in overall] == [R(504, 1000), R(168, 1000), R(56, 1000)]
@@ -93,6 +97,16 @@ def _check_terms(g):
             part = (d * g.events[t.event] if t.part == "observable"
                     else (1 - d) * unobservable(g.events[t.event]))
             assert part[t.from_state, m] == t.possibility
+            if t.part == "unobservable":
+                # the chain of undetected occurrences realises ά[n, m] (eq. 4.6–4.7):
+                # it runs from n to m and its weakest link is that entry
+                closure = unobservable(g.events[t.event])[t.from_state, m]
+                p = t.path
+                assert p[0] == t.from_state and p[-1] == m
+                links = [g.events[t.event][x, y] for x, y in zip(p, p[1:])]
+                assert (min(links) if links else 1) == closure
+            else:
+                assert t.path is None
 
 
 @given(fst.automata(max_states=4, max_events=3, exact=True))
