@@ -351,11 +351,11 @@ def draw_explanation(g, state, terms, *, ax=None, events=None, color="tab:red"):
                                     ls=style))
             ax.annotate(label, (a, 0.4), ha="center", fontsize=8, color=color)
             continue
-        rad = 0.35 if m > a else -0.35
         h = nx.DiGraph([(a, m)])
-        nx.draw_networkx_edges(h, pos, [(a, m)], ax=ax, connectionstyle=f"arc3,rad={rad}",
+        nx.draw_networkx_edges(h, pos, [(a, m)], ax=ax, connectionstyle="arc3,rad=0.35",
                                arrows=True, node_size=900, arrowstyle="-|>", width=2.5,
                                edge_color=color, style=style)
-        ax.annotate(label, ((a + m) / 2, -rad * abs(m - a) * 0.5 - 0.2 * np.sign(rad)),
-                    ha="center", fontsize=8, color=color)
+        up = -1 if m > a else 1   # as draw_structure: left to right below, back above
+        ax.annotate(label, ((a + m) / 2, up * (0.175 * abs(m - a) + 0.12)),
+                    ha="center", va="center", fontsize=8, color=color)
     return ax

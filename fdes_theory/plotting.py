@@ -32,7 +32,7 @@ def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap
     for a, b, e in g.edges(data="event"):
         by_pair.setdefault((a, b), []).append(e)
     for (a, b), evs in by_pair.items():
-        rad = 0.0 if a == b else (0.35 if b > a else -0.35)
+        rad = 0.35  # arc3 bends to the right of travel: a → b below when b > a, above when b < a
         text = ",".join(f"α{e + 1}" + ("" if events is None else f"|{float(events[e]):.2g}")
                         for e in sorted(evs))
         if a == b:
@@ -41,7 +41,8 @@ def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap
             continue
         nx.draw_networkx_edges(g, pos, [(a, b)], ax=ax, connectionstyle=f"arc3,rad={rad}",
                                arrows=True, node_size=900, arrowstyle="-|>")
-        ax.annotate(text, ((a + b) / 2, -rad * abs(b - a) * 0.5 + (0.06 if b > a else -0.1)),
+        up = -1 if b > a else 1
+        ax.annotate(text, ((a + b) / 2, up * rad * abs(b - a) * 0.5 + (0.06 if b > a else -0.1)),
                     ha="center", fontsize=8)
     ax.set_xlim(-0.6, n - 0.4)
     ax.set_ylim(-0.7, 0.6)
