@@ -40,6 +40,7 @@ from .structure import event_matrices, reach_structure
 __all__ = [
     "Match",
     "any_structure",
+    "count_structures",
     "greatest_state",
     "reach_family",
     "search",
@@ -232,6 +233,61 @@ def search_patterns(possibility, target, state, *, degree=None, tol=0) -> list[i
     return found
 
 
+def count_structures(possibilities, target, state, *, degrees=None, tol=0) -> int:
+    """How many of all 2^(E·N·N) structures map ``state`` to the overall next state ``target``.
+
+    Exhaustive with pruning, for N ≤ 3: each event's 2^(N·N) patterns give
+    its candidate ṡ^e (eq. 4.4 or 4.8); those exceeding ``target + tol``
+    anywhere cannot take part in the maximum of eq. 4.5 and are dropped; the
+    rest are merged event by event as element-wise maxima, keeping each
+    distinct vector once with the number of pattern combinations behind it.
+    The count is the number of structures whose next state lies within
+    ``tol`` of ``target``.
+
+    Examples
+    --------
+    Example 1 from its printed state: how many structures, besides Fig. 4.2's,
+    give the printed ṡ = [0.63, 0.21, 0.07]?
+
+    >>> from fdes_theory.textbook import EXAMPLE1 as ex
+    >>> count_structures(ex.possibilities, [0.63, 0.21, 0.07], ex.state, tol=1e-9)
+    131072
+    """
+    s = fuzzy_array(state, "state", ndim=1)
+    t = fuzzy_array(target, "target", ndim=1)
+    poss = fuzzy_array(possibilities, "possibilities", ndim=1)
+    n = s.shape[0]
+    if n > 3:
+        raise FDESValueError(f"state: exhaustive structure search is for N ≤ 3, got N = {n}")
+    if t.shape[0] != n:
+        raise FDESValueError(f"target: expected {n} components, got {t.shape[0]}")
+    deg = None if degrees is None else fuzzy_array(degrees, "degrees", ndim=1)
+    if deg is not None and deg.shape[0] != poss.shape[0]:
+        raise FDESValueError(f"degrees: expected one per event ({poss.shape[0]}), "
+                             f"got {deg.shape[0]}")
+    tol = _tol(tol)
+    hi = [v + tol for v in t.tolist()]
+    merged = {(0 * s[0],) * n: 1}      # the empty maximum: every component 0
+    for e in range(poss.shape[0]):
+        counts: dict = {}
+        for code in range(2 ** (n * n)):
+            bits = np.array([(code >> k) & 1 for k in range(n * n)],
+                            dtype=bool).reshape(1, n, n)
+            d = None if deg is None else deg[e:e + 1]
+            v = tuple(max_product(s, _matrix(bits, poss[e:e + 1], d, True)).tolist())
+            if all(x <= h for x, h in zip(v, hi, strict=True)):   # pruning
+                counts[v] = counts.get(v, 0) + 1
+        nxt: dict = {}
+        for u, cu in merged.items():
+            for v, cv in counts.items():
+                w = tuple(max(a, b) for a, b in zip(u, v, strict=True))
+                nxt[w] = nxt.get(w, 0) + cu * cv
+        merged = nxt
+    lo = [v - tol for v in t.tolist()]
+    return sum(c for w, c in merged.items()
+               if all(x >= low for x, low in zip(w, lo, strict=True)))
+
+
 def _stab(intervals):
     """Fewest points hitting every closed interval (greedy by right end).
 
@@ -372,10 +428,12 @@ def textbook_verdicts() -> list[dict]:
                                      state=ex.state, tol=tol3) if m.consistent]
     unknown = [m for m in search(ex.possibilities, t, fam, degrees=ex.degrees, tol=tol3)
                if m.consistent]
+    n_all = count_structures(ex.possibilities, t, ex.state, degrees=ex.degrees, tol=tol3)
     out.append(dict(
-        key="ex2.next_state", explained=bool(known),
-        searched="every reach structure, from Example 1's state and from any state",
-        verdict=("From Example 1's printed state no reach structure gives it"
+        key="ex2.next_state", explained=bool(known) or n_all > 0,
+        searched="all 2^27 structures from Example 1's state; every reach structure from "
+                 "any state",
+        verdict=(f"From Example 1's printed state {n_all} of the 2^27 structures give it"
                  + (f"; from another state it could: {unknown[0].label} with "
                     f"s = {_fmt(unknown[0].state)} (the greatest such state), but the state "
                     f"is printed in Fig. 4.2's labels." if unknown else ", nor from any state.")

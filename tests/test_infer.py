@@ -12,6 +12,7 @@ from fdes_theory.automaton import next_state
 from fdes_theory.errors import FDESError
 from fdes_theory.infer import (
     any_structure,
+    count_structures,
     greatest_state,
     reach_family,
     search,
@@ -169,3 +170,37 @@ def test_example1_float_events_match():
     ms = search(EXAMPLE1.possibilities, PRINTED["ex1.event_next_states"], reach_family(3),
                 state=EXAMPLE1.state, per_event=True, tol=1e-12)
     assert [m.label for m in ms if m.consistent] == ["reach(down=1, up=1)"]
+
+
+@given(st.integers(1, 2).flatmap(lambda n: st.tuples(
+    st.just(n), st.integers(1, 2), fst.fuzzy_arrays((n,), exact=True),
+    fst.fuzzy_arrays((2,), exact=True), fst.fuzzy_arrays((2,), exact=True),
+    st.integers(0, 2 ** (2 * n * n) - 1), st.booleans())))
+@settings(max_examples=25)
+def test_count_structures_agrees_with_brute_force(args):
+    # The pruned count equals the plain enumeration of every structure (N, E ≤ 2, exact),
+    # with and without eq. 4.8; the target is made by one structure, so the count is ≥ 1.
+    from fdes_theory.automaton import next_state as ns
+
+    n, e, s, c, d, code, weighted = args
+    c, d = c[:e], (d[:e] if weighted else None)
+    k = e * n * n
+
+    def structure(code):
+        return np.array([(code >> b) & 1 for b in range(k)], dtype=bool).reshape(e, n, n)
+
+    t = ns(s, event_matrices(structure(code % 2 ** k), c), d)
+    brute = sum(list(ns(s, event_matrices(structure(x), c), d)) == list(t)
+                for x in range(2 ** k))
+    assert brute >= 1
+    assert count_structures(c, t, s, degrees=d) == brute
+
+
+def test_count_structures_example1_and_2():
+    # §4.3.1: from s = [0.4, 0.7, 0.2], ṡ = [0.63, 0.21, 0.07] (Example 1) has exactly the
+    # structures whose edges into each state keep its printed term the largest:
+    # 2^8 · 2^6 · 2^3 of them. Example 2's printed ṡ = [0.504, 0.168, 0.12] has none (eq. 4.8).
+    assert count_structures(EXAMPLE1.possibilities, PRINTED["ex1.next_state"], EXAMPLE1.state,
+                            tol=1e-9) == 2 ** 17
+    assert count_structures(EXAMPLE1.possibilities, PRINTED["ex2.next_state"], EXAMPLE1.state,
+                            degrees=EXAMPLE1.degrees, tol=5e-4) == 0
