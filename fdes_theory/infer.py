@@ -17,12 +17,15 @@ t. The max-product is monotone in s, and with a tolerance the same holds with
 printed vectors from one state (say ṡ¹, ṡ², ṡ³) are one equation whose
 columns are stacked side by side.
 
-Structures are searched in two ways: the reach family of the thesis's
-diagrams (:func:`~fdes_theory.structure.reach_structure` with every ``down``
-and ``up``), and every structure at all, for which the question has a closed
-form (:func:`any_structure`): a positive component t must equal some state
-membership times some event's possibility, so the numbers ``t / c_e`` must be
-at most 1 and take at most N distinct values.
+Structures are searched in three ways: the reach family of the thesis's
+diagrams (:func:`search` over :func:`reach_family`, every ``down`` and
+``up``); every structure at all from a known state, exhaustively with pruning
+for N ≤ 3 (:func:`search_patterns` per event, :func:`count_structures` for
+the overall next state); and every structure at all from an unknown state,
+where the question has a closed form (:func:`any_structure`): a positive
+component t must equal some state membership times some event's
+possibility, so the numbers ``t / c_e`` must be at most 1 and take at most N
+distinct values.
 """
 
 from __future__ import annotations
