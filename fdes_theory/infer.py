@@ -68,7 +68,8 @@ def greatest_state(matrix, target, *, tol=0):
 
     ``matrix`` is N×K and ``target`` has K components (stack several
     equations from the same state side by side). Exact input with ``tol=0``
-    decides exactly.
+    decides exactly; with floats give a small ``tol`` (``t / a · a`` may round
+    below t).
 
     Examples
     --------

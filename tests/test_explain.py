@@ -6,6 +6,7 @@ max-product is larger, and a component is unexplained (None) exactly when it is 
 """
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ from hypothesis import strategies as st
 from fdes_theory import strategies as fst
 from fdes_theory.algebra import unobservable
 from fdes_theory.automaton import next_state, observable_events
-from fdes_theory.behavior import des, initial_state
+from fdes_theory.behavior import arbitration, des, initial_state
 from fdes_theory.cli import main
 from fdes_theory.errors import FDESError
 from fdes_theory.explain import explain_decision, explain_next_state
@@ -153,10 +154,11 @@ def _check_decision(mod, state, z, angles):
 
 
 @given(fst.modulators(max_behaviors=3, max_states=3, max_sensors=2), st.data(),
-       st.sampled_from(["fdes", "des"]))
+       st.sampled_from(["fdes", "des", "arbitration", "max"]))
 @settings(max_examples=30)
 def test_decision_explanation_reproduces_decide(mod, data, kind):
-    mod = des(mod) if kind == "des" else mod
+    mod = {"des": des, "arbitration": arbitration,
+           "max": lambda m: replace(m, combine="max"), "fdes": lambda m: m}[kind](mod)
     state = initial_state(mod)
     for _ in range(2):
         z, angles = data.draw(fst.readings(mod))

@@ -204,3 +204,19 @@ def test_count_structures_example1_and_2():
                             tol=1e-9) == 2 ** 17
     assert count_structures(EXAMPLE1.possibilities, PRINTED["ex2.next_state"], EXAMPLE1.state,
                             degrees=EXAMPLE1.degrees, tol=5e-4) == 0
+
+
+@given(fst.reach_structures(max_states=4), st.data())
+@settings(max_examples=30)
+def test_search_finds_the_reach_structure_that_made_the_numbers(g, data):
+    # Completeness over the reach family: numbers made by a reach structure from some state
+    # are explained by that structure (its label is among the consistent ones), exactly.
+    n = g.number_of_nodes()
+    s = data.draw(fst.fuzzy_arrays((n,), exact=True))
+    c = data.draw(fst.fuzzy_arrays((n,), exact=True))
+    t = next_state(s, event_matrices(g, c))
+    fam = reach_family(n)
+    same = [label for label, h in fam if (patterns(h) == patterns(g)).all()]
+    ok = {m.label for m in search(c, t, fam) if m.consistent}
+    assert set(same) <= ok
+    assert same  # reach_structures() draws members of the family
