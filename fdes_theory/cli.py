@@ -6,7 +6,8 @@ event, and the observability and controllability when L and W are given;
 ``--explain`` adds the maximising term of each next-state component.
 
 ``nav --chapter {3,5} --case N --coordinator NAME --seed S [--json] [--plot FILE]``
-runs one simulated navigation episode and prints its metrics (§5.5).
+runs one simulated navigation episode and prints its metrics (§5.5);
+``--why K`` adds why the winner of decision cycle K won (Chapter 5).
 
 ``reproduce table-5.1 --trials T --seed S [--json]`` runs every case and
 coordinator of Table 5.1 over T seeded trials.
@@ -51,6 +52,8 @@ def _parser() -> argparse.ArgumentParser:
     n.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
     n.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
     n.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    n.add_argument("--why", type=int, metavar="K", default=None,
+                   help="chapter 5: explain why the winner of decision cycle K (0-based) won")
     r = sub.add_parser("reproduce", help="reproduce a table of the thesis over seeded trials")
     r.add_argument("table", choices=("table-5.1",))
     r.add_argument("--trials", type=int, default=3)
@@ -117,12 +120,22 @@ def _nav(args) -> int:
         raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
     if args.seed < 0:
         raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    if args.why is not None and (args.chapter != 5 or args.coordinator == "unmodulated"
+                                 or args.why < 0):
+        raise FDESError("--why: expected a cycle number >= 0 with a chapter 5 coordinator "
+                        "other than unmodulated")
     scenario = case(args.chapter, args.case)
-    ep = run_episode(scenario, controller(args.chapter, args.coordinator), args.seed,
-                     time_limit_s=args.time_limit)
+    ep = run_episode(scenario, controller(args.chapter, args.coordinator,
+                                          trace=args.why is not None),
+                     args.seed, time_limit_s=args.time_limit)
+    if args.why is not None and args.why >= len(ep.trace):
+        raise FDESError(f"--why: the episode has {len(ep.trace)} decision cycles "
+                        f"(0…{len(ep.trace) - 1}), got {args.why}")
     doc = {"chapter": args.chapter, "case": args.case, "coordinator": args.coordinator,
            "seed": args.seed, **{k: (None if isinstance(v, float) and v != v else v)
                                  for k, v in ep.metrics.items()}}
+    if args.why is not None:
+        doc["why"] = ep.trace[args.why].summary()
     if args.plot:
         from .plotting import plot_episode
 

@@ -6,6 +6,7 @@ max-product is larger, and a component is unexplained (None) exactly when it is 
 """
 
 import json
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -246,3 +247,25 @@ def test_nav_trace_explains_every_cycle_without_changing_the_run():
         assert [b.beta for b in x.behaviors] == list(beta)
     assert controller(5, "unmodulated", trace=True).explain(None, None, None, None, None,
                                                              None) is None
+
+
+def test_cli_nav_why(capsys):
+    code = main(["nav", "--chapter", "5", "--case", "1", "--coordinator", "des", "--seed", "0",
+                 "--time-limit", "1", "--why", "2", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0 and err == ""
+    assert json.loads(out)["why"].startswith("winner ")
+
+
+@pytest.mark.parametrize("argv, pattern", [
+    (["--chapter", "3", "--case", "1", "--coordinator", "fuzzy", "--why", "0"], "--why"),
+    (["--chapter", "5", "--case", "1", "--coordinator", "unmodulated", "--why", "0"], "--why"),
+    (["--chapter", "5", "--case", "1", "--coordinator", "fdes", "--why", "-1"], "--why"),
+    (["--chapter", "5", "--case", "1", "--coordinator", "fdes", "--why", "100000"],
+     r"--why: the episode has \d+ decision cycles"),
+])
+def test_cli_nav_why_bad(capsys, argv, pattern):
+    code = main(["nav", *argv, "--time-limit", "0.5"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert re.search(pattern, err)
