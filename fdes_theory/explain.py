@@ -31,7 +31,6 @@ from .automaton import _check_model, normalize
 from .behavior import (
     Decision,
     _behavior_events,
-    _check_inputs,
     combine_outputs,
     deactivating_events,
     decide,
@@ -278,8 +277,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
     >>> print(x.summary().splitlines()[0][:58])
     winner B3: its prediction peaks in state 3 (0.471), the hi
     """
-    d = decide(modulator, state, readings, angles)
-    _check_inputs(modulator, state, readings)
+    d = decide(modulator, state, readings, angles)   # validates every input
     angles = np.asarray(angles, dtype=float)
     crisp = modulator.crisp
     behaviors = []
