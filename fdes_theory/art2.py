@@ -173,7 +173,7 @@ class ART2:
         return Resonance(j, False, m)
 
     def learn(self, pattern) -> Resonance:
-        """Present a pattern and learn it: fast learning in the resonating category, or a new one."""
+        """Present a pattern and learn it (fast learning): its resonating category or a new one."""
         s = self._input(pattern)
         j, m = self._search(s)
         new = j is None
