@@ -10,6 +10,10 @@ runs one simulated navigation episode and prints its metrics (§5.5).
 ``reproduce table-5.1 --trials T --seed S [--json]`` runs every case and
 coordinator of Table 5.1 over T seeded trials.
 
+``attention --experiment {1,2,3} --seed S [--json] [--frames DIR]`` runs one
+visual-attention experiment of §7.4.3 and prints one line (or JSON entry) per
+decision cycle; ``--frames`` writes the camera images as PNG files.
+
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
 
@@ -54,6 +58,14 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
     r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
+    a = sub.add_parser("attention", help="one visual-attention experiment (Chapter 7)")
+    a.add_argument("--experiment", type=int, choices=(1, 2, 3), required=True)
+    a.add_argument("--seed", type=int, default=0)
+    a.add_argument("--json", action="store_true",
+                   help="print {\"cycles\": [...]} with one entry per decision cycle")
+    a.add_argument("--frames", metavar="DIR", help="write the camera images into DIR")
+    a.add_argument("--force", action="store_true",
+                   help="write into DIR even if it holds files this command did not create")
     return p
 
 
@@ -137,6 +149,28 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _attention(args) -> int:
+    from .apps.attention import run_experiment
+    from .apps.frames import check_frames_dir, write_frames
+
+    if args.seed < 0:
+        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    if args.frames:
+        check_frames_dir(args.frames, force=args.force)
+    run = run_experiment(args.experiment, args.seed, keep_frames="all" if args.frames else ())
+    if args.frames:
+        write_frames(args.frames, run.frames)
+    if args.json:
+        print(json.dumps({"cycles": [r.as_json() for r in run.records]}))
+    else:
+        print("cycle  attended  object        weight  Oa     Ca     pan_deg  tilt_deg  bias")
+        for r in run.records:
+            att = "-" if r.attended is None else str(r.attended)
+            print(f"{r.cycle:5d}  {att:>8}  {r.attended_name or '-':<12}  {r.weight:6.3f}  "
+                  f"{r.Oa:5.3f}  {r.Ca:5.3f}  {r.pan_deg:7.2f}  {r.tilt_deg:8.2f}  {r.bias}")
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -144,6 +178,8 @@ def main(argv=None) -> int:
             return _nav(args)
         if args.command == "reproduce":
             return _reproduce(args)
+        if args.command == "attention":
+            return _attention(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact)
     except FDESError as exc:
         sys.stderr.write(f"error: {exc}\n")

@@ -266,3 +266,49 @@ def test_bad_input(tmp_path, capsys, content, argv, pattern):
 def test_bad_input_as_a_user_runs_it(tmp_path, content, argv, pattern):
     code, out, err = spawn(*command_line(tmp_path, content, argv), cwd=tmp_path)
     assert_one_error_line(code, out, err, pattern)
+
+
+# --- attention (Chapter 7) -----------------------------------------------------------------
+
+ATTENTION_KEYS = {"attended", "weight", "Oa", "Ca", "pan_deg", "tilt_deg"}
+
+
+def test_attention_json_has_one_entry_per_decision_cycle(capsys):
+    code, out, err = call(["attention", "--experiment", "1", "--seed", "0", "--json"], capsys)
+    assert code == 0 and err == ""
+    cycles = json.loads(out)["cycles"]
+    assert len(cycles) == 30 and all(set(c) == ATTENTION_KEYS for c in cycles)
+    assert isinstance(cycles[0]["attended"], int)
+    again = call(["attention", "--experiment", "1", "--seed", "0", "--json"], capsys)[1]
+    assert again == out
+
+
+def test_attention_frames_and_the_directory_guard(tmp_path, capsys):
+    d = tmp_path / "frames"
+    code, out, _ = call(["attention", "--experiment", "1", "--seed", "1", "--frames", d], capsys)
+    assert code == 0 and out.splitlines()[0].startswith("cycle")
+    assert sorted(p.name for p in d.glob("*.png"))[:2] == ["frame_000.png", "frame_001.png"]
+    assert len(list(d.glob("*.png"))) == 30
+    # our own directory can be written again
+    assert call(["attention", "--experiment", "1", "--seed", "1", "--frames", d], capsys)[0] == 0
+    (d / "notes.txt").write_text("mine")
+    code, out, err = call(["attention", "--experiment", "1", "--frames", d], capsys)
+    assert_one_error_line(code, out, err, r"--frames: .* did not write \(notes\.txt\).*--force")
+    assert call(["attention", "--experiment", "1", "--frames", d, "--force"], capsys)[0] == 0
+    assert (d / "notes.txt").read_text() == "mine"
+
+
+@pytest.mark.parametrize(("argv", "pattern"), [
+    (["attention", "--experiment", "4"], r"argument --experiment: invalid choice: 4"),
+    (["attention"], r"required: --experiment"),
+    (["attention", "--experiment", "1", "--seed", "-1"], r"--seed: expected a whole number"),
+])
+def test_attention_bad_arguments(argv, pattern, capsys):
+    assert_one_error_line(*call(argv, capsys), pattern)
+
+
+def test_attention_frames_must_be_a_directory(tmp_path, capsys):
+    f = tmp_path / "file.png"
+    f.write_bytes(b"x")
+    code, out, err = call(["attention", "--experiment", "1", "--frames", f], capsys)
+    assert_one_error_line(code, out, err, r"--frames: .* is not a directory")
