@@ -203,7 +203,10 @@ def detect(image, *, threshold: float = 0.75, min_area: int = 50) -> tuple[Detec
     labels, n = segment(mask, min_area=min_area)
     if n == 0:
         return ()
-    hsi = rgb_to_hsi(rgb)
+    # HSI where it is needed: hue and saturation on the object pixels, intensity everywhere
+    hsi = np.zeros(rgb.shape)
+    hsi[..., 2] = rgb.sum(axis=-1) / 3.0
+    hsi[mask] = rgb_to_hsi(rgb[mask][:, None, :])[:, 0, :]
     grad = _gradient_strength(hsi[..., 2])
     background = ~mask
     out = []

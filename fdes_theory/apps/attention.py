@@ -421,7 +421,7 @@ class Experiment:
     reset_after_learning: bool = False
 
 
-RED_DISC = SceneObject("red disc", "disc", 13.0, -7.0, 16.0, 16.0, (205, 35, 40))
+RED_DISC = SceneObject("red disc", "disc", 13.0, -7.0, 16.0, 16.0, (205, 45, 35))
 YELLOW_CARD = SceneObject("yellow card", "box", -15.0, 5.0, 12.0, 9.0, (245, 215, 50))
 
 
@@ -439,7 +439,7 @@ def experiment(number: int, params: AttentionParams = CH7) -> Experiment:
     if number == 2:
         return Experiment(2, (RED_DISC, YELLOW_CARD), 45)
     if number == 3:
-        red = SceneObject("red box", "box", 0.0, -4.0, 14.0, 10.0, (190, 30, 35),
+        red = SceneObject("red box", "box", 0.0, -4.0, 14.0, 10.0, (190, 42, 30),
                           texture="stripes", texture_period_deg=2.0, texture_depth=0.12)
         yellow = SceneObject("yellow card", "box", -14.0, 2.0, 10.0, 7.0, (245, 215, 50),
                              appears_at=22)

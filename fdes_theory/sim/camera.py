@@ -166,22 +166,30 @@ def render(objects, pan_deg: float, tilt_deg: float, rng: np.random.Generator, *
     el = tilt_deg - (np.arange(h) - (h - 1) / 2) * k           # (H,)
     img = np.ones((h, w, 3))
     for o in objs:
-        dx = (az[None, :] - o.az_deg) / (o.width_deg / 2)
-        dy = (el[:, None] - o.el_deg) / (o.height_deg / 2)
+        # paint only the object's bounding box (the columns and rows it can cover)
+        cols = np.flatnonzero(np.abs(az - o.az_deg) <= o.width_deg / 2)
+        rows = np.flatnonzero(np.abs(el - o.el_deg) <= o.height_deg / 2)
+        if cols.size == 0 or rows.size == 0:
+            continue
+        c0, c1, r0, r1 = cols[0], cols[-1] + 1, rows[0], rows[-1] + 1
+        a, e = az[c0:c1], el[r0:r1]
+        dx = (a[None, :] - o.az_deg) / (o.width_deg / 2)
+        dy = (e[:, None] - o.el_deg) / (o.height_deg / 2)
         if o.shape == "disc":
             inside = dx ** 2 + dy ** 2 <= 1.0
         else:
             inside = (np.abs(dx) <= 1.0) & (np.abs(dy) <= 1.0)
-        colour = np.broadcast_to(np.asarray(o.rgb, float) / 255.0, (h, w, 3))
+        colour = np.broadcast_to(np.asarray(o.rgb, float) / 255.0, (*inside.shape, 3))
         if o.texture != "none" and o.texture_depth > 0:
-            phase_x = np.floor((az[None, :] - o.az_deg) / (o.texture_period_deg / 2))
+            phase_x = np.floor((a[None, :] - o.az_deg) / (o.texture_period_deg / 2))
             if o.texture == "stripes":
-                dark = (phase_x % 2 == 1) & np.ones((h, 1), bool)
+                dark = (phase_x % 2 == 1) & np.ones((inside.shape[0], 1), bool)
             else:
-                phase_y = np.floor((el[:, None] - o.el_deg) / (o.texture_period_deg / 2))
+                phase_y = np.floor((e[:, None] - o.el_deg) / (o.texture_period_deg / 2))
                 dark = (phase_x + phase_y) % 2 == 1
             colour = colour * np.where(dark, 1.0 - o.texture_depth, 1.0)[..., None]
-        img = np.where(inside[..., None], colour, img)
+        box = img[r0:r1, c0:c1]
+        box[inside] = colour[inside]
     gain = 1.0 + spec.illumination_sd * rng.standard_normal()
     img = img * gain + spec.noise_sd * rng.standard_normal(img.shape)
     if rng.random() < spec.glare_probability:
