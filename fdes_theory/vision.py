@@ -27,6 +27,7 @@ __all__ = [
     "detect",
     "features",
     "foreground",
+    "gradient_strength",
     "rgb_to_hsi",
     "segment",
 ]
@@ -124,8 +125,17 @@ def segment(mask, *, min_area: int = 50) -> tuple[np.ndarray, int]:
     return new_id[labels], int(keep.sum())
 
 
-def _gradient_strength(intensity: np.ndarray) -> np.ndarray:
-    """|∇I| from Sobel derivatives, scaled to [0, 1] (a unit step gives 1)."""
+def gradient_strength(intensity: np.ndarray) -> np.ndarray:
+    """|∇I| from Sobel derivatives, scaled to [0, 1] (a unit step gives 1).
+
+    Examples
+    --------
+    >>> step = np.zeros((3, 4)); step[:, 2:] = 1.0
+    >>> gradient_strength(step)[1].tolist()
+    [0.0, 1.0, 1.0, 0.0]
+    """
+    if not (isinstance(intensity, np.ndarray) and intensity.ndim == 2):
+        raise FDESTypeError("intensity: expected a 2-D numpy array")
     gx = ndimage.sobel(intensity, axis=1, mode="nearest") / 4.0
     gy = ndimage.sobel(intensity, axis=0, mode="nearest") / 4.0
     return np.clip(np.hypot(gx, gy), 0.0, 1.0)
@@ -154,7 +164,7 @@ def features(hsi: np.ndarray, gradient: np.ndarray, object_mask: np.ndarray,
 
     >>> img = np.full((60, 60, 3), 255, np.uint8); img[5:55, 5:55] = (255, 0, 0)
     >>> hsi = rgb_to_hsi(img); obj = foreground(img)
-    >>> features(hsi, _gradient_strength(hsi[..., 2]), obj, ~obj).round(4).tolist()
+    >>> features(hsi, gradient_strength(hsi[..., 2]), obj, ~obj).round(4).tolist()
     [1.0, 0.3333, 0.0, 0.6667, 0.0, 0.25]
     """
     obj = object_mask
@@ -207,7 +217,7 @@ def detect(image, *, threshold: float = 0.75, min_area: int = 50) -> tuple[Detec
     hsi = np.zeros(rgb.shape)
     hsi[..., 2] = rgb.sum(axis=-1) / 3.0
     hsi[mask] = rgb_to_hsi(rgb[mask][:, None, :])[:, 0, :]
-    grad = _gradient_strength(hsi[..., 2])
+    grad = gradient_strength(hsi[..., 2])
     background = ~mask
     out = []
     for k, sl in enumerate(ndimage.find_objects(labels), start=1):

@@ -20,7 +20,7 @@ from fdes_theory.vision import (
     rgb_to_hsi,
     segment,
 )
-from fdes_theory.vision import _gradient_strength as gradient
+from fdes_theory.vision import gradient_strength as gradient
 
 # §7.4.1: hue runs red (0) → yellow → green → cyan → blue → magenta; S and I in [0, 1].
 COLOURS = [  # rgb, (H, S, I)
@@ -153,7 +153,32 @@ def test_camera_frames_segment_into_the_scene_objects():
     assert d.area_px == pytest.approx(side.prod(), rel=0.05)
 
 
+def test_frames_are_seeded_and_glare_is_a_white_band():
+    obj = SceneObject("disc", "disc", 0.0, 0.0, 30.0, 30.0, (200, 40, 30))
+    a = Camera().render([obj], np.random.default_rng(5))
+    b = Camera().render([obj], np.random.default_rng(5))
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, Camera().render([obj], np.random.default_rng(6)))
+    glare = Camera(CameraSpec(glare_probability=1.0)).render([obj], np.random.default_rng(5))
+    white_cols = np.flatnonzero((glare == 255).all(axis=(0, 2)))
+    assert len(white_cols) == CameraSpec().glare_width_px
+    assert np.ptp(white_cols) == len(white_cols) - 1          # one contiguous band
+
+
+def test_the_camera_clamps_to_its_limits():
+    cam = Camera()
+    cam.move_by(500.0, -500.0)
+    assert (cam.pan_deg, cam.tilt_deg) == (90.0, -30.0)
+
+
 @pytest.mark.parametrize(("call", "match"), [
+    (lambda: SceneObject("x", "star", 0, 0, 1, 1, (0, 0, 0)), "shape: expected one of"),
+    (lambda: SceneObject("x", "box", 0, 0, 0, 1, (0, 0, 0)), "width_deg: expected a number >"),
+    (lambda: SceneObject("x", "box", 0, 0, 1, 1, (0, 0, 256)), "rgb: expected three integers"),
+    (lambda: CameraSpec(fov_deg=0), "fov_deg: expected a number >"),
+    (lambda: CameraSpec(glare_probability=2), "glare_probability: expected a number ≤ 1"),
+    (lambda: Camera().render([], rng=0), "rng: expected a numpy.random.Generator"),
+    (lambda: Camera().render(["box"], np.random.default_rng(0)), r"objects\[0\]: expected"),
     (lambda: rgb_to_hsi(np.zeros((2, 2))), "image: expected an .H, W, 3. RGB array"),
     (lambda: rgb_to_hsi([[[0, 0, 0]]]), "image: expected an .H, W, 3. numpy array"),
     (lambda: rgb_to_hsi(np.full((1, 1, 3), 2.0)), r"image: expected float pixels in \[0, 1\]"),

@@ -25,7 +25,7 @@ from ..algebra import max_product
 from ..art2 import ART2, ART2Params
 from ..automaton import controllability, normalize, observability
 from ..behavior import arbitrate, combine_outputs, deactivating_events, defuzzify
-from ..errors import FDESValueError, count, real_array
+from ..errors import FDESTypeError, FDESValueError, count, real_array
 from ..membership import memberships, partition
 from ..sim.camera import Camera, CameraSpec, SceneObject
 from ..structure import (
@@ -50,6 +50,7 @@ __all__ = [
     "experiment",
     "inconsistency",
     "membership_functions",
+    "name_at",
     "run_experiment",
     "saliency",
     "sensor_structures",
@@ -263,7 +264,8 @@ class AttentionSystem:
 
     def __init__(self, params: AttentionParams = CH7):
         if not isinstance(params, AttentionParams):
-            raise FDESValueError("params: expected an AttentionParams")
+            raise FDESTypeError(f"params: expected an AttentionParams, "
+                                f"got {type(params).__name__}")
         self.params = params
         self._model = _model(params)
         self.ltm = ART2(6, params.art2)
@@ -319,7 +321,8 @@ class AttentionSystem:
         dets = tuple(detections)
         for k, d in enumerate(dets):
             if not isinstance(d, Detection):
-                raise FDESValueError(f"detections[{k}]: expected a vision.Detection")
+                raise FDESTypeError(f"detections[{k}]: expected a vision.Detection, "
+                                    f"got {type(d).__name__}")
         if not dets:
             self.table = []
             return {"attended": None, "tracks": (), "weight": 0.0, "Oa": 0.0, "Ca": 0.0,
@@ -478,7 +481,8 @@ class ExperimentRun:
         return np.array([getattr(r, key) for r in self.records], dtype=float)
 
 
-def _name_at(objects, cam: Camera, centroid) -> str | None:
+def name_at(objects, cam: Camera, centroid) -> str | None:
+    """The scene object seen at a pixel (within 0.75 of its half-size), for evaluation."""
     az, el = cam.direction_of(*centroid)
     best, dist = None, np.inf
     for o in objects:
@@ -511,7 +515,7 @@ def run_experiment(number: int, seed: int, *, params: AttentionParams = CH7,
         dets = detect(frame, threshold=params.threshold, min_area=params.min_area_px)
         cue = next((c for c in exp.cues if c.start <= k < c.start + params.cue_cycles), None)
         r = system.cycle(dets, camera=(cam.pan_deg, cam.tilt_deg), cue=cue)
-        name = None if r["index"] is None else _name_at(visible, cam, dets[r["index"]].centroid)
+        name = None if r["index"] is None else name_at(visible, cam, dets[r["index"]].centroid)
         records.append(CycleRecord(k, r["tracks"], r["attended"], name, r["weight"], r["Oa"],
                                    r["Ca"], r["pan_deg"], r["tilt_deg"], r["bias"],
                                    system.ltm.n_categories, r["learning"], cam.pan_deg,

@@ -101,6 +101,24 @@ class CameraSpec:
     glare_probability: float = 0.03
     glare_width_px: int = 6
 
+    def __post_init__(self):
+        real(self.fov_deg, "fov_deg", low=0, strict_low=True, high=180)
+        for name in ("width_px", "height_px", "glare_width_px"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise FDESValueError(f"{name}: expected a whole number ≥ 1, got {v!r}")
+        if self.glare_width_px >= self.width_px:
+            raise FDESValueError(f"glare_width_px: expected fewer than width_px = "
+                                 f"{self.width_px}, got {self.glare_width_px}")
+        for name in ("pan_limits_deg", "tilt_limits_deg"):
+            lim = getattr(self, name)
+            if not (isinstance(lim, tuple) and len(lim) == 2 and
+                    real(lim[0], name) <= real(lim[1], name)):
+                raise FDESValueError(f"{name}: expected (low, high) in degrees, got {lim!r}")
+        real(self.noise_sd, "noise_sd", low=0)
+        real(self.illumination_sd, "illumination_sd", low=0)
+        real(self.glare_probability, "glare_probability", low=0, high=1)
+
     @property
     def deg_per_px(self) -> float:
         return self.fov_deg / self.width_px
