@@ -17,7 +17,7 @@ tolerances), used for all three experiments.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -458,8 +458,6 @@ def experiment(number: int, params: AttentionParams = CH7) -> Experiment:
 
 def _clean_features(obj: SceneObject, params: AttentionParams) -> np.ndarray:
     """The features of an object seen alone at the image centre, without noise (a user's cue)."""
-    from dataclasses import replace
-
     spec = replace(params.camera, noise_sd=0.0, illumination_sd=0.0, glare_probability=0.0)
     centred = replace(obj, az_deg=0.0, el_deg=0.0, appears_at=0)
     frame = Camera(spec).render([centred], np.random.default_rng(0))
@@ -493,13 +491,21 @@ def name_at(objects, cam: Camera, centroid) -> str | None:
 
 
 def run_experiment(number: int, seed: int, *, params: AttentionParams = CH7,
-                   keep_frames=(), cycles: int | None = None) -> ExperimentRun:
+                   keep_frames=(), cycles: int | None = None,
+                   cues: tuple | None = None) -> ExperimentRun:
     """Run experiment 1, 2 or 3 of §7.4.3 with a seeded camera.
 
     ``keep_frames`` lists the cycles whose frame is returned (``"all"`` for
-    every one); ``cycles`` shortens the run.
+    every one); ``cycles`` shortens the run; ``cues`` replaces the
+    experiment's working-memory cues (a tuple of :class:`Cue`).
     """
     exp = experiment(number, params)
+    if cues is not None:
+        cues = tuple(cues)
+        for k, c in enumerate(cues):
+            if not isinstance(c, Cue):
+                raise FDESTypeError(f"cues[{k}]: expected a Cue, got {type(c).__name__}")
+        exp = replace(exp, cues=cues)
     seed = count(seed, "seed")
     n = exp.cycles if cycles is None else count(cycles, "cycles", least=1)
     rng = np.random.default_rng(seed)
