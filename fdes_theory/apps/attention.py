@@ -230,6 +230,8 @@ class CycleRecord:
     bias: str
     """Which bias selected the candidates: none, novelty, feature or location."""
     n_categories: int
+    n_learned: int
+    """How many ART2 categories have been learned ``learn_cycles`` times (after the cycle)."""
     learning: bool
     """True if the LTM learned the attended object in this cycle."""
     camera_pan_deg: float
@@ -524,7 +526,8 @@ def run_experiment(number: int, seed: int, *, params: AttentionParams = CH7,
         name = None if r["index"] is None else name_at(visible, cam, dets[r["index"]].centroid)
         records.append(CycleRecord(k, r["tracks"], r["attended"], name, r["weight"], r["Oa"],
                                    r["Ca"], r["pan_deg"], r["tilt_deg"], r["bias"],
-                                   system.ltm.n_categories, r["learning"], cam.pan_deg,
+                                   system.ltm.n_categories, system.n_learned, r["learning"],
+                                   cam.pan_deg,
                                    cam.tilt_deg))
         cam.move_by(r["pan_deg"], r["tilt_deg"])
         if exp.reset_after_learning and not reset_done and system.n_learned > 0:
