@@ -234,6 +234,30 @@ def test_a_location_cue_selects_the_object_nearest_to_a_direction():
     assert r["bias"] == "location" and r["index"] == 1
 
 
+detections = st.lists(
+    st.tuples(st.floats(0, 319), st.floats(0, 239),
+              st.lists(st.floats(0, 1), min_size=6, max_size=6)),
+    min_size=1, max_size=4)
+
+
+@given(detections, st.integers(1, 3))
+def test_measures_are_fuzzy_and_commands_stay_between_the_objects(objs, cycles):
+    """O_a, C_a and β lie in [0, 1]; eq. 7.1–7.2 average unit vectors with weights β ≥ 0,
+    so the command lies between the smallest and largest ∠A_i, scaled by O_a C_a ≤ 1."""
+    sys_ = AttentionSystem()
+    dets = [Detection(k + 1, (x, y), 500, np.array(z)) for k, (x, y, z) in enumerate(objs)]
+    pan = [63 / 320 * (x - 159.5) for x, _, _ in objs]
+    tilt = [63 / 240 * (119.5 - y) for _, y, _ in objs]
+    for _ in range(cycles):
+        r = sys_.cycle(dets)
+        for key in ("Oa", "Ca", "weight"):
+            assert 0 <= r[key] <= 1
+        oc = r["Oa"] * r["Ca"]
+        for got, angles in ((r["pan_deg"], pan), (r["tilt_deg"], tilt)):
+            lo, hi = oc * min(angles), oc * max(angles)
+            assert lo - 1e-9 <= got <= hi + 1e-9
+
+
 def test_no_object_no_command():
     r = AttentionSystem().cycle([])
     assert r["attended"] is None and r["pan_deg"] == r["tilt_deg"] == 0.0
