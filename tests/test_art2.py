@@ -95,3 +95,18 @@ def test_a_lower_vigilance_merges_what_a_higher_one_separates():
 def test_bad_input_is_reported_by_name(make, match):
     with pytest.raises(FDESError, match=match):
         make()
+
+
+@given(vectors)
+def test_f1_settles_at_the_fixed_point_of_its_equations(z):
+    """Without an F2 winner: u = v/‖v‖, v = f(x) + b f(q), x = w/‖w‖, w = I + a u, q = u/‖u‖
+    (Carpenter & Grossberg 1987, the F1 equations at equilibrium)."""
+    net = ART2(6)
+    P = net.params
+    u, p = net._f1(z, np.zeros(6))
+    unit = lambda v: v / np.linalg.norm(v)  # noqa: E731
+    f = lambda s: np.where(s >= P.theta, s, 0.0)  # noqa: E731
+    x = unit(z + P.a * u)
+    v = f(x) + P.b * f(unit(p))
+    assert np.allclose(u, unit(v), atol=1e-6)
+    assert np.array_equal(p, u)

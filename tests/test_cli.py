@@ -312,3 +312,11 @@ def test_attention_frames_must_be_a_directory(tmp_path, capsys):
     f.write_bytes(b"x")
     code, out, err = call(["attention", "--experiment", "1", "--frames", f], capsys)
     assert_one_error_line(code, out, err, r"--frames: .* is not a directory")
+
+
+def test_attention_as_a_user_runs_it_gives_the_same_numbers(tmp_path, capsys):
+    code, out, err = spawn("attention", "--experiment", "1", "--seed", "3", "--json",
+                           cwd=tmp_path)
+    assert code == 0 and err == ""
+    inproc = call(["attention", "--experiment", "1", "--seed", "3", "--json"], capsys)[1]
+    assert json.loads(out) == json.loads(inproc)
