@@ -6,7 +6,7 @@ camera's home position) and its angular size. The camera has a 63° horizontal
 field of view (the Bumblebee of §7.4.2) and renders 320 × 240 RGB frames with
 square pixels (63°/320 per pixel both ways, so the vertical field is 47.25°)
 for its current pan and tilt. Directions map linearly to pixels (the
-small-angle model that eq. 7.x's FV/WFV · D also assumes).
+small-angle model that §7.4.2's ∠A = FV/WFV · D also assumes).
 
 Each frame gets a small illumination change (a gain drawn per frame), pixel
 noise, and, with a small probability, a glare stripe: a bright vertical band
