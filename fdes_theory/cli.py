@@ -7,8 +7,12 @@ event, and the observability and controllability when L and W are given.
 ``nav --chapter {3,5} --case N --coordinator NAME --seed S [--json] [--plot FILE]``
 runs one simulated navigation episode and prints its metrics (§5.5).
 
-``reproduce table-5.1 --trials T --seed S [--json]`` runs every case and
-coordinator of Table 5.1 over T seeded trials.
+``reproduce table-5.1 --trials T --seed S [--json] [--workers W] [--scheduler ADDR]``
+runs every case and coordinator of Table 5.1 over T seeded trials, on W local
+processes or a Dask cluster (the same table either way).
+
+``bench [--json] [--quick]`` times one decision cycle, the naive baseline, the
+batched engine and one episode (medians; the suite is benchmarks/suite.py of the source tree).
 
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
@@ -54,6 +58,13 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
     r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
+    r.add_argument("--workers", type=int, default=None,
+                   help="local worker processes (default: every core; 1: no subprocesses)")
+    r.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run the trials on the Dask cluster at ADDRESS (tcp://host:port)")
+    b = sub.add_parser("bench", help="time the engine against a straightforward baseline")
+    b.add_argument("--json", action="store_true", help="print the medians as one JSON object")
+    b.add_argument("--quick", action="store_true", help="fewer repetitions (noisier figures)")
     return p
 
 
@@ -123,7 +134,10 @@ def _reproduce(args) -> int:
 
     if args.seed < 0:
         raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
-    rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit)
+    if args.workers is not None and args.workers < 1:
+        raise FDESError(f"--workers: expected a whole number >= 1, got {args.workers}")
+    rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit,
+                     workers=args.workers, scheduler=args.scheduler, progress=True)
     clean = [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
              for row in rows]
     if args.json:
@@ -137,6 +151,29 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _benchmarks():
+    """benchmarks/suite.py of the source tree (the baseline lives there, not in the package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "suite.py"
+    if not path.is_file():
+        raise FDESError(f"bench: needs the source tree's benchmarks/ folder ({path} is missing)")
+    spec = importlib.util.spec_from_file_location("fdes_benchmarks_suite", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _bench(args) -> int:
+    doc = _benchmarks().run_all(quick=args.quick)
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print("\n".join(f"{k:<28} {v}" for k, v in doc.items()))
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -144,6 +181,8 @@ def main(argv=None) -> int:
             return _nav(args)
         if args.command == "reproduce":
             return _reproduce(args)
+        if args.command == "bench":
+            return _bench(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact)
     except FDESError as exc:
         sys.stderr.write(f"error: {exc}\n")

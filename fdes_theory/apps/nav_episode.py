@@ -174,13 +174,32 @@ def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
     return run_episode(case(chapter, n), controller(chapter, name), seed, **kw)
 
 
-def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None) -> list[dict]:
-    """Table 5.1 over ``trials`` seeded episodes per case and coordinator (seeds seed…)."""
+def _episode_task(task) -> Episode:
+    """One episode of a sweep: ``(chapter, case, coordinator, seed, time_limit_s)``."""
+    chapter, n, name, seed, limit = task
+    return run(chapter, n, name, seed, time_limit_s=limit)
+
+
+def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
+              workers: int | None = 1, scheduler: str | None = None,
+              progress: bool = False) -> list[dict]:
+    """Table 5.1 over ``trials`` seeded episodes per case and coordinator (seeds seed…).
+
+    The episodes run through :func:`fdes_theory.sweep.sweep`: ``workers``
+    local processes (default 1: this process; None: every core) or the Dask
+    cluster at ``scheduler``. Every episode carries its own seed, so the
+    table is the same whatever runs it.
+    """
+    from ..sweep import sweep
+
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
-    return table_rows({(n, name): [run(5, n, name, seed + k, time_limit_s=time_limit_s)
-                                   for k in range(trials)]
-                       for n in (1, 2, 3) for name in nav.COORDINATORS})
+    keys = [(n, name) for n in (1, 2, 3) for name in nav.COORDINATORS]
+    limit = max_time_s() if time_limit_s is None else time_limit_s
+    tasks = [(5, n, name, seed + k, limit) for n, name in keys for k in range(trials)]
+    eps = sweep(_episode_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
+                label="table-5.1")
+    return table_rows({key: eps[i * trials:(i + 1) * trials] for i, key in enumerate(keys)})
 
 
 def table_rows(episodes: dict) -> list[dict]:

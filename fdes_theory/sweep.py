@@ -1,0 +1,151 @@
+"""Parallel sweeps: one function over many tasks, on local processes or a Dask cluster.
+
+A Monte Carlo reproduction or a parameter sweep is a list of independent
+tasks (seed × case × coordinator × parameters), each a pure function call
+that carries its own seed. :func:`sweep` runs them
+
+- in this process when ``workers=1``;
+- on local worker processes by default (:class:`concurrent.futures.ProcessPoolExecutor`);
+- on an existing Dask distributed cluster when ``scheduler`` is its address
+  (``"tcp://host:port"``; install the ``dask`` extra).
+
+and returns the results in task order, so the result does not depend on
+where or in which order the tasks ran: the same tasks give the same list,
+whatever the number of workers. Progress is shown on stderr.
+
+Examples
+--------
+>>> sweep(abs, [-3, 1, -2], workers=1, progress=False)
+[3, 1, 2]
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from .errors import FDESTypeError, FDESValueError, count
+
+__all__ = ["default_workers", "sweep"]
+
+CONNECT_TIMEOUT = "10s"   # how long to wait for a Dask scheduler
+
+
+def default_workers() -> int:
+    """The number of CPU cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+class _Progress:
+    """``label: done/total`` on stderr: rewritten in place on a terminal, else every ~10 %."""
+
+    def __init__(self, total: int, label: str, enabled: bool, stream=None):
+        self.total, self.label, self.enabled = total, label, enabled and total > 0
+        self.stream = sys.stderr if stream is None else stream
+        self.tty = getattr(self.stream, "isatty", lambda: False)()
+        self.done, self.start, self.shown = 0, time.monotonic(), -1
+
+    def update(self, k: int = 1):
+        self.done += k
+        if not self.enabled:
+            return
+        tenth = self.done * 10 // self.total
+        if self.tty or tenth != self.shown or self.done == self.total:
+            self.shown = tenth
+            elapsed = time.monotonic() - self.start
+            end = "" if self.tty and self.done < self.total else "\n"
+            start = "\r" if self.tty else ""
+            self.stream.write(f"{start}{self.label}: {self.done}/{self.total} tasks, "
+                              f"{elapsed:.1f} s{end}")
+            self.stream.flush()
+
+
+def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
+          scheduler: str | None = None, progress: bool = True,
+          label: str = "sweep") -> list:
+    """``[func(t) for t in tasks]``, computed in parallel, in task order.
+
+    Parameters
+    ----------
+    func
+        A function of one task. For worker processes and clusters it must be
+        picklable (defined at the top level of a module), and so must the
+        tasks and results.
+    tasks
+        The tasks; each should carry everything its result depends on
+        (including its random seed), so the results do not depend on which
+        worker ran it.
+    workers
+        Local worker processes; default: every core this process may use.
+        ``1`` runs the tasks one after another in this process. With a
+        ``scheduler`` it is ignored (the cluster has its own workers).
+    scheduler
+        The address of a running Dask distributed scheduler, such as
+        ``"tcp://10.0.0.5:8786"``: the tasks run on that cluster.
+    progress
+        Show ``label: done/total tasks`` on stderr.
+
+    Returns
+    -------
+    list
+        One result per task, in the order of ``tasks``.
+
+    Examples
+    --------
+    >>> sweep(len, ["ab", "c"], workers=1, progress=False)
+    [2, 1]
+    """
+    if not callable(func):
+        raise FDESTypeError(f"func: expected a callable, got {type(func).__name__}")
+    if isinstance(tasks, str | bytes) or not isinstance(tasks, Iterable):
+        raise FDESTypeError(f"tasks: expected an iterable of tasks, got {type(tasks).__name__}")
+    tasks = list(tasks)
+    if scheduler is not None:
+        if not isinstance(scheduler, str) or "://" not in scheduler:
+            raise FDESValueError(f"scheduler: expected a Dask scheduler address such as "
+                                 f"'tcp://host:8786', got {scheduler!r}")
+        return _dask(func, tasks, scheduler, _Progress(len(tasks), label, progress))
+    workers = default_workers() if workers is None else count(workers, "workers", least=1)
+    bar = _Progress(len(tasks), label, progress)
+    if workers == 1 or len(tasks) <= 1:
+        out = []
+        for t in tasks:
+            out.append(func(t))
+            bar.update()
+        return out
+    results = [None] * len(tasks)
+    with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
+        futures = {pool.submit(func, t): k for k, t in enumerate(tasks)}
+        for f in as_completed(futures):
+            results[futures[f]] = f.result()
+            bar.update()
+    return results
+
+
+def _dask(func, tasks, address, bar) -> list:
+    try:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+    except ImportError:  # pragma: no cover - depends on the installation
+        raise FDESValueError("scheduler: Dask is not installed; pip install "
+                             "'fdes_theory[dask]' (dask[distributed])") from None
+    try:
+        client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+    except OSError as exc:
+        raise FDESValueError(f"scheduler: cannot reach a Dask scheduler at {address} "
+                             f"({exc})") from None
+    try:
+        # pure=False: equal tasks still run (and count) separately
+        futures = client.map(func, tasks, pure=False)
+        with client.as_current():
+            for _ in dask_completed(futures):
+                bar.update()
+        return client.gather(futures)
+    finally:
+        client.close()

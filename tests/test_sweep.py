@@ -1,0 +1,86 @@
+"""Parallel sweeps: task order, the same results whatever the workers, progress, Dask."""
+
+import io
+
+import numpy as np
+import pytest
+
+from fdes_theory.errors import FDESTypeError, FDESValueError
+from fdes_theory.sweep import _Progress, sweep
+
+
+def noisy_mean(task):
+    """A seeded Monte Carlo task: its result depends only on the task."""
+    seed, n = task
+    return float(np.random.default_rng(seed).standard_normal(n).mean())
+
+
+def fail_on_three(x):
+    if x == 3:
+        raise RuntimeError("task 3 failed")
+    return x
+
+
+TASKS = [(seed, 1000 + 10 * seed) for seed in range(8)]
+
+
+def test_results_are_in_task_order_and_do_not_depend_on_the_workers():
+    serial = sweep(noisy_mean, TASKS, workers=1, progress=False)
+    assert serial == [noisy_mean(t) for t in TASKS]
+    assert sweep(noisy_mean, TASKS, workers=2, progress=False) == serial
+    assert sweep(noisy_mean, TASKS[::-1], workers=2, progress=False) == serial[::-1]
+
+
+def test_an_error_in_a_task_reaches_the_caller():
+    with pytest.raises(RuntimeError, match="task 3 failed"):
+        sweep(fail_on_three, range(6), workers=2, progress=False)
+
+
+def test_empty_sweep():
+    assert sweep(noisy_mean, [], workers=2) == []
+
+
+def test_progress_on_stderr(capsys):
+    sweep(noisy_mean, TASKS[:3], workers=1, label="demo")
+    err = capsys.readouterr().err
+    assert "demo: 3/3 tasks" in err and err.endswith("\n")
+    sweep(noisy_mean, TASKS[:3], workers=1, progress=False)
+    assert capsys.readouterr().err == ""
+
+
+def test_progress_lines_when_not_a_terminal():
+    out = io.StringIO()
+    bar = _Progress(100, "p", True, stream=out)
+    for _ in range(100):
+        bar.update()
+    lines = out.getvalue().splitlines()
+    assert len(lines) == 11 and lines[-1].startswith("p: 100/100 tasks")  # 0 %, 10 %, ..., 100 %
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(func=3, tasks=[1]), FDESTypeError, r"func: expected a callable"),
+    (dict(func=abs, tasks=5), FDESTypeError, r"tasks: expected an iterable"),
+    (dict(func=abs, tasks="abc"), FDESTypeError, r"tasks: expected an iterable"),
+    (dict(func=abs, tasks=[1], workers=0), FDESValueError, r"workers"),
+    (dict(func=abs, tasks=[1], scheduler="localhost"), FDESValueError,
+     r"scheduler: expected a Dask scheduler address"),
+])
+def test_bad_arguments_are_named(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        sweep(progress=False, **kwargs)
+
+
+def test_dask_cluster_gives_the_same_results():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        address = cluster.scheduler_address
+        got = sweep(noisy_mean, TASKS, scheduler=address, progress=False)
+    assert got == sweep(noisy_mean, TASKS, workers=1, progress=False)
+
+
+def test_unreachable_scheduler_is_reported(monkeypatch):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr("fdes_theory.sweep.CONNECT_TIMEOUT", "1s")
+    with pytest.raises(FDESValueError, match=r"scheduler: cannot reach a Dask scheduler"):
+        sweep(noisy_mean, TASKS, scheduler="tcp://127.0.0.1:9", progress=False)
