@@ -298,5 +298,7 @@ def compose(pose, forward_mm, lateral_mm, turn_deg) -> tuple[float, float, float
     (110.0, 2.0, 5.0)
     """
     x, y, theta = pose
-    dx, dy = rotate(np.array([forward_mm, lateral_mm]), theta)
+    a = np.radians(theta)                  # rotate() on one point, without the arrays
+    c, s = np.cos(a), np.sin(a)
+    dx, dy = c * forward_mm - s * lateral_mm, s * forward_mm + c * lateral_mm
     return float(x + dx), float(y + dy), wrap_deg(theta + turn_deg)

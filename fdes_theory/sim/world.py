@@ -67,6 +67,14 @@ _RAY_BACKOFF_MM = 20.0          # rays start this far inside the body (see World
 _EPISODE_GAP_S = 0.1            # a contact episode ends after this long out of contact
 _STREAMS = {"sonar": 0, "odometry": 1}   # fixed spawn keys: one random stream per purpose
 
+try:  # pymunk's cffi module: World.sonar calls chipmunk's segment query directly
+    from pymunk._chipmunk import ffi as _ffi
+    from pymunk._chipmunk import lib as _lib
+
+    _CP = (_ffi, _lib) if hasattr(_lib, "cpSpaceSegmentQueryFirst") else None
+except ImportError:  # pragma: no cover - another pymunk layout: the public method
+    _CP = None
+
 
 # --------------------------------------------------------------------------- shapes
 
@@ -323,6 +331,57 @@ class Map:
 
 # --------------------------------------------------------------------------- world
 
+class _Segments:
+    """Segments q0–q1 (K, 2, 2) with the parts of point_segment_distance that depend on
+    them alone computed once (the same operations, so the same numbers)."""
+
+    def __init__(self, segs):
+        self.q0, self.q1 = segs[:, 0], segs[:, 1]
+        self.ab = self.q1 - self.q0
+        den = (self.ab * self.ab).sum(-1)
+        self.den = np.where(den > 0, den, 1.0)
+        self.ends = np.concatenate([self.q0, self.q1])
+
+    def join(self, other: _Segments) -> _Segments:
+        out = _Segments.__new__(_Segments)
+        for k in ("q0", "q1", "ab", "den", "ends"):
+            setattr(out, k, np.concatenate([getattr(self, k), getattr(other, k)]))
+        return out
+
+
+def _point_distances(pts, a, ab, den):
+    """point_segment_distance of every point (P, 2) to every segment a–a+ab (K): (P, K)."""
+    apx, apy = pts[:, None, 0] - a[None, :, 0], pts[:, None, 1] - a[None, :, 1]
+    t = np.clip((apx * ab[:, 0] + apy * ab[:, 1]) / den, 0.0, 1.0)
+    return np.hypot(pts[:, None, 0] - (a[:, 0] + t * ab[:, 0]),
+                    pts[:, None, 1] - (a[:, 1] + t * ab[:, 1]))
+
+
+def _least_distance(body, q: _Segments) -> float:
+    """``segment_distance(body[:, None, 0], body[:, None, 1], q0, q1).min()`` for the closed
+    outline ``body`` (n, 2, 2) and the segments ``q``: the same number, computed once per
+    distinct (point, segment) pair. The body's segment ends are its corners, so the
+    least distance is 0 if two segments cross properly, else the least distance from a
+    corner to a segment of q or from an end of q to a body segment."""
+    p0, p1 = body[:, 0], body[:, 1]
+    u = p1 - p0
+    # proper crossings, as geometry._cross of the same differences
+    px, py = p0[:, None, 0], p0[:, None, 1]
+    ux, uy = u[:, None, 0], u[:, None, 1]
+    ax, ay, bx, by = q.q0[:, 0], q.q0[:, 1], q.q1[:, 0], q.q1[:, 1]
+    vx, vy = q.ab[:, 0], q.ab[:, 1]
+    o1 = ux * (ay - py) - uy * (ax - px)
+    o2 = ux * (by - py) - uy * (bx - px)
+    o3 = vx * (py - ay) - vy * (px - ax)
+    o4 = vx * (p1[:, None, 1] - ay) - vy * (p1[:, None, 0] - ax)
+    if ((o1 * o2 < 0) & (o3 * o4 < 0)).any():
+        return 0.0
+    den = (u * u).sum(-1)
+    d1 = _point_distances(p0, q.q0, q.ab, q.den).min()
+    d2 = _point_distances(q.ends, p0, u, np.where(den > 0, den, 1.0)).min()
+    return float(min(d1, d2))
+
+
 class World:
     """A pymunk simulation of one robot in a :class:`Map`.
 
@@ -374,6 +433,7 @@ class World:
         self.space = space = pymunk.Space()       # not threaded: Space.threads == 1
         space.gravity = (0.0, 0.0)
         self._static_segments = map.static_segments()
+        self._static_q = _Segments(self._static_segments)
         self._add_static(space)
         self._moving = [self._add_moving(space, m) for m in map.moving]
         self._body, self._control = self._add_robot(space, x, y, theta)
@@ -387,6 +447,10 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
+        self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
+        outlines = [np.asarray(o.points) for o in map.obstacles]
+        self._static_vertices = np.concatenate(outlines) if outlines else np.zeros((0, 2))
+        self._static_boxes = [(p.min(axis=0) - 1.0, p.max(axis=0) + 1.0) for p in outlines]
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -529,15 +593,38 @@ class World:
         spec = self.robot
         origins, dirs = sonar_rays(spec, self.pose)
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
+        starts = origins[:, None, :] - back * dirs          # (S, R, 2), as one ray at a time
+        ends = starts + reach * dirs
+        alphas = self._first_hits(starts.reshape(-1, 2).tolist(), ends.reshape(-1, 2).tolist())
         true = np.full(len(origins), spec.sonar_range_mm)
-        for i, (o, ray_dirs) in enumerate(zip(origins, dirs)):
-            for d in ray_dirs:
-                start = o - back * d
-                hit = self.space.segment_query_first(tuple(start), tuple(start + reach * d), 0.0,
-                                                     self._query_filter)
-                if hit is not None:
-                    true[i] = min(true[i], max(0.0, hit.alpha * reach - back))
+        rays = dirs.shape[1]
+        for k, alpha in enumerate(alphas):
+            if alpha is not None:
+                i = k // rays
+                true[i] = min(true[i], max(0.0, alpha * reach - back))
         return corrupt_ranges(spec, true, self._rng["sonar"])
+
+    def _first_hits(self, starts, ends) -> list:
+        """``alpha`` of the first hit of each segment query (None: no hit), robot ignored.
+
+        The same chipmunk query as ``Space.segment_query_first``, called directly
+        when pymunk's cffi module is available (a few times quicker per ray: no
+        Python objects for the hit), else through the public method.
+        """
+        space, flt = self.space, self._query_filter
+        if _CP is None:
+            out = []
+            for a, b in zip(starts, ends):
+                hit = space.segment_query_first(tuple(a), tuple(b), 0.0, flt)
+                out.append(None if hit is None else hit.alpha)
+            return out
+        ffi, lib = _CP
+        query, cspace, info, null = lib.cpSpaceSegmentQueryFirst, space._space, self._info, ffi.NULL
+        out = []
+        for a, b in zip(starts, ends):
+            shape = query(cspace, a, b, 0.0, flt, info)
+            out.append(None if shape == null else info.alpha)
+        return out
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
         """Map-frame points (K, 2) of the echoes shorter than the maximum range.
@@ -560,13 +647,22 @@ class World:
         """
         corners = body_corners(self.robot, self.pose)
         body = outline_segments(corners)
-        outlines = self.obstacle_outlines()
-        moving = outlines[len(self.map.obstacles):]
-        segs = np.concatenate([self._static_segments] + [outline_segments(p) for p in moving])
-        d = segment_distance(body[:, None, 0], body[:, None, 1], segs[None, :, 0],
-                             segs[None, :, 1]).min()
+        moving = self.obstacle_outlines()[len(self.map.obstacles):]
+        segs = self._static_q
+        if moving:
+            segs = segs.join(_Segments(np.concatenate([outline_segments(p) for p in moving])))
+        d = _least_distance(body, segs)
+        # One inside the other (no outlines cross): an obstacle vertex in the body, or
+        # the centre in an obstacle. A polygon can only contain points of its bounding
+        # box (the even-odd test needs an edge straddling the point, and a crossing to
+        # its right), so the others are skipped: the same answer, sooner.
         centre = np.array(self.pose[:2])
-        if any(points_in_polygon(p, corners).any() or points_in_polygon(centre, p).any()
-               for p in outlines):       # one inside the other: no outlines cross
+        vertices = np.concatenate([self._static_vertices, *moving])
+        if points_in_polygon(vertices, corners).any():
             return 0.0
+        boxes = self._static_boxes + [(p.min(axis=0) - 1.0, p.max(axis=0) + 1.0) for p in moving]
+        outlines = [*(np.asarray(o.points) for o in self.map.obstacles), *moving]
+        for (lo, hi), p in zip(boxes, outlines):
+            if (lo <= centre).all() and (centre <= hi).all() and points_in_polygon(centre, p).any():
+                return 0.0
         return float(d)
