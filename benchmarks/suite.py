@@ -191,13 +191,14 @@ def bench_batch(*, repeat, n: int = 3, n_events: int | None = None, automata: in
 
 
 def bench_episode(*, repeat) -> dict:
-    """Wall time of one Chapter 5 episode (Case I, FDES, seed 0), s."""
-    from fdes_theory.apps.nav_episode import run
+    """Wall time of one Chapter 5 episode (Case I, FDES, seed 0, 300 s robot time; 20 s
+    under ``FDES_QUICK=1``, as the tests set it), s."""
+    from fdes_theory.apps.nav_episode import max_time_s, run
 
     times, ep = [], None
     for _ in range(repeat):
         t = time.perf_counter()
-        ep = run(5, 1, "fdes", 0, time_limit_s=300.0)
+        ep = run(5, 1, "fdes", 0, time_limit_s=max_time_s())
         times.append(time.perf_counter() - t)
     return {"episode_s": statistics.median(times), "cycles": len(ep.time_s),
             "robot_time_s": ep.time_s[-1] if ep.time_s else 0.0,
@@ -232,7 +233,7 @@ def _decide_row(n, m, j, repeat, number):
 
 def run_all(*, quick: bool = False, episode: bool = True) -> dict:
     """Every case; the four headline figures first (medians)."""
-    rep, num = (5, 50) if quick else (15, 200)
+    rep, num = (3, 20) if quick else (15, 200)
     ch5 = bench_decide(ch5_modulator(), CH5_READINGS, CH5_ANGLES, repeat=rep, number=num,
                        baselines=("naive", "reference"))
     fij = bench_fij_step(repeat=rep, number=num)
@@ -256,6 +257,7 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
         "fij_step_batch_single_us": round(fij["batch_single_us"], 2),
         **ch7,
         "episode_cycles": ep.get("cycles"),
+        "episode_robot_time_s": ep.get("robot_time_s"),
         "python": platform.python_version(),
         "numpy": np.__version__,
         "quick": quick,

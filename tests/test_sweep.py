@@ -1,6 +1,7 @@
 """Parallel sweeps: task order, the same results whatever the workers, progress, Dask."""
 
 import io
+import json
 
 import numpy as np
 import pytest
@@ -84,3 +85,33 @@ def test_unreachable_scheduler_is_reported(monkeypatch):
     monkeypatch.setattr("fdes_theory.sweep.CONNECT_TIMEOUT", "1s")
     with pytest.raises(FDESValueError, match=r"scheduler: cannot reach a Dask scheduler"):
         sweep(noisy_mean, TASKS, scheduler="tcp://127.0.0.1:9", progress=False)
+
+
+def test_table_5_1_is_the_same_on_one_or_two_workers():
+    from fdes_theory.apps.nav_episode import table_5_1
+
+    one = table_5_1(1, 3, time_limit_s=0.3, workers=1)
+    two = table_5_1(1, 3, time_limit_s=0.3, workers=2)
+    assert json.dumps(one) == json.dumps(two)   # NaN-safe exact comparison
+
+
+def test_bench_command_prints_the_four_medians(monkeypatch, capsys):
+    # FDES_QUICK shortens the episode; the numbers are timings, so only their kind is checked.
+    # The suite first checks that the naive baseline decides as decide() does.
+    from fdes_theory.cli import main
+
+    monkeypatch.setenv("FDES_QUICK", "1")
+    assert main(["bench", "--json", "--quick"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in ("decision_cycle_us", "naive_decision_cycle_us", "batch_fdes_steps_per_s",
+                "episode_s"):
+        assert isinstance(doc[key], float) and doc[key] > 0
+    assert doc["episode_robot_time_s"] <= 20.0 + 1e-9
+
+
+def test_reproduce_rejects_bad_workers(capsys):
+    from fdes_theory.cli import main
+
+    assert main(["reproduce", "table-5.1", "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--workers" in err
