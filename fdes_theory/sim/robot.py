@@ -11,13 +11,14 @@ counter-clockwise from +x. In the robot frame +x points forward and +y to the le
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import FDESValueError
 from . import _checks
-from .geometry import rotate, wrap_deg
+from .geometry import rotate
 
 __all__ = [
     "P3AT_SONAR_ARIA",
@@ -298,7 +299,7 @@ def compose(pose, forward_mm, lateral_mm, turn_deg) -> tuple[float, float, float
     (110.0, 2.0, 5.0)
     """
     x, y, theta = pose
-    a = np.radians(theta)                  # rotate() on one point, without the arrays
-    c, s = np.cos(a), np.sin(a)
+    a = math.radians(theta)                # rotate() and wrap_deg() on one point, in math:
+    c, s = math.cos(a), math.sin(a)        # the same IEEE operations numpy applies
     dx, dy = c * forward_mm - s * lateral_mm, s * forward_mm + c * lateral_mm
-    return float(x + dx), float(y + dy), wrap_deg(theta + turn_deg)
+    return float(x + dx), float(y + dy), 180.0 - (180.0 - float(theta + turn_deg)) % 360.0

@@ -22,6 +22,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -563,21 +564,23 @@ class World:
                                          -spec.max_omega_deg_s, spec.max_omega_deg_s)))
         n = max(1, round(_checks.real(duration_s, "duration_s", low=0, strict_low=True) / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
-        body, control, dt = self._body, self._control, self.dt
-        for k in range(n):
+        body, control, dt, space = self._body, self._control, self.dt, self.space
+        # scalars through math (the same IEEE functions numpy applies to one number)
+        for row in noise.tolist():
             t_next = (self._steps + 1) * dt
             for mbody, m in self._moving:
                 target = m.position_at(t_next)
                 mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
             (x0, y0), a0 = body.position, body.angle
-            c, s = np.cos(a0), np.sin(a0)
+            c, s = math.cos(a0), math.sin(a0)
             control.velocity = (v * c, v * s)
             control.angular_velocity = omega
-            self.space.step(dt)
+            space.step(dt)
             self._steps += 1
-            dx, dy = body.position.x - x0, body.position.y - y0
+            x1, y1 = body.position
+            dx, dy = x1 - x0, y1 - y0
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          np.degrees(body.angle - a0), noise[k])
+                                          math.degrees(body.angle - a0), row)
             self._odometry = compose(self._odometry, *measured)
 
     # -- sensing -------------------------------------------------------------------------
