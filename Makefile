@@ -6,7 +6,7 @@ STAMP   := $(VENV)/.installed
 MATHJAX := book/_static/mathjax/tex-mml-chtml.js
 MATHJAX_NPM ?= mathjax@3.2.2
 
-.PHONY: test book lab clean
+.PHONY: test book lab bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -28,6 +28,9 @@ $(MATHJAX):
 	  test -f "$$tmp/package/es5/output/chtml/fonts/woff-v2/MathJax_Main-Regular.woff"; \
 	  mkdir -p $(dir $(patsubst %/,%,$(dir $@))); mv "$$tmp/package/es5" $(dir $@)
 	test -f $@
+
+bench: $(STAMP)
+	$(BIN)/python -m fdes_theory bench
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --allow-root notebooks

@@ -11,6 +11,7 @@ counter-clockwise from +x. In the robot frame +x points forward and +y to the le
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 
@@ -194,6 +195,16 @@ def body_corners(spec: RobotSpec, pose) -> np.ndarray:
     return _to_world(np.array([[hl, -hw], [hl, hw], [-hl, hw], [-hl, -hw]]), pose)
 
 
+@functools.lru_cache(maxsize=16)
+def _ray_layout(spec: RobotSpec):
+    """The mounts (S, 3) and the ray offsets (R,) in degrees of a spec (computed once)."""
+    m = np.asarray(spec.sonar_mounts, dtype=float)
+    spread = (np.linspace(-1, 1, spec.rays_per_beam) if spec.rays_per_beam > 1
+              else np.zeros(1)) * spec.beam_half_width_deg
+    m.flags.writeable = spread.flags.writeable = False
+    return m, spread
+
+
 def sonar_rays(spec: RobotSpec, pose) -> tuple[np.ndarray, np.ndarray]:
     """Start points (S, 2) and unit directions (S, R, 2) of every sonar ray.
 
@@ -205,10 +216,8 @@ def sonar_rays(spec: RobotSpec, pose) -> tuple[np.ndarray, np.ndarray]:
     >>> origins.shape, dirs.shape
     ((16, 2), (16, 3, 2))
     """
-    m = np.asarray(spec.sonar_mounts, dtype=float)
+    m, spread = _ray_layout(spec)
     origins = _to_world(m[:, :2], pose)
-    spread = (np.linspace(-1, 1, spec.rays_per_beam) if spec.rays_per_beam > 1
-              else np.zeros(1)) * spec.beam_half_width_deg
     ang = np.radians(pose[2] + m[:, 2, None] + spread[None, :])
     return origins, np.stack([np.cos(ang), np.sin(ang)], axis=-1)
 

@@ -353,7 +353,7 @@ class _Segments:
 def _point_distances(pts, a, ab, den):
     """point_segment_distance of every point (P, 2) to every segment a–a+ab (K): (P, K)."""
     apx, apy = pts[:, None, 0] - a[None, :, 0], pts[:, None, 1] - a[None, :, 1]
-    t = np.clip((apx * ab[:, 0] + apy * ab[:, 1]) / den, 0.0, 1.0)
+    t = np.minimum(np.maximum((apx * ab[:, 0] + apy * ab[:, 1]) / den, 0.0), 1.0)  # clip
     return np.hypot(pts[:, None, 0] - (a[:, 0] + t * ab[:, 0]),
                     pts[:, None, 1] - (a[:, 1] + t * ab[:, 1]))
 
@@ -451,7 +451,9 @@ class World:
         self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
         outlines = [np.asarray(o.points) for o in map.obstacles]
         self._static_vertices = np.concatenate(outlines) if outlines else np.zeros((0, 2))
-        self._static_boxes = [(p.min(axis=0) - 1.0, p.max(axis=0) + 1.0) for p in outlines]
+        self._static_outlines = outlines
+        self._static_boxes = (np.array([p.min(axis=0) - 1.0 for p in outlines]).reshape(-1, 2),
+                              np.array([p.max(axis=0) + 1.0 for p in outlines]).reshape(-1, 2))
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -648,9 +650,11 @@ class World:
         obstacle outline (moving ones where they are now); 0 when they touch
         or overlap. This is D_obs(k) of §5.5.
         """
-        corners = body_corners(self.robot, self.pose)
+        pose = self.pose
+        corners = body_corners(self.robot, pose)
         body = outline_segments(corners)
-        moving = self.obstacle_outlines()[len(self.map.obstacles):]
+        moving = [np.asarray(m.shape.points) + [b.position.x, b.position.y]
+                  for b, m in self._moving]
         segs = self._static_q
         if moving:
             segs = segs.join(_Segments(np.concatenate([outline_segments(p) for p in moving])))
@@ -659,13 +663,16 @@ class World:
         # the centre in an obstacle. A polygon can only contain points of its bounding
         # box (the even-odd test needs an edge straddling the point, and a crossing to
         # its right), so the others are skipped: the same answer, sooner.
-        centre = np.array(self.pose[:2])
-        vertices = np.concatenate([self._static_vertices, *moving])
+        centre = np.array(pose[:2])
+        vertices = np.concatenate([self._static_vertices, *moving]) if moving else \
+            self._static_vertices
         if points_in_polygon(vertices, corners).any():
             return 0.0
-        boxes = self._static_boxes + [(p.min(axis=0) - 1.0, p.max(axis=0) + 1.0) for p in moving]
-        outlines = [*(np.asarray(o.points) for o in self.map.obstacles), *moving]
-        for (lo, hi), p in zip(boxes, outlines):
-            if (lo <= centre).all() and (centre <= hi).all() and points_in_polygon(centre, p).any():
-                return 0.0
+        lo, hi = self._static_boxes
+        near = np.flatnonzero(((lo <= centre) & (centre <= hi)).all(axis=1)).tolist()
+        candidates = [self._static_outlines[k] for k in near] + [
+            p for p in moving
+            if ((p.min(axis=0) - 1.0 <= centre) & (centre <= p.max(axis=0) + 1.0)).all()]
+        if any(points_in_polygon(centre, p).any() for p in candidates):
+            return 0.0
         return float(d)
