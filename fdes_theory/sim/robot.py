@@ -263,7 +263,7 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     """
     r = _checks.array(ranges, "ranges", (spec.n_sonars,))
     p = _checks.pose(pose, "pose")
-    m = np.asarray(spec.sonar_mounts, dtype=float)
+    m = _ray_layout(spec)[0]
     keep = r < spec.sonar_range_mm
     ang = np.radians(p[2] + m[keep, 2])
     origins = _to_world(m[keep, :2], p)
