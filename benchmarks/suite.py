@@ -195,12 +195,14 @@ def bench_episode(*, repeat) -> dict:
     under ``FDES_QUICK=1``, as the tests set it), s."""
     from fdes_theory.apps.nav_episode import max_time_s, run
 
-    times, ep = [], None
+    times, cpu, ep = [], [], None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         ep = run(5, 1, "fdes", 0, time_limit_s=max_time_s())
         times.append(time.perf_counter() - t)
-    return {"episode_s": statistics.median(times), "cycles": len(ep.time_s),
+        cpu.append(time.process_time() - c)
+    return {"episode_s": statistics.median(times), "cpu_s": statistics.median(cpu),
+            "cycles": len(ep.time_s),
             "robot_time_s": ep.time_s[-1] if ep.time_s else 0.0,
             "reached": bool(ep.reached)}
 
@@ -256,6 +258,7 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
         "fij_step_naive_us": round(fij["naive_us"], 1),
         "fij_step_batch_single_us": round(fij["batch_single_us"], 2),
         **ch7,
+        "episode_cpu_s": None if ep.get("cpu_s") is None else round(ep["cpu_s"], 3),
         "episode_cycles": ep.get("cycles"),
         "episode_robot_time_s": ep.get("robot_time_s"),
         "python": platform.python_version(),
