@@ -62,11 +62,12 @@ TABLE_7_1 = ((0.6583, 0.1394, 0.1335, 0.5361, 0.0761, 0.6307),
              (0.9102, 0.602, 0.0788, 0.0736, 0.1597, 0.7233))
 
 
-def median_us(call, *, repeat: int, number: int) -> float:
-    """The median over ``repeat`` runs of the mean time of ``number`` calls, in µs."""
+def median_us(call, *, repeat: int, number: int, stat=statistics.median) -> float:
+    """The median (or ``stat``) over ``repeat`` runs of the mean time of ``number`` calls,
+    in µs."""
     call()  # warm up
     runs = timeit.Timer(call).repeat(repeat=repeat, number=number)
-    return statistics.median(runs) / number * 1e6
+    return stat(runs) / number * 1e6
 
 
 def _same_decision(d, r) -> None:
@@ -142,21 +143,22 @@ def synthetic_inputs(mod, seed: int = 1):
 
 # --------------------------------------------------------------------------- cases
 
-def bench_decide(mod, readings, angles, *, repeat, number, baselines=("naive",)) -> dict:
+def bench_decide(mod, readings, angles, *, repeat, number, baselines=("naive",),
+                 stat=statistics.median) -> dict:
     """decide() and the baselines on one cycle of ``mod``, in µs."""
     state = initial_state(mod)
     d = decide(mod, state, readings, angles)
     out = {"decide_us": median_us(lambda: decide(mod, state, readings, angles),
-                                  repeat=repeat, number=number)}
+                                  repeat=repeat, number=number, stat=stat)}
     slow = max(1, number // 20)
     if "naive" in baselines:
         _same_decision(d, naive.decide(mod, state, readings, angles))
         out["naive_us"] = median_us(lambda: naive.decide(mod, state, readings, angles),
-                                    repeat=repeat, number=slow)
+                                    repeat=repeat, number=slow, stat=stat)
     if "reference" in baselines:
         _same_decision(d, reference.decide(mod, state, readings, angles))
         out["reference_us"] = median_us(lambda: reference.decide(mod, state, readings, angles),
-                                        repeat=repeat, number=slow)
+                                        repeat=repeat, number=slow, stat=stat)
     out["operations"] = operation_count(mod)
     return out
 
@@ -178,7 +180,7 @@ def bench_fij_step(*, repeat, number, n: int = 3) -> dict:
 
 
 def bench_batch(*, repeat, n: int = 3, n_events: int | None = None, automata: int = 16384,
-                cycles: int = 20) -> float:
+                cycles: int = 20, stat=statistics.median) -> float:
     """F_ij steps per second of BatchFDES.run: ``automata`` × ``cycles`` steps, d_e = 0.8."""
     g = reach_structure(n, n_events=n_events)
     e = n if n_events is None else n_events
@@ -186,7 +188,7 @@ def bench_batch(*, repeat, n: int = 3, n_events: int | None = None, automata: in
     s = rng.random((automata, n))
     c = rng.random((cycles, automata, e))
     batch = BatchFDES(g)
-    seconds = median_us(lambda: batch.run(s, c, 0.8), repeat=repeat, number=1) * 1e-6
+    seconds = median_us(lambda: batch.run(s, c, 0.8), repeat=repeat, number=1, stat=stat) * 1e-6
     return automata * cycles / seconds
 
 
@@ -209,7 +211,10 @@ def bench_episode(*, repeat) -> dict:
 
 def growth(*, repeat: int = 5, number: int = 50) -> list[dict]:
     """decide() time as N, M, J vary (the others at Chapter 5's values), and the batch
-    cost per F_ij step as E varies; with the thesis's operation count (2M + J)·N³."""
+    cost per F_ij step as E varies; with the thesis's operation count (2M + J)·N³.
+
+    Each figure is the quickest of ``repeat`` runs (the least disturbed by other work on
+    the machine), not the median."""
     rows = []
     for n in (2, 3, 4, 5, 6, 8):
         rows.append(dict(vary="N", n=n, m=3, j=3, **_decide_row(n, 3, 3, repeat, number)))
@@ -218,7 +223,7 @@ def growth(*, repeat: int = 5, number: int = 50) -> list[dict]:
     for j in (1, 2, 3, 4, 6, 8):
         rows.append(dict(vary="J", n=3, m=3, j=j, **_decide_row(3, 3, j, repeat, number)))
     for e in (1, 2, 3, 4, 5, 6, 8):
-        ns = bench_batch(repeat=repeat, n=8, n_events=e, automata=8192, cycles=5)
+        ns = bench_batch(repeat=repeat, n=8, n_events=e, automata=8192, cycles=5, stat=min)
         rows.append(dict(vary="E", n=8, e=e, batch_ns_per_step=1e9 / ns, operations=e * 64))
     return rows
 
@@ -226,7 +231,7 @@ def growth(*, repeat: int = 5, number: int = 50) -> list[dict]:
 def _decide_row(n, m, j, repeat, number):
     mod = synthetic_modulator(n, m, j)
     z, a = synthetic_inputs(mod)
-    r = bench_decide(mod, z, a, repeat=repeat, number=number)
+    r = bench_decide(mod, z, a, repeat=repeat, number=number, stat=min)
     return {"decide_us": r["decide_us"], "naive_us": r["naive_us"],
             "operations": r["operations"]}
 
