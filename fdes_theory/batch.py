@@ -14,7 +14,9 @@ times one possibility c (eq. 4.11–4.12, every F_ij of the thesis):
 2. the weighted event of eq. 4.8 is ``(d·c)·P ∪ (1 − d)·I ∪ ((1 − d)·c)·R``;
 3. multiplying by a number ≥ 0 is monotone (also after rounding), so
    ``max_n s_n · (k·P[n, m]) = k · max_{n: P[n, m]} s_n``: each term needs
-   only the largest state component among the sources of m.
+   only the largest state component among the sources of m; and for the
+   overall next state the identity terms of all events combine into one,
+   ``max_e (1 − d_e)·s_m = (max_e (1 − d_e))·s_m``.
 
 Every step is therefore the same float operations as the general formula
 (:func:`fdes_theory.automaton.event_next_states` with
@@ -150,9 +152,16 @@ class BatchFDES:
                 out = events[e, m] if per_event else tmp
                 np.multiply(k_obs, pool(p_e[m]), out=out)
                 if d_rows is not None:
-                    np.maximum(out, np.multiply(k_self, s_rows[m]), out=out)
+                    if per_event:
+                        np.maximum(out, np.multiply(k_self, s_rows[m]), out=out)
                     np.maximum(out, np.multiply(k_path, pool(r_e[m])), out=out)
                 np.maximum(total[m], out, out=total[m])       # eq. 4.5
+        if d_rows is not None and not per_event:
+            # the identity part of every event at once: max_e (1 − d_e)·s_m is
+            # (max_e (1 − d_e))·s_m, exactly (multiplying by s_m ≥ 0 is monotone)
+            k_self = np.subtract(1, d_rows).max(axis=0)
+            for m in range(n):
+                np.maximum(total[m], np.multiply(k_self, s_rows[m]), out=total[m])
         return total, events
 
     # -- public steps -------------------------------------------------------------------
