@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import sympy
 
-from .algebra import fuzzy_or, max_product, unobservable
+from .algebra import fuzzy_or, max_product, max_product_form, unobservable
 from .automaton import controllability, normalize, observability, observable_events
 from .errors import (
     FDESTypeError,
@@ -626,16 +626,6 @@ def _decide_general(modulator, state, readings, angles) -> Decision:
 # rounds to the same value, for states and possibilities in [0, 1].
 
 
-# Reductions called as ufuncs: the same numbers as ndarray.max/min/sum, without their
-# Python wrappers (a microsecond each, on arrays of a few dozen numbers).
-_max, _min, _sum = np.maximum.reduce, np.minimum.reduce, np.add.reduce
-
-
-def _count(mask, axis):
-    """mask.sum(axis): the number of True entries."""
-    return np.add.reduce(mask, axis, dtype=np.intp)
-
-
 @dataclass(frozen=True)
 class _PiecewiseTable:
     """Every membership function f_ij^e (all PiecewiseLinear) as a table of segments.
@@ -795,7 +785,7 @@ def _interp(table: _PiecewiseTable, z):
     reading so far out that z − x overflows gives NaN, see the caller).
     """
     z = z[:, None]                                                     # (J, 1)
-    at = table.before + _count(table.edges <= z[..., None], -1)     # (J, E): the segments
+    at = table.before + (table.edges <= z[..., None]).sum(axis=-1)     # (J, E): the segments
     slope, start, height = (table.slopes.take(at), table.starts.take(at),
                             table.heights.take(at))
     return slope * (z - start) + height
@@ -815,7 +805,7 @@ def _float_states(modulator, state, readings, floats=False):
             or (not floats and any(isinstance(v, sympy.Basic) for z in readings for v in z))):
         return None
     states = np.concatenate([*state.sensors, state.behaviors])
-    return states if 0 <= _min(states, None) and _max(states, None) <= 1 else None  # NaN fails too
+    return states if 0 <= states.min() and states.max() <= 1 else None  # NaN fails too
 
 
 def _is_float(a):
@@ -827,7 +817,7 @@ def _sensor_possibilities(stacked: _Stacked, readings):
     z = [v for zi in readings for v in zi]
     if stacked.memberships is not None:
         poss = _interp(stacked.memberships, np.array(z, dtype=float))
-        if 0 <= _min(poss, None) and _max(poss, None) <= 1:  # NaN fails, as may rounding by a hair
+        if 0 <= poss.min() and poss.max() <= 1:  # NaN fails, as may rounding by a hair
             return poss
     # one by one, as _decide_general() does: this also reports values out of [0, 1]
     return np.stack([fuzzy_array(_memberships(f.mfs, zj), "possibilities", ndim=1)
@@ -844,7 +834,7 @@ def _ratio(num, den):
 
 def _normalize(states):
     """:func:`~fdes_theory.automaton.normalize` of float states ≥ 0: the same numbers."""
-    return _ratio(states, _max(states, -1, keepdims=True))
+    return _ratio(states, states.max(axis=-1, keepdims=True))
 
 
 def _sensor_events(stacked: _Stacked, poss):
@@ -878,9 +868,9 @@ def _decide_float(modulator: Modulator, states, readings, angles) -> Decision:
     # possibilities times P, and s ∘ (c·P) = c·(s ∘ P) exactly, so s_i ∘ P serves both
     # its prediction and its execution.
     events = _sensor_events(c, crisp(_sensor_possibilities(c, readings)))  # (J, N, N, N)
-    steps = _max(states[:, None, :, None] * np.concatenate([events, c.behavior_patterns]), -2)
+    steps = max_product(states[:, None, :], np.concatenate([events, c.behavior_patterns]))
     per_event_ij, reach_i = steps[:j], steps[j:]                       # (J, N, N), (M, N, N)
-    next_ij = _max(per_event_ij, 1)                                    # (J, N), eq. 4.5
+    next_ij = per_event_ij.max(axis=1)                                 # (J, N), eq. 4.5
     outputs = _normalize(next_ij) if modulator.normalize else next_ij
     # ... their outputs combine into the events of F_i (eq. 4.13; the same sums either way) ...
     if c.per_behavior is not None:
@@ -889,20 +879,20 @@ def _decide_float(modulator: Modulator, states, readings, angles) -> Decision:
         gamma = np.stack([combine_outputs(outputs[sl], modulator.combine) for sl in c.slices])
     # ... and every F_i predicts its next state.
     own = crisp(gamma)                                                 # (M, N), eq. 4.17
-    predicted = _max(own[:, :, None] * reach_i, 1)                     # (M, N)
+    predicted = (own[:, :, None] * reach_i).max(axis=1)                # (M, N)
 
     # 2. Control: the Arbiter; the F_i outside [B̂] get deactivating events (eq. 4.14–4.15).
     winner, coop = _arbitrate(predicted, c.priorities, angles, modulator.delta,
                               modulator.cooperate)
-    deactivating = np.where(c.first_event, _max(predicted, 1, keepdims=True),
-                            _min(predicted, 1, keepdims=True))
+    deactivating = np.where(c.first_event, predicted.max(axis=1, keepdims=True),
+                            predicted.min(axis=1, keepdims=True))
     chosen = np.where(coop[:, None], own, deactivating)                # (M, N)
 
     # 3. Action execution.
     per_event_i = chosen[:, :, None] * reach_i                         # (M, N, N)
-    executed = _max(per_event_i, 1)                                    # (M, N)
+    executed = per_event_i.max(axis=1)                                 # (M, N)
     kept = _normalize(executed) if modulator.normalize else executed
-    beta = _ratio(_sum(executed * c.levels, -1), _sum(executed, -1))  # eq. 4.16
+    beta = _ratio((executed * c.levels).sum(axis=-1), executed.sum(axis=-1))  # eq. 4.16
     if not modulator.cooperate:
         beta = np.where(np.arange(m) == winner, beta, 0 * beta)
 
@@ -911,14 +901,13 @@ def _decide_float(modulator: Modulator, states, readings, angles) -> Decision:
     obs_ij, ctl_ij, obs, ctl = [None] * j, [None] * j, None, None
     if c.L is not None:
         x = np.concatenate([per_event_ij, per_event_i])                # (J + M, N, N)
-        num = _sum(_max(x[..., :, None] * c.L * x[..., None, :], (-2, -1)), -1)  # Σ_e x∘L∘xᵀ
-        den = _sum(np.square(_max(x, -1)), -1)                         # Σ_e x∘1∘xᵀ, exactly
+        num = max_product_form(x, c.L, x).sum(axis=-1)                 # Σ_e x∘L∘xᵀ
+        den = np.square(x.max(axis=-1)).sum(axis=-1)                   # Σ_e x∘1∘xᵀ, exactly
         o = 1 - _ratio(num, den)                                       # O = 1 where den = 0
         obs_ij = [v if has else None for v, has in zip(o[:j], c.sensor_has_L, strict=True)]
         obs = o[j:] if c.behaviors_have_L else None
     if c.W is not None:
-        y = np.concatenate([next_ij, kept])
-        x = 1 - _max(states[:, :, None] * c.W * y[:, None, :], (-2, -1))
+        x = 1 - max_product_form(states, c.W, np.concatenate([next_ij, kept]))
         ctl_ij = [v if has else None for v, has in zip(x[:j], c.sensor_has_W, strict=True)]
         ctl = x[j:] if c.behaviors_have_W else None
 
