@@ -9,8 +9,12 @@ event, and the observability and controllability when L and W are given;
 runs one simulated navigation episode and prints its metrics (§5.5);
 ``--why K`` adds why the winner of decision cycle K won (Chapter 5).
 
-``reproduce table-5.1 --trials T --seed S [--json]`` runs every case and
-coordinator of Table 5.1 over T seeded trials.
+``reproduce table-5.1 --trials T --seed S [--json] [--workers W] [--scheduler ADDR]``
+runs every case and coordinator of Table 5.1 over T seeded trials, on W local
+processes or a Dask cluster (the same table either way).
+
+``bench [--json] [--quick]`` times one decision cycle, the naive baseline, the
+batched engine and one episode (medians; the suite is benchmarks/suite.py of the source tree).
 
 ``attention --experiment {1,2,3} --seed S [--json] [--frames DIR]`` runs one
 visual-attention experiment of §7.4.3 and prints one line (or JSON entry) per
@@ -72,6 +76,13 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--frames", metavar="DIR", help="write the camera images into DIR")
     a.add_argument("--force", action="store_true",
                    help="write into DIR even if it holds files this command did not create")
+    r.add_argument("--workers", type=int, default=None,
+                   help="local worker processes (default: every core; 1: no subprocesses)")
+    r.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run the trials on the Dask cluster at ADDRESS (tcp://host:port)")
+    b = sub.add_parser("bench", help="time the engine against a straightforward baseline")
+    b.add_argument("--json", action="store_true", help="print the medians as one JSON object")
+    b.add_argument("--quick", action="store_true", help="fewer repetitions (noisier figures)")
     return p
 
 
@@ -165,7 +176,10 @@ def _reproduce(args) -> int:
 
     if args.seed < 0:
         raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
-    rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit)
+    if args.workers is not None and args.workers < 1:
+        raise FDESError(f"--workers: expected a whole number >= 1, got {args.workers}")
+    rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit,
+                     workers=args.workers, scheduler=args.scheduler, progress=True)
     clean = [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
              for row in rows]
     if args.json:
@@ -201,6 +215,29 @@ def _attention(args) -> int:
     return 0
 
 
+def _benchmarks():
+    """benchmarks/suite.py of the source tree (the baseline lives there, not in the package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "suite.py"
+    if not path.is_file():
+        raise FDESError(f"bench: needs the source tree's benchmarks/ folder ({path} is missing)")
+    spec = importlib.util.spec_from_file_location("fdes_benchmarks_suite", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _bench(args) -> int:
+    doc = _benchmarks().run_all(quick=args.quick)
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print("\n".join(f"{k:<28} {v}" for k, v in doc.items()))
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -210,6 +247,8 @@ def main(argv=None) -> int:
             return _reproduce(args)
         if args.command == "attention":
             return _attention(args)
+        if args.command == "bench":
+            return _bench(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact,
                           explain=args.explain)
     except FDESError as exc:

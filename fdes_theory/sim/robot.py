@@ -11,13 +11,15 @@ counter-clockwise from +x. In the robot frame +x points forward and +y to the le
 from __future__ import annotations
 
 import dataclasses
+import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import FDESValueError
 from . import _checks
-from .geometry import rotate, wrap_deg
+from .geometry import rotate
 
 __all__ = [
     "P3AT_SONAR_ARIA",
@@ -193,6 +195,16 @@ def body_corners(spec: RobotSpec, pose) -> np.ndarray:
     return _to_world(np.array([[hl, -hw], [hl, hw], [-hl, hw], [-hl, -hw]]), pose)
 
 
+@functools.lru_cache(maxsize=16)
+def _ray_layout(spec: RobotSpec):
+    """The mounts (S, 3) and the ray offsets (R,) in degrees of a spec (computed once)."""
+    m = np.asarray(spec.sonar_mounts, dtype=float)
+    spread = (np.linspace(-1, 1, spec.rays_per_beam) if spec.rays_per_beam > 1
+              else np.zeros(1)) * spec.beam_half_width_deg
+    m.flags.writeable = spread.flags.writeable = False
+    return m, spread
+
+
 def sonar_rays(spec: RobotSpec, pose) -> tuple[np.ndarray, np.ndarray]:
     """Start points (S, 2) and unit directions (S, R, 2) of every sonar ray.
 
@@ -204,10 +216,8 @@ def sonar_rays(spec: RobotSpec, pose) -> tuple[np.ndarray, np.ndarray]:
     >>> origins.shape, dirs.shape
     ((16, 2), (16, 3, 2))
     """
-    m = np.asarray(spec.sonar_mounts, dtype=float)
+    m, spread = _ray_layout(spec)
     origins = _to_world(m[:, :2], pose)
-    spread = (np.linspace(-1, 1, spec.rays_per_beam) if spec.rays_per_beam > 1
-              else np.zeros(1)) * spec.beam_half_width_deg
     ang = np.radians(pose[2] + m[:, 2, None] + spread[None, :])
     return origins, np.stack([np.cos(ang), np.sin(ang)], axis=-1)
 
@@ -253,7 +263,7 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     """
     r = _checks.array(ranges, "ranges", (spec.n_sonars,))
     p = _checks.pose(pose, "pose")
-    m = np.asarray(spec.sonar_mounts, dtype=float)
+    m = _ray_layout(spec)[0]
     keep = r < spec.sonar_range_mm
     ang = np.radians(p[2] + m[keep, 2])
     origins = _to_world(m[keep, :2], p)
@@ -298,5 +308,7 @@ def compose(pose, forward_mm, lateral_mm, turn_deg) -> tuple[float, float, float
     (110.0, 2.0, 5.0)
     """
     x, y, theta = pose
-    dx, dy = rotate(np.array([forward_mm, lateral_mm]), theta)
-    return float(x + dx), float(y + dy), wrap_deg(theta + turn_deg)
+    a = math.radians(theta)                # rotate() and wrap_deg() on one point, in math:
+    c, s = math.cos(a), math.sin(a)        # the same IEEE operations numpy applies
+    dx, dy = c * forward_mm - s * lateral_mm, s * forward_mm + c * lateral_mm
+    return float(x + dx), float(y + dy), 180.0 - (180.0 - float(theta + turn_deg)) % 360.0
