@@ -246,7 +246,10 @@ class FuzzyAutomaton:
     W: np.ndarray | None = None
 
     def __post_init__(self):
-        s, ev, d = _check_model(self.initial_state, self.events, self.degrees, "initial_state")
+        ev = fuzzy_array(self.events, "events", ndim=3, square=True)
+        s = fuzzy_array(self.initial_state, "initial_state", ndim=1)
+        d = None if self.degrees is None else fuzzy_array(self.degrees, "degrees", ndim=1)
+        s, ev, d = _check_model(s, ev, d, "initial_state")
         n = ev.shape[-1]
         for name in ("L", "W"):
             m = getattr(self, name)

@@ -403,8 +403,12 @@ def defuzzify(state):
 
     >>> round(float(defuzzify(np.array([0.44, 0.35, 0.12]))), 6)
     0.324176
+    >>> defuzzify([1.5, 0, 0])
+    Traceback (most recent call last):
+    ...
+    fdes_theory.errors.FDESValueError: state: expected values in [0, 1], got 1.5 at index (0,)
     """
-    state = np.asarray(state)
+    state = fuzzy_array(state, "state")
     n = state.shape[-1]
     total = state.sum(axis=-1)
     levels = np.ones(1) if n == 1 else np.arange(n) / (n - 1)
@@ -436,9 +440,16 @@ def weighted_action(beta, magnitudes, angles_deg):
     >>> round(mag, 4), round(ang, 3)
     (1.6011, 55.672)
     """
-    beta = np.asarray(beta, dtype=float)
-    th = np.radians(np.asarray(angles_deg, dtype=float))
-    z = (beta * np.asarray(magnitudes, dtype=float) * np.exp(1j * th)).sum(axis=-1)
+    beta = fuzzy_array(beta, "beta", ndim=1, exact=False)
+    m = len(beta)
+    args = {}
+    for name, value in (("magnitudes", magnitudes), ("angles_deg", angles_deg)):
+        arr = real_array(value, name)
+        if arr.shape != (m,):
+            raise FDESValueError(f"{name}: expected {m} numbers, one per β, got shape {arr.shape}")
+        args[name] = arr
+    th = np.radians(args["angles_deg"])
+    z = (beta * args["magnitudes"] * np.exp(1j * th)).sum()
     return float(np.abs(z)), float(np.degrees(np.angle(z)))
 
 
