@@ -238,3 +238,31 @@ def test_weighted_action_names_the_broken_argument(data, field):
     kw = dict(beta=[0.5, 1.0], magnitudes=[1.0, 2.0], angles_deg=[10.0, 100.0])
     way, kw[field] = data.draw(broken(kw[field], BAD_REALS))
     expect_named_error(lambda: weighted_action(**kw), field, way, kw)
+
+
+# --- one decision cycle of the Chapter 5 modulator (§5.3) ----------------------------------
+
+@FUZZ
+@given(data=st.data(), field=st.sampled_from(["readings", "angles"]))
+def test_decide_names_the_broken_input(data, field):
+    from fdes_theory.apps.navigation import modulator
+    from fdes_theory.behavior import decide, initial_state
+
+    mod = modulator()
+    kw = {"readings": [[500.0, 300.0, 40.0], [500.0, 300.0, 60.0], [500.0, 40.0, 60.0]],
+          "angles": [10.0, 20.0, 100.0]}
+    way, kw[field] = data.draw(broken(kw[field], BAD_REALS))
+    expect_named_error(lambda: decide(mod, initial_state(mod), kw["readings"], kw["angles"]),
+                       field, way, kw)
+
+
+@FUZZ
+@given(data=st.data(), field=st.sampled_from(["lo", "hi", "n", "overlap"]))
+def test_partition_names_the_broken_argument(data, field):
+    kw = dict(lo=0.0, hi=1000.0, n=3, overlap=0.2)
+    bad = {"lo": BAD_REALS, "hi": BAD_REALS | st.just(-5.0),
+           "n": st.sampled_from([0, -1, 2.5, "3", None, True]),
+           "overlap": st.sampled_from([float("nan"), -0.1, 1.5, "0.2", None])}[field]
+    kw[field] = data.draw(bad)
+    expect_named_error(lambda: partition(kw["lo"], kw["hi"], kw["n"], overlap=kw["overlap"]),
+                       field, "shape", ("lo", "hi"))
