@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import FDESValueError
+from ..errors import FDESTypeError, FDESValueError
 from . import _checks
 from .geometry import rotate, wrap_deg
 
@@ -90,6 +90,13 @@ class RobotSpec:
     odo_heading_bias_deg_per_m
         Systematic heading drift per metre driven forward (counter-clockwise
         positive), e.g. unequal wheel diameters.
+    dead_sonars
+        Indices of failed transducers: they never report an echo (read
+        ``sonar_range_mm``). A fault to inject; none by default.
+    odo_slip
+        Wheel slip: the odometry over-reports the distance driven and the angle
+        turned by this fraction (0.1 = 10 % more than the robot moved). A fault
+        to inject; 0 by default.
 
     The noise defaults are plausible for a Polaroid-sonar P3-AT with
     gyro-corrected odometry, chosen rather than measured (the thesis gives
@@ -123,6 +130,8 @@ class RobotSpec:
     odo_trans_sd_mm_per_m: float = 10.0
     odo_rot_sd_deg_per_rev: float = 2.0
     odo_heading_bias_deg_per_m: float = 0.2
+    dead_sonars: tuple = ()
+    odo_slip: float = 0.0
 
     def __post_init__(self):
         for name in ("length_mm", "width_mm", "mass_kg", "max_speed_mm_s", "max_omega_deg_s",
@@ -135,6 +144,7 @@ class RobotSpec:
         for name in ("dropout_prob", "spurious_prob"):
             _checks.real(getattr(self, name), name, low=0, high=1)
         _checks.real(self.odo_heading_bias_deg_per_m, "odo_heading_bias_deg_per_m")
+        _checks.real(self.odo_slip, "odo_slip", low=0)
         if self.sonar_mounts is None:
             mounts = tuple(_push_to_edge(x, y, h, self.length_mm / 2, self.width_mm / 2)
                            for x, y, h in P3AT_SONAR_ARIA)
@@ -144,6 +154,15 @@ class RobotSpec:
                 raise FDESValueError("sonar_mounts: expected at least one sonar, got none")
             mounts = tuple(tuple(float(v) for v in row) for row in arr)
         object.__setattr__(self, "sonar_mounts", mounts)
+        dead = self.dead_sonars
+        if not isinstance(dead, tuple | list):
+            raise FDESTypeError(f"dead_sonars: expected a tuple of sonar indices, got "
+                                f"{type(dead).__name__}")
+        for k in dead:
+            if _checks.integer(k, "dead_sonars", low=0) >= len(mounts):
+                raise FDESValueError(f"dead_sonars: expected sonar indices 0…{len(mounts) - 1}, "
+                                     f"got {k}")
+        object.__setattr__(self, "dead_sonars", tuple(sorted({int(k) for k in dead})))
 
     @property
     def n_sonars(self) -> int:
@@ -170,7 +189,7 @@ class RobotSpec:
         """
         return dataclasses.replace(self, range_sd_mm=0.0, dropout_prob=0.0, spurious_prob=0.0,
                                    odo_trans_sd_mm_per_m=0.0, odo_rot_sd_deg_per_rev=0.0,
-                                   odo_heading_bias_deg_per_m=0.0)
+                                   odo_heading_bias_deg_per_m=0.0, dead_sonars=(), odo_slip=0.0)
 
 
 def _to_world(local_xy, pose) -> np.ndarray:
@@ -235,6 +254,8 @@ def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np
     out = np.where(echo, r + spec.range_sd_mm * gauss, r)
     out = np.where(u_spur < spec.spurious_prob, u_len * np.clip(out, 0, None), out)
     out = np.where(u_drop < spec.dropout_prob, spec.sonar_range_mm, out)
+    if spec.dead_sonars:
+        out[..., list(spec.dead_sonars)] = spec.sonar_range_mm
     return np.clip(out, 0.0, spec.sonar_range_mm)
 
 
@@ -283,8 +304,9 @@ def odometry_increment(spec: RobotSpec, forward_mm, lateral_mm, turn_deg, noise)
     (10.0, 0.0, 1.0)
     """
     n_t, n_r = noise
-    f = forward_mm + spec.odo_trans_sd_mm_per_m * np.sqrt(abs(forward_mm) / 1000.0) * n_t
-    t = (turn_deg + spec.odo_rot_sd_deg_per_rev * np.sqrt(abs(turn_deg) / 360.0) * n_r
+    slip = 1.0 + spec.odo_slip
+    f = slip * forward_mm + spec.odo_trans_sd_mm_per_m * np.sqrt(abs(forward_mm) / 1000.0) * n_t
+    t = (slip * turn_deg + spec.odo_rot_sd_deg_per_rev * np.sqrt(abs(turn_deg) / 360.0) * n_r
          + spec.odo_heading_bias_deg_per_m * forward_mm / 1000.0)
     return float(f), float(lateral_mm), float(t)
 

@@ -1,0 +1,179 @@
+"""Sensor faults injected into the simulated robot, and how each coordinator degrades.
+
+The thesis's case for FDES is robustness to vague, noisy sensing (§1, §5.6). This
+module makes that claim testable: it builds a faulty robot for a fault ``kind`` at a
+``level``, runs seeded Chapter 5 episodes with every coordinator, and summarises
+success and collisions with 95 % confidence intervals, plus a one-sided test of
+"FDES does better than X".
+
+Fault kinds (levels are the x axis of a degradation curve):
+
+``dropout``
+    probability that a sonar reading is lost (reads the maximum range), 0 … 1;
+``spurious``
+    probability of a spurious short echo, uniform in [0, true range), 0 … 1;
+``dead``
+    number of dead sonars, the ones nearest the heading first (no echo ever);
+``slip``
+    odometry over-reports distance and turn by this fraction (wheel slip).
+
+Each level's faults are added to the robot's ordinary noise (:class:`RobotSpec`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy import stats
+
+from ..errors import FDESValueError, count, real_number, sequence
+from ..sim.robot import RobotSpec
+from . import navigation as nav
+from .nav_episode import run
+
+__all__ = ["FAULT_KINDS", "compare", "degradation", "faulty_robot", "summarise", "trial"]
+
+FAULT_KINDS = ("dropout", "spurious", "dead", "slip")
+
+
+def faulty_robot(kind: str, level, base: RobotSpec | None = None) -> RobotSpec:
+    """``base`` (default: the standard robot) with a fault of ``kind`` at ``level``.
+
+    Examples
+    --------
+    >>> faulty_robot("dropout", 0.3).dropout_prob
+    0.3
+    >>> faulty_robot("dead", 2).dead_sonars        # the two forward-facing sonars
+    (3, 4)
+    >>> faulty_robot("dropout", 2)
+    Traceback (most recent call last):
+    ...
+    fdes_theory.errors.FDESValueError: level: expected a probability in [0, 1], got 2.0
+    """
+    base = RobotSpec() if base is None else base
+    if kind not in FAULT_KINDS:
+        raise FDESValueError(f"kind: expected one of {', '.join(FAULT_KINDS)}, got {kind!r}")
+    if kind == "dead":
+        k = count(level, "level")
+        if k > base.n_sonars:
+            raise FDESValueError(f"level: expected at most {base.n_sonars} dead sonars, got {k}")
+        nearest = np.argsort(np.abs(np.asarray(base.sonar_angles_deg)), kind="stable")
+        return dataclasses.replace(base, dead_sonars=tuple(int(i) for i in nearest[:k]))
+    level = real_number(level, "level")
+    if kind == "slip":
+        if level < 0:
+            raise FDESValueError(f"level: expected a slip fraction ≥ 0, got {level}")
+        return dataclasses.replace(base, odo_slip=level)
+    if not 0 <= level <= 1:
+        raise FDESValueError(f"level: expected a probability in [0, 1], got {level}")
+    field = "dropout_prob" if kind == "dropout" else "spurious_prob"
+    return dataclasses.replace(base, **{field: level})
+
+
+def trial(kind: str, level, coordinator: str, case: int, seed: int, *,
+          time_limit_s: float | None = None) -> dict:
+    """One Chapter 5 episode under a fault: a dict of the task and its §5.5 metrics.
+
+    A pure function of its arguments (the seed fixes every noise stream), so trials
+    can run in any order or process.
+    """
+    ep = run(5, case, coordinator, seed, robot=faulty_robot(kind, level),
+             time_limit_s=time_limit_s)
+    m = ep.metrics
+    return {"kind": kind, "level": level, "coordinator": coordinator, "case": case,
+            "seed": seed, "reached": bool(m["reached"]), "collisions": int(m["COL"]),
+            "t_nav_ms": float(m["t_nav_ms"])}
+
+
+def degradation(kind: str, levels, *, case: int = 2, seeds=tuple(range(10)),
+                coordinators=nav.COORDINATORS, time_limit_s: float | None = None,
+                mapper=map) -> list[dict]:
+    """Every trial of a degradation study: ``levels`` × ``coordinators`` × ``seeds``.
+
+    ``mapper`` runs the trials (the built-in ``map`` by default; a parallel map that
+    keeps the order, e.g. ``Pool.map``, gives the same results faster).
+    """
+    levels = sequence(levels, "levels", "fault levels")
+    coordinators = sequence(coordinators, "coordinators", "coordinator names")
+    seeds = [count(s, "seeds") for s in sequence(seeds, "seeds", "seeds (whole numbers)")]
+    for c in coordinators:
+        if c not in nav.COORDINATORS:
+            raise FDESValueError(f"coordinators: expected names among "
+                                 f"{', '.join(nav.COORDINATORS)}, got {c!r}")
+    tasks = [(kind, lv, c, case, s) for lv in levels for c in coordinators
+             for s in seeds]
+    for lv in levels:
+        faulty_robot(kind, lv)  # fail fast on a bad kind or level
+    return list(mapper(_trial, [(t, time_limit_s) for t in tasks]))
+
+
+def _trial(task_limit):
+    task, limit = task_limit
+    return trial(*task, time_limit_s=limit)
+
+
+def _wilson(k: int, n: int) -> tuple[float, float]:
+    ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def summarise(trials) -> list[dict]:
+    """One row per (level, coordinator): success rate with its 95 % Wilson interval,
+    mean collisions with a 95 % t interval.
+
+    Examples
+    --------
+    >>> rows = summarise([{"level": 0, "coordinator": "fdes", "reached": r, "collisions": c}
+    ...                   for r, c in [(True, 0), (True, 1), (False, 3)]])
+    >>> rows[0]["successes"], rows[0]["trials"], round(rows[0]["success_ci"][0], 3)
+    (2, 3, 0.208)
+    """
+    groups: dict = {}
+    for t in trials:
+        groups.setdefault((t["level"], t["coordinator"]), []).append(t)
+    rows = []
+    for (level, coordinator), ts in groups.items():
+        n = len(ts)
+        k = sum(t["reached"] for t in ts)
+        col = np.array([t["collisions"] for t in ts], dtype=float)
+        half = (stats.t.ppf(0.975, n - 1) * col.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+        rows.append({"level": level, "coordinator": coordinator, "trials": n, "successes": k,
+                     "success_rate": k / n, "success_ci": _wilson(k, n),
+                     "collisions_mean": float(col.mean()),
+                     "collisions_ci": (float(col.mean() - half), float(col.mean() + half))})
+    return rows
+
+
+def compare(trials, better: str = "fdes", other: str = "des") -> dict:
+    """One-sided tests of "``better`` copes with the faults better than ``other``",
+    pooled over every level in ``trials``.
+
+    Success: Fisher's exact test on the 2×2 table of reached / not reached
+    (alternative: ``better`` succeeds more often). Collisions: the Mann–Whitney U
+    test (alternative: ``better`` collides less). Small p-values support the claim.
+
+    Examples
+    --------
+    >>> ts = ([{"coordinator": "fdes", "reached": True, "collisions": 0}] * 8
+    ...       + [{"coordinator": "des", "reached": False, "collisions": 2}] * 8)
+    >>> r = compare(ts)
+    >>> r["success_p"] < 0.001, r["collisions_p"] < 0.001
+    (True, True)
+    """
+    a = [t for t in trials if t["coordinator"] == better]
+    b = [t for t in trials if t["coordinator"] == other]
+    if not a or not b:
+        raise FDESValueError(f"trials: expected trials of both {better!r} and {other!r}")
+    ka, kb = sum(t["reached"] for t in a), sum(t["reached"] for t in b)
+    _, p_success = stats.fisher_exact([[ka, len(a) - ka], [kb, len(b) - kb]],
+                                      alternative="greater")
+    ca = [t["collisions"] for t in a]
+    cb = [t["collisions"] for t in b]
+    p_col = (1.0 if ca == cb and len(set(ca)) == 1 else
+             float(stats.mannwhitneyu(ca, cb, alternative="less").pvalue))
+    return {"better": better, "other": other, "trials": (len(a), len(b)),
+            "success_rates": (ka / len(a), kb / len(b)), "success_p": float(p_success),
+            "collisions_means": (float(np.mean(ca)), float(np.mean(cb))),
+            "collisions_p": p_col}

@@ -1,0 +1,91 @@
+"""Fault injection (issue 8): dead sonars, dropouts, spurious echoes, wheel slip, and the
+statistics of a degradation study."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from fdes_theory.apps.faults import compare, degradation, faulty_robot, summarise, trial
+from fdes_theory.errors import FDESError
+from fdes_theory.sim.robot import RobotSpec
+from fdes_theory.sim.world import Map, World
+
+EXACT = RobotSpec().without_noise()
+
+
+def test_a_dead_sonar_never_sees_the_wall_it_faces():
+    pose = (4500, 11000, 90)  # front face 750 mm from the top wall
+    healthy = World(Map(), pose, seed=0, robot=EXACT).sonar()
+    dead = World(Map(), pose, seed=0, robot=dataclasses.replace(EXACT, dead_sonars=(3,))).sonar()
+    assert healthy[3] < 1000 and dead[3] == EXACT.sonar_range_mm
+    np.testing.assert_array_equal(np.delete(dead, 3), np.delete(healthy, 3))
+
+
+@pytest.mark.parametrize("kind, field", [("dropout", "dropout_prob"),
+                                         ("spurious", "spurious_prob")])
+def test_fault_rates_set_the_sonar_noise(kind, field):
+    assert getattr(faulty_robot(kind, 0.25), field) == 0.25
+    # the other noise of the standard robot stays as it was
+    assert faulty_robot(kind, 0.25).range_sd_mm == RobotSpec().range_sd_mm
+
+
+def test_dead_sonars_are_the_ones_facing_forward_first():
+    spec = faulty_robot("dead", 4)
+    angles = np.abs(np.asarray(spec.sonar_angles_deg))
+    assert sorted(angles[list(spec.dead_sonars)]) == sorted(np.sort(angles)[:4])
+
+
+def test_wheel_slip_makes_odometry_over_report_the_distance():
+    spec = dataclasses.replace(EXACT, odo_slip=0.1)
+    w = World(Map(), (1000, 1000, 0), seed=0, robot=spec)
+    w.step(500.0, 0.0, 2.0)
+    true_d = w.pose[0] - 1000
+    assert true_d > 900
+    assert w.odometry()[0] - 1000 == pytest.approx(1.1 * true_d, rel=1e-6)
+
+
+@pytest.mark.parametrize("kind, level", [("smoke", 0.1), ("dropout", 1.5), ("spurious", -0.1),
+                                         ("dead", 17), ("dead", 0.5), ("slip", -0.2)])
+def test_bad_faults_are_named(kind, level):
+    with pytest.raises(FDESError, match=r"^(kind|level):"):
+        faulty_robot(kind, level)
+
+
+def test_a_trial_is_a_pure_function_of_its_arguments():
+    a = trial("dropout", 0.3, "fdes", 1, seed=4, time_limit_s=5.0)
+    b = trial("dropout", 0.3, "fdes", 1, seed=4, time_limit_s=5.0)
+    assert a == b and a["coordinator"] == "fdes" and a["level"] == 0.3
+
+
+def test_the_study_runs_every_cell_in_order_whatever_the_mapper():
+    kw = dict(seeds=(0, 1), coordinators=("des", "fdes"), time_limit_s=2.0)
+    serial = degradation("spurious", [0.0, 0.5], **kw)
+    reverse_map = lambda f, xs: [f(x) for x in xs[::-1]][::-1]  # noqa: E731
+    assert degradation("spurious", [0.0, 0.5], mapper=reverse_map, **kw) == serial
+    assert [(t["level"], t["coordinator"], t["seed"]) for t in serial] == [
+        (lv, c, s) for lv in (0.0, 0.5) for c in ("des", "fdes") for s in (0, 1)]
+
+
+def test_summary_intervals_contain_the_estimates():
+    rng = np.random.default_rng(0)
+    ts = [{"level": lv, "coordinator": c, "reached": bool(rng.random() < 0.6),
+           "collisions": int(rng.poisson(2))}
+          for lv in (0, 0.2) for c in ("des", "fdes") for _ in range(15)]
+    for r in summarise(ts):
+        lo, hi = r["success_ci"]
+        assert 0 <= lo <= r["success_rate"] <= hi <= 1 and r["trials"] == 15
+        lo, hi = r["collisions_ci"]
+        assert lo <= r["collisions_mean"] <= hi
+
+
+def test_compare_is_one_sided():
+    good = [{"coordinator": "fdes", "reached": True, "collisions": 0}] * 10
+    bad = [{"coordinator": "des", "reached": False, "collisions": 3}] * 10
+    assert compare(good + bad)["success_p"] < 0.001
+    flipped = [dict(t, coordinator="des") for t in good] + [dict(t, coordinator="fdes")
+                                                            for t in bad]
+    r = compare(flipped)
+    assert r["success_p"] == 1.0 and r["collisions_p"] > 0.99
+    with pytest.raises(FDESError, match="^trials:"):
+        compare(good)
