@@ -50,7 +50,7 @@ def faulty_robot(kind: str, level, base: RobotSpec | None = None) -> RobotSpec:
     >>> faulty_robot("dropout", 2)
     Traceback (most recent call last):
     ...
-    fdes_theory.errors.FDESValueError: level: expected a probability in [0, 1], got 2.0
+    fdes_theory.errors.FDESValueError: level: expected a probability in [0, 1], got 2
     """
     base = RobotSpec() if base is None else base
     if kind not in FAULT_KINDS:
