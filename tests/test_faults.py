@@ -89,3 +89,12 @@ def test_compare_is_one_sided():
     assert r["success_p"] == 1.0 and r["collisions_p"] > 0.99
     with pytest.raises(FDESError, match="^trials:"):
         compare(good)
+
+
+def test_worker_processes_give_bit_identical_trials():
+    from concurrent.futures import ProcessPoolExecutor
+
+    kw = dict(seeds=(0, 1, 2), coordinators=("arbitration", "fdes"), time_limit_s=2.0)
+    serial = degradation("dropout", [0.2], **kw)
+    with ProcessPoolExecutor(2) as pool:
+        assert degradation("dropout", [0.2], mapper=pool.map, **kw) == serial
