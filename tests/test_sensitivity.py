@@ -33,6 +33,5 @@ def test_the_base_set_runs_once_and_every_cell_gets_a_row():
     assert len(calls) == n_values - len(VARIATIONS) + 1  # CH5 itself once, not thrice
     base = [r for r in rows if getattr(nav.CH5, r["parameter"]) == r["value"]]
     assert len(base) == len(VARIATIONS)
-    assert all({k: v for k, v in r.items() if k not in ("parameter", "value")}
-               == {k: v for k, v in base[0].items() if k not in ("parameter", "value")}
-               for r in base)
+    same = lambda r: repr({k: v for k, v in r.items() if k not in ("parameter", "value")})  # noqa: E731
+    assert {same(r) for r in base} == {same(base[0])}  # repr: NaN equals NaN
