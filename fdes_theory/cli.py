@@ -16,6 +16,9 @@ processes or a Dask cluster (the same table either way).
 ``bench [--json] [--quick]`` times one decision cycle, the naive baseline, the
 batched engine and one episode (medians; the suite is benchmarks/suite.py of the source tree).
 
+``degrade --fault KIND --levels L... [--case N] [--trials T]`` runs seeded Chapter 5
+episodes of every coordinator under a sensor fault and summarises success and collisions.
+
 ``attention --experiment {1,2,3} --seed S [--json] [--frames DIR]`` runs one
 visual-attention experiment of §7.4.3 and prints one line (or JSON entry) per
 decision cycle; ``--frames`` writes the camera images as PNG files.
@@ -68,6 +71,19 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
     r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
+    d = sub.add_parser("degrade", help="how the Chapter 5 coordinators degrade under a sensor "
+                                       "fault (seeded trials)")
+    d.add_argument("--fault", required=True, choices=("dropout", "spurious", "dead", "slip"))
+    d.add_argument("--levels", type=float, nargs="+", required=True,
+                   help="fault levels (probabilities; a count of dead sonars; a slip fraction)")
+    d.add_argument("--case", type=int, default=1, help="Chapter 5 case 1-4 (default 1)")
+    d.add_argument("--trials", type=int, default=10, help="seeds 0..T-1 per level and coordinator")
+    d.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
+    d.add_argument("--workers", type=int, default=None, help="local worker processes")
+    d.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run the trials on the Dask cluster at ADDRESS (tcp://host:port)")
+    d.add_argument("--json", action="store_true",
+                   help="print {\"trials\": [...], \"rows\": [...]} as JSON")
     a = sub.add_parser("attention", help="one visual-attention experiment (Chapter 7)")
     a.add_argument("--experiment", type=int, choices=(1, 2, 3), required=True)
     a.add_argument("--seed", type=int, default=0)
@@ -193,6 +209,28 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _degrade(args) -> int:
+    from .apps.faults import degradation, summarise
+    from .sweep import sweep
+
+    if args.trials < 1:
+        raise FDESError(f"--trials: expected a whole number >= 1, got {args.trials}")
+    levels = [int(v) if args.fault == "dead" and v == int(v) else v for v in args.levels]
+    trials = degradation(args.fault, levels, case=args.case, seeds=tuple(range(args.trials)),
+                         time_limit_s=args.time_limit,
+                         mapper=lambda f, xs: sweep(f, list(xs), workers=args.workers,
+                                                    scheduler=args.scheduler, label="degrade"))
+    rows = summarise(trials)
+    if args.json:
+        print(json.dumps({"trials": trials, "rows": rows}))
+    else:
+        print("level  coordinator  reached  success_rate  collisions_mean")
+        for r in rows:
+            print(f"{r['level']:<6} {r['coordinator']:<12} {r['successes']}/{r['trials']:<6} "
+                  f"{r['success_rate']:<13.2f} {r['collisions_mean']:.2f}")
+    return 0
+
+
 def _attention(args) -> int:
     from .apps.attention import run_experiment
     from .apps.frames import check_frames_dir, write_frames
@@ -247,6 +285,8 @@ def main(argv=None) -> int:
             return _reproduce(args)
         if args.command == "attention":
             return _attention(args)
+        if args.command == "degrade":
+            return _degrade(args)
         if args.command == "bench":
             return _bench(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact,

@@ -98,3 +98,29 @@ def test_worker_processes_give_bit_identical_trials():
     serial = degradation("dropout", [0.2], **kw)
     with ProcessPoolExecutor(2) as pool:
         assert degradation("dropout", [0.2], mapper=pool.map, **kw) == serial
+
+
+def test_degrade_command_prints_trials_and_rows(capsys):
+    import json
+
+    from fdes_theory.cli import main
+
+    argv = ["degrade", "--fault", "spurious", "--levels", "0", "0.5", "--trials", "1",
+            "--time-limit", "1", "--workers", "1", "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert len(doc["trials"]) == 2 * 4 and len(doc["rows"]) == 2 * 4
+    assert {r["level"] for r in doc["rows"]} == {0.0, 0.5}
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--fault", "dropout", "--levels", "1.5"], "level"),
+    (["--fault", "dead", "--levels", "0.5"], "level"),
+    (["--fault", "dropout", "--levels", "0.1", "--trials", "0"], "--trials"),
+])
+def test_degrade_command_refuses_bad_arguments(argv, field, capsys):
+    from fdes_theory.cli import main
+
+    assert main(["degrade", *argv, "--time-limit", "1", "--workers", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"error: {field}")
