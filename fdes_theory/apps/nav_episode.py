@@ -24,7 +24,7 @@ from . import navigation as nav
 from .cases import Case, case
 from .cases import route as planned_route
 
-__all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller",
+__all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller", "episodes",
            "max_time_s", "run_episode", "table_5_1", "table_rows"]
 
 SUBGOAL_RADIUS_MM = 400.0
@@ -195,6 +195,24 @@ def _episode_task(task) -> Episode:
     """One episode of a sweep: ``(chapter, case, coordinator, seed, time_limit_s)``."""
     chapter, n, name, seed, limit = task
     return run(chapter, n, name, seed, time_limit_s=limit)
+
+
+def episodes(chapter: int, keys, seeds, *, time_limit_s: float | None = None,
+             workers: int | None = None, progress: bool = False) -> dict:
+    """``{(case, coordinator): [Episode per seed]}`` for every key, run in parallel.
+
+    The episodes run through :func:`fdes_theory.sweep.sweep` on ``workers`` local
+    processes (default: every core); each carries its own seed, so the result
+    does not depend on the number of workers.
+    """
+    from ..sweep import sweep
+
+    keys, seeds = list(keys), list(seeds)
+    limit = max_time_s() if time_limit_s is None else time_limit_s
+    tasks = [(chapter, n, name, s, limit) for n, name in keys for s in seeds]
+    eps = sweep(_episode_task, tasks, workers=workers, progress=progress, label="episodes")
+    k = len(seeds)
+    return {key: eps[i * k:(i + 1) * k] for i, key in enumerate(keys)}
 
 
 def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
