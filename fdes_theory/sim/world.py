@@ -453,6 +453,11 @@ class World:
         return float(p.x), float(p.y), wrap_deg(np.degrees(self._body.angle))
 
     @property
+    def body(self) -> pymunk.Body:
+        """The robot's pymunk body, for attaching constraints (such as a tow rope)."""
+        return self._body
+
+    @property
     def time_s(self) -> float:
         """Simulated time: the number of physics steps times ``dt``."""
         return self._steps * self.dt

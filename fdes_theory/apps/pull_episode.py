@@ -1,0 +1,345 @@
+"""One box-pulling episode of Chapter 6 in the simulator, and Table 6.2 over seeded trials.
+
+Each decision cycle the robot reads its sonar ring, its odometry and its
+camera, builds the schemas V1–V6 and the inputs z_ij (:mod:`.pulling`), lets a
+coordinator weigh the schemas, and drives for one cycle with Ω = κ∠A,
+v = 180 − |Ω| (§6.5). The cycle lasts 250 ms while anchoring and 50 ms after.
+When the anchoring behaviour fires (the FDES coordinator: anchor-object
+reaches its highest-activity state; perceptual sequencing: the machine enters
+anchor-object) one 3000 ms cycle executes anchor-object: the robot steers at
+the anchor (re-aiming at every camera frame, every 250 ms) and the tape
+fastens if its front meets the tape squarely. Then *object-anchored* occurs
+whether or not the tape held (the behaviour "occurs only one time", §6.3),
+and the robot navigates to the goal.
+
+:func:`pull_trial` is a pure function of (case, method, seed) returning the
+metrics, so that trials can be run in parallel.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..behavior import initial_state
+from ..errors import FDESValueError
+from ..sim.planner import Subgoals
+from ..sim.pulling import PullingWorld, box_sonars, correlate
+from . import pulling as pl
+from . import sequencing as sq
+from .pull_cases import PullCase, pull_case, route
+
+__all__ = ["METHODS", "FDESCoordinator", "PullEpisode", "Sequencer", "max_time_s",
+           "pull_trial", "run_pull", "table_6_2", "wilson"]
+
+METHODS = ("fdes", "sequencing")
+THESIS_TABLE_6_2 = {"fdes": (0.9, 0), "sequencing": (0.6, 4)}   # success, collisions (10 trials)
+
+
+def max_time_s(default: float = 180.0) -> float:
+    """Robot-time limit of an episode; ``FDES_QUICK=1`` shortens it."""
+    return 60.0 if os.environ.get("FDES_QUICK") else default
+
+
+# --------------------------------------------------------------------------- perception
+
+@dataclass
+class Tracker:
+    """What the robot remembers of the box and the anchor between camera frames (map frame)."""
+
+    box_xy: np.ndarray
+    box_range: float
+    anchor_xy: np.ndarray | None = None
+    anchor_range: float = math.inf
+    anchor_time: float = -math.inf
+
+
+@dataclass(frozen=True)
+class Percept:
+    angles: np.ndarray          # V1 … V6, world frame, degrees
+    z: dict                     # z_ij keyed (i, j)
+    anchor_seen: bool
+    box_seen: bool
+
+
+def _ahead(est, bearing_deg, dist):
+    a = np.radians(est[2] + bearing_deg)
+    return np.array(est[:2]) + dist * np.array([np.cos(a), np.sin(a)])
+
+
+def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: bool,
+             params: pl.PullParams = pl.CH6) -> Percept:
+    """Sonar, camera and odometry to V1–V6 and z_ij; updates ``tracker`` in place."""
+    spec, box = world.robot, world.box
+    ranges = world.sonar()
+    max_r = spec.sonar_range_mm
+    front, half_box = spec.length_mm / 2, box.length_mm / 2
+    box_seen = anchor_seen = False
+    obstacle = ranges.copy()
+    if not anchored:
+        aim = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
+        s = world.look(float(aim))
+        if s.centroid is not None:
+            box_seen = True
+            _, r = correlate(spec, ranges, s.centroid)
+            if r < max_r:
+                tracker.box_range = r
+            tracker.box_xy = _ahead(est, s.centroid, tracker.box_range + front + half_box)
+        if s.anchor is not None:
+            _, r = correlate(spec, ranges, s.anchor)
+            if r < max_r:
+                tracker.anchor_range = r
+            if math.isfinite(tracker.anchor_range):
+                anchor_seen = True
+                tracker.anchor_xy = _ahead(est, s.anchor, tracker.anchor_range + front)
+                tracker.anchor_time = world.time_s
+        bearing = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
+        mask = box_sonars(spec, float(bearing), tracker.box_range, np.hypot(half_box, half_box))
+        obstacle[mask] = max_r          # readings classified as the box (§6.5, Case II)
+    recent = (tracker.anchor_xy is not None
+              and world.time_s - tracker.anchor_time <= params.anchor_memory_s)
+    points = world.sonar_points(obstacle, est)
+    angles, force = pl.schemas(est, subgoal, tracker.box_xy,
+                               tracker.anchor_xy if recent else None, points,
+                               anchored=anchored)
+    z = pl.readings(angles, force, subgoal_mm=float(np.hypot(*(np.asarray(subgoal) - est[:2]))),
+                    anchor_mm=tracker.anchor_range if recent else max_r,
+                    object_mm=tracker.box_range, obstacle_mm=float(obstacle.min()),
+                    anchor_seen=recent, anchored=anchored)
+    return Percept(angles, z, anchor_seen, box_seen)
+
+
+# --------------------------------------------------------------------------- coordinators
+
+def heading_of(beta, angles) -> float | None:
+    """∠ of Σ β_i V_i (unit vectors), degrees; None when every β is 0."""
+    z = (np.asarray(beta, float) * np.exp(1j * np.radians(angles))).sum()
+    return None if abs(z) < 1e-12 else float(np.degrees(np.angle(z)))
+
+
+@dataclass(frozen=True)
+class FDESCoordinator:
+    """The two-level FDES coordinator (Fig. 6.1, 6.4): a decision tree of two modulators."""
+
+    params: pl.PullParams = pl.CH6
+    name: str = "fdes"
+    tree: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "tree", pl.decomposition(self.params))
+
+    def start(self):
+        return {label: initial_state(mod) for label, mod in
+                zip(self.tree.labels, self.tree.children, strict=True)}
+
+    def decide(self, memory, p: Percept, anchored: bool):
+        """(β (6,), heading, memory, label, fire anchor-object?)."""
+        path, mod = self.tree.active({"object-anchored"} if anchored else set())
+        task = path[-1]
+        beta, d = pl.step(mod, memory[task], p.z, p.angles)
+        memory = {**memory, task: d.state}
+        fire = False
+        if task == pl.ANCHORING:   # anchor-object (B2) holds its highest activity (§6.3, §6.5)
+            b2 = [b.priority for b in mod.behaviors].index(2)
+            fire = int(np.argmax(d.executed[b2])) == d.executed.shape[1] - 1
+        winner = mod.behaviors[d.winner].name
+        return beta, heading_of(beta, p.angles), memory, f"{task}: {winner}", fire
+
+
+@dataclass(frozen=True)
+class Sequencer:
+    """Perceptual sequencing (§6.4): the active behaviour alone drives (β one-hot)."""
+
+    params: pl.PullParams = pl.CH6
+    name: str = "sequencing"
+
+    def start(self):
+        return sq.START
+
+    def decide(self, memory, p: Percept, anchored: bool):
+        state = sq.next_state(memory, sq.events(p.z, anchored=anchored, params=self.params))
+        beta = np.zeros(6)
+        beta[sq.BEHAVIOUR_OF[state] - 1] = 1.0
+        fire = state == "anchor-object" and not anchored
+        return beta, heading_of(beta, p.angles), state, state, fire
+
+
+def coordinator(method: str, params: pl.PullParams = pl.CH6):
+    if method not in METHODS:
+        raise FDESValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    return FDESCoordinator(params) if method == "fdes" else Sequencer(params)
+
+
+# --------------------------------------------------------------------------- episodes
+
+@dataclass
+class PullEpisode:
+    """The log of one episode: one row per decision cycle."""
+
+    case: str
+    method: str
+    seed: int
+    route: np.ndarray
+    time_s: list = field(default_factory=list)
+    pose: list = field(default_factory=list)
+    box_pose: list = field(default_factory=list)
+    beta: list = field(default_factory=list)
+    t_p: list = field(default_factory=list)
+    anchored: list = field(default_factory=list)      # object-anchored at this cycle
+    label: list = field(default_factory=list)
+    z: list = field(default_factory=list)
+    metrics: dict = field(default_factory=dict)
+
+    def arrays(self) -> dict:
+        names = ("time_s", "pose", "box_pose", "beta", "t_p", "anchored")
+        return {k: np.asarray(getattr(self, k)) for k in names}
+
+
+def _anchor_object(world: PullingWorld, est, params: pl.PullParams) -> None:
+    """One anchor-object cycle: 3000 ms steering at the anchor; the tape fastens on contact."""
+    frames = max(1, round(params.t_anchor_object_s / params.t_anchoring_s))
+    steps = max(1, round(params.t_anchoring_s / world.dt))
+    aim = 0.0
+    for _ in range(frames):
+        s = world.look(aim)
+        aim = s.anchor if s.anchor is not None else (s.centroid if s.centroid is not None
+                                                    else 0.0)
+        v, omega = pl.velocity_command(aim, params)
+        for _ in range(steps):
+            if world.try_fasten():
+                v, omega = 0.0, 0.0
+            world.step(v, omega, world.dt)
+        aim = 0.0 if world.anchored else aim - omega * params.t_anchoring_s
+
+
+def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float | None = None,
+             params: pl.PullParams = pl.CH6) -> PullEpisode:
+    """Run one episode and return its log with ``metrics`` filled in."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
+    if not isinstance(scenario, PullCase):
+        raise FDESValueError(f"case: expected a PullCase, got {type(scenario).__name__}")
+    ctl = coordinator(method, params)
+    limit = max_time_s() if time_limit_s is None else float(time_limit_s)
+    n = {"I": 1, "II": 2, "III": 3}.get(scenario.name, 1)
+    r = route(n) if scenario.name in ("I", "II", "III") else route(1)
+    world = PullingWorld(scenario.world, scenario.start, scenario.box_pose, seed=int(seed))
+    goals = Subgoals(r, params.near_goal_pix * pl.PIX_MM)
+    est0 = world.odometry()
+    d0 = float(np.hypot(*(np.asarray(scenario.box_pose[:2]) - est0[:2])))
+    tracker = Tracker(np.asarray(scenario.box_pose[:2], float),
+                      d0 - world.robot.length_mm / 2 - world.box.length_mm / 2)
+    memory = ctl.start()
+    ep = PullEpisode(scenario.name, method, int(seed), r)
+    anchored = attempted = reached = False
+    anchor_cycles, anchor_time = 0, math.nan
+    while world.time_s < limit:
+        est = world.odometry()
+        subgoal, _ = goals.update(est[:2]) if anchored else goals.current()
+        if anchored and goals.done:
+            reached = True
+            break
+        p = perceive(world, tracker, est, subgoal, anchored=anchored, params=params)
+        beta, heading, memory, label, fire = ctl.decide(memory, p, anchored)
+        ep.time_s.append(world.time_s)
+        ep.pose.append(world.pose)
+        ep.box_pose.append(world.box_pose)
+        ep.beta.append(beta)
+        ep.anchored.append(anchored)
+        ep.label.append(label)
+        ep.z.append(p.z)
+        if not anchored:
+            anchor_cycles += 1
+        if fire and not anchored:
+            ep.t_p.append(params.t_anchor_object_s)
+            _anchor_object(world, est, params)
+            attempted, anchored, anchor_time = True, True, world.time_s
+            continue
+        t_p = params.t_navigate_s if anchored else params.t_anchoring_s
+        v, omega = pl.velocity_command(0.0 if heading is None else heading - est[2], params)
+        ep.t_p.append(t_p)
+        world.step(v, omega, t_p)
+    box_to_goal = float(np.hypot(*(np.asarray(world.box_pose[:2]) - scenario.goal)))
+    ep.metrics = {"case": scenario.name, "method": method, "seed": int(seed),
+                  "anchoring_attempted": attempted, "anchoring_success": world.anchored,
+                  "anchoring_cycles": anchor_cycles, "anchoring_time_s": anchor_time,
+                  "collisions": world.collisions, "box_collisions": world.box_collisions,
+                  "goal_reached": reached, "delivered": bool(reached and world.anchored),
+                  "box_to_goal_mm": box_to_goal, "time_s": world.time_s,
+                  "decision_cycles": len(ep.time_s)}
+    return ep
+
+
+def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None = None) -> dict:
+    """The metrics of one episode of Case ``case`` (1–3) with ``method``: a pure function.
+
+    Examples
+    --------
+    >>> m = pull_trial(3, "fdes", 0, time_limit_s=2.0)
+    >>> m["case"], m["method"], m["goal_reached"], m["time_s"] >= 2.0
+    ('III', 'fdes', False, True)
+    """
+    return run_pull(pull_case(case), method, seed, time_limit_s=time_limit_s).metrics
+
+
+# --------------------------------------------------------------------------- Table 6.2
+
+def wilson(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """Wilson score interval of a rate (95 % by default).
+
+    Examples
+    --------
+    >>> [round(v, 3) for v in wilson(9, 10)]
+    [0.596, 0.982]
+    """
+    if n <= 0:
+        raise FDESValueError(f"n: expected a whole number ≥ 1, got {n!r}")
+    p = successes / n
+    den = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def _run_all(func, tasks):
+    try:
+        from ..sweep import sweep
+    except ImportError:
+        return [func(*t) for t in tasks]
+    return sweep(func, tasks)
+
+
+def _trial_task(method, seed, limit):
+    return pull_trial(3, method, seed, time_limit_s=limit)
+
+
+def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None) -> list[dict]:
+    """Table 6.2: Case III over ``trials`` seeded episodes per method (seeds seed…).
+
+    Rows hold the rates with Wilson 95 % intervals, the collisions in total
+    and per trial (mean and a normal 95 % interval).
+    """
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
+    tasks = [(m, seed + k, time_limit_s) for m in METHODS for k in range(trials)]
+    results = _run_all(_trial_task, tasks)
+    rows = []
+    for m in METHODS:
+        got = [r for r in results if r["method"] == m]
+        ok = sum(r["anchoring_success"] for r in got)
+        goal = sum(r["goal_reached"] for r in got)
+        col = np.array([r["collisions"] for r in got], float)
+        sd = float(col.std(ddof=1)) if len(col) > 1 else 0.0
+        rows.append({"method": m, "trials": len(got), "anchoring_success_rate": ok / len(got),
+                     "anchoring_success_ci": wilson(ok, len(got)),
+                     "collisions_total": int(col.sum()),
+                     "collisions_per_trial": float(col.mean()),
+                     "collisions_per_trial_ci": (float(col.mean() - 1.96 * sd / np.sqrt(len(col))),
+                                                 float(col.mean() + 1.96 * sd / np.sqrt(len(col)))),
+                     "goal_reached_rate": goal / len(got),
+                     "goal_reached_ci": wilson(goal, len(got)),
+                     "box_collisions_total": int(sum(r["box_collisions"] for r in got))})
+    return rows
