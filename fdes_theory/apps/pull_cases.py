@@ -1,6 +1,6 @@
 """The task environments of §6.5 (Fig. 6.6 is lost): Cases I–III of the box-pulling robot.
 
-One small room (6 m × 6 m: "the environment used in the experiment is
+One small room (8 m × 8 m: "the environment used in the experiment is
 relatively small", §6.5) with the same start, box and goal in every case.
 The box lies in the opposite direction to the goal (Case I's description),
 its anchor turned 30° away from the robot so that the robot has to swirl
@@ -25,10 +25,10 @@ from ..sim.world import Map, MovingObstacle, box
 
 __all__ = ["BOX_POSE", "GOAL", "PullCase", "START", "pull_case", "route"]
 
-ROOM = (6000.0, 6000.0)
-START = (3800.0, 2000.0, 180.0)        # facing the box
-BOX_POSE = (1500.0, 2000.0, 150.0)     # its anchor faces 150 + 180 = −30°
-GOAL = (4800.0, 5000.0)
+ROOM = (8000.0, 8000.0)
+START = (4800.0, 3000.0, 180.0)        # facing the box
+BOX_POSE = (2300.0, 3000.0, 150.0)     # its anchor faces 150 + 180 = −30°
+GOAL = (5800.0, 5800.0)
 CLEARANCE_MM = 450.0
 SUBGOAL_SPACING_MM = 1000.0
 

@@ -28,6 +28,7 @@ from ..behavior import initial_state
 from ..errors import FDESValueError
 from ..sim.planner import Subgoals
 from ..sim.pulling import PullingWorld, box_sonars, correlate
+from ..sim.robot import RobotSpec
 from . import pulling as pl
 from . import sequencing as sq
 from .pull_cases import PullCase, pull_case, route
@@ -142,9 +143,10 @@ class FDESCoordinator:
         beta, d = pl.step(mod, memory[task], p.z, p.angles)
         memory = {**memory, task: d.state}
         fire = False
-        if task == pl.ANCHORING:   # anchor-object (B2) holds its highest activity (§6.3, §6.5)
-            b2 = [b.priority for b in mod.behaviors].index(2)
-            fire = int(np.argmax(d.executed[b2])) == d.executed.shape[1] - 1
+        if task == pl.ANCHORING:   # anchor-object (B2) holds the highest activity (§6.3, §6.5):
+            b2 = [b.priority for b in mod.behaviors].index(2)   # F_2 in its top state, and
+            fire = (int(np.argmax(d.executed[b2])) == d.executed.shape[1] - 1  # β_2 the largest
+                    and d.beta[b2] >= d.beta.max())
         winner = mod.behaviors[d.winner].name
         return beta, heading_of(beta, p.angles), memory, f"{task}: {winner}", fire
 
@@ -226,7 +228,8 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
     limit = max_time_s() if time_limit_s is None else float(time_limit_s)
     n = {"I": 1, "II": 2, "III": 3}.get(scenario.name, 1)
     r = route(n) if scenario.name in ("I", "II", "III") else route(1)
-    world = PullingWorld(scenario.world, scenario.start, scenario.box_pose, seed=int(seed))
+    world = PullingWorld(scenario.world, scenario.start, scenario.box_pose, seed=int(seed),
+                         robot=RobotSpec(rays_per_beam=params.sonar_rays))
     goals = Subgoals(r, params.near_goal_pix * pl.PIX_MM)
     est0 = world.odometry()
     d0 = float(np.hypot(*(np.asarray(scenario.box_pose[:2]) - est0[:2])))

@@ -83,6 +83,7 @@ class PullParams:
     L: tuple = ((0, 0.4, 0.8), (0.4, 0, 0.4), (0.8, 0.4, 0))   # eq. 4.18 with λ = 0.2
     W: tuple = ((0, 0, 1), (0, 0, 0), (1, 0, 0))
     anchor_memory_s: float = 1.0             # a sighting of the anchor is trusted this long
+    sonar_rays: int = 3                      # rays per sonar beam (Chapter 5 uses 5): cheaper
 
     @property
     def goal_mm(self) -> tuple[float, float]:

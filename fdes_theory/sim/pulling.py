@@ -257,8 +257,9 @@ class PullingWorld(World):
             return True
         gap, offset, misalign = self.fastening_gap()
         spec = self.box
-        if (-10.0 <= gap <= spec.fasten_mm and abs(offset) <= spec.anchor_width_mm / 2
-                and misalign <= spec.fasten_deg):
+        corner = gap - self.robot.width_mm / 2 * np.sin(np.radians(min(misalign, 90.0)))
+        if (gap >= -10.0 and corner <= spec.fasten_mm and abs(offset) <= spec.anchor_width_mm / 2
+                and misalign <= spec.fasten_deg):  # the front's nearest corner meets the tape
             rope = pymunk.SlideJoint(self.body, self._box_body, (0, 0), self._anchor_local,
                                      0.0, spec.rope_mm)
             self.space.add(rope)
