@@ -10,6 +10,10 @@ runs one simulated navigation episode and prints its metrics (§5.5).
 ``reproduce table-5.1 --trials T --seed S [--json]`` runs every case and
 coordinator of Table 5.1 over T seeded trials.
 
+``pull --case N --method {fdes,sequencing} --seed S [--json] [--plot FILE]`` runs
+one box-pulling episode of Chapter 6; ``reproduce table-6.2 --trials T --seed S
+[--json]`` runs Table 6.2 (Case III) over T seeded trials per method.
+
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
 
@@ -49,11 +53,19 @@ def _parser() -> argparse.ArgumentParser:
     n.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
     n.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     r = sub.add_parser("reproduce", help="reproduce a table of the thesis over seeded trials")
-    r.add_argument("table", choices=("table-5.1",))
+    r.add_argument("table", choices=("table-5.1", "table-6.2"))
     r.add_argument("--trials", type=int, default=3)
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
     r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
+    b = sub.add_parser("pull", help="one simulated box-pulling episode (Chapter 6)")
+    b.add_argument("--case", type=int, choices=(1, 2, 3), required=True)
+    b.add_argument("--method", choices=("fdes", "sequencing"), required=True)
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 180)")
+    b.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    b.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
+    b.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     return p
 
 
@@ -118,14 +130,47 @@ def _nav(args) -> int:
     return 0
 
 
+def _clean(v):
+    if isinstance(v, float) and v != v:
+        return None
+    return list(v) if isinstance(v, tuple) else v
+
+
+def _pull(args) -> int:
+    from pathlib import Path
+
+    from .apps.pull_cases import pull_case
+    from .apps.pull_episode import run_pull
+
+    if args.plot and Path(args.plot).exists() and not args.force:
+        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
+    if args.seed < 0:
+        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
+    scenario = pull_case(args.case)
+    ep = run_pull(scenario, args.method, args.seed, time_limit_s=args.time_limit)
+    doc = {k: _clean(v) for k, v in ep.metrics.items()}
+    if args.plot:
+        from .plotting import plot_pull_episode
+
+        plot_pull_episode(ep, scenario).savefig(args.plot, dpi=100)
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print("\n".join(f"{k:<20} {v}" for k, v in doc.items()))
+    return 0
+
+
 def _reproduce(args) -> int:
     from .apps.nav_episode import table_5_1
+    from .apps.pull_episode import table_6_2
 
     if args.seed < 0:
         raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
-    rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit)
-    clean = [{k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
-             for row in rows]
+    table = table_6_2 if args.table == "table-6.2" else table_5_1
+    rows = table(args.trials, args.seed, time_limit_s=args.time_limit)
+    clean = [{k: _clean(v) for k, v in row.items()} for row in rows]
     if args.json:
         print(json.dumps({"rows": clean}))
     else:
@@ -144,6 +189,8 @@ def main(argv=None) -> int:
             return _nav(args)
         if args.command == "reproduce":
             return _reproduce(args)
+        if args.command == "pull":
+            return _pull(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact)
     except FDESError as exc:
         sys.stderr.write(f"error: {exc}\n")

@@ -7,7 +7,8 @@ import numpy as np
 
 from .errors import fuzzy_array
 
-__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_memberships"]
+__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_memberships",
+           "plot_pull_episode"]
 
 
 def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
@@ -138,5 +139,39 @@ def plot_episode(ep, scenario, *, names=None):
     o.set_xlabel("time (s)")
     o.set_ylim(-0.05, 1.05)
     o.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def plot_pull_episode(ep, scenario, *, names=None):
+    """Chapter 6: the robot's and the box's paths, and β_1…β_6 over the decision cycles.
+
+    The dotted line marks the cycle at which *object-anchored* occurred.
+    """
+    import matplotlib.pyplot as plt
+
+    a = ep.arrays()
+    fig, (m, b) = plt.subplots(1, 2, figsize=(12, 4.6), gridspec_kw={"width_ratios": [1, 1.6]})
+    draw_map(scenario.world, ax=m, known=scenario.known)
+    for mover in scenario.world.moving:
+        m.plot(*np.array(mover.waypoints).T, "m--", lw=1.5)
+    m.plot(*ep.route.T, "r.", ms=5, label="subgoals")
+    m.plot(*a["pose"][:, :2].T, "b-", lw=1.2, label="robot")
+    m.plot(*a["box_pose"][:, :2].T, "-", color="tab:red", lw=1.2, label="box")
+    m.plot(*scenario.start[:2], "go")
+    m.plot(*scenario.goal, "r*", ms=12)
+    m.legend(fontsize=7, loc="upper left")
+    met = ep.metrics
+    m.set_title(f"case {ep.case}, {ep.method}: anchored {met['anchoring_success']}, "
+                f"goal {met['goal_reached']}, {met['collisions']} collisions", fontsize=9)
+    labels = names or [f"$\\beta_{k + 1}$" for k in range(a["beta"].shape[1])]
+    cycles = np.arange(len(a["beta"]))
+    for k in range(a["beta"].shape[1]):
+        b.plot(cycles, a["beta"][:, k], lw=0.8, label=labels[k])
+    if a["anchored"].any():
+        b.axvline(int(np.argmax(a["anchored"])), color="k", ls=":", lw=1)
+    b.set_xlabel("decision cycle")
+    b.set_ylabel("modulating factor")
+    b.legend(fontsize=7, loc="upper right", ncol=2)
     fig.tight_layout()
     return fig

@@ -266,3 +266,45 @@ def test_bad_input(tmp_path, capsys, content, argv, pattern):
 def test_bad_input_as_a_user_runs_it(tmp_path, content, argv, pattern):
     code, out, err = spawn(*command_line(tmp_path, content, argv), cwd=tmp_path)
     assert_one_error_line(code, out, err, pattern)
+
+
+# --- Chapter 6: pull and reproduce table-6.2 ------------------------------------------------
+
+def test_pull_command_prints_metrics_and_refuses_to_overwrite(tmp_path, capsys):
+    argv = ["pull", "--case", 3, "--method", "sequencing", "--seed", 2, "--time-limit", 15,
+            "--json"]
+    code, out, err = call(argv, capsys)
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert doc["case"] == "III" and doc["method"] == "sequencing" and doc["seed"] == 2
+    assert {"anchoring_success", "collisions", "goal_reached"} <= set(doc)
+    assert call(argv, capsys)[1] == out                         # same seed, same numbers
+    plot = tmp_path / "pull.png"
+    plot.write_text("keep me")
+    code, out, err = call(["pull", "--case", 1, "--method", "fdes", "--plot", plot,
+                           "--time-limit", 2], capsys)
+    assert_one_error_line(code, out, err, "exists")
+    assert plot.read_text() == "keep me"
+
+
+@pytest.mark.parametrize("argv,pattern", [
+    (["pull", "--case", 4, "--method", "fdes"], "case"),
+    (["pull", "--case", 1, "--method", "magic"], "method"),
+    (["pull", "--case", 1, "--method", "fdes", "--seed", -1], "seed"),
+    (["pull", "--case", 1, "--method", "fdes", "--time-limit", 0], "time-limit"),
+    (["reproduce", "table-6.2", "--trials", 0, "--json"], "trials"),
+])
+def test_pull_bad_arguments(argv, pattern, capsys):
+    assert_one_error_line(*call(argv, capsys), pattern)
+
+
+def test_reproduce_table_6_2_json(capsys):
+    code, out, err = call(["reproduce", "table-6.2", "--trials", 1, "--seed", 0,
+                           "--time-limit", 10, "--json"], capsys)
+    assert code == 0
+    rows = json.loads(out)["rows"]
+    assert [r["method"] for r in rows] == ["fdes", "sequencing"]
+    for r in rows:
+        assert {"method", "trials", "anchoring_success_rate", "collisions_total",
+                "goal_reached_rate"} <= set(r)
+        assert r["trials"] == 1 and 0 <= r["anchoring_success_rate"] <= 1
