@@ -42,7 +42,7 @@ THESIS_TABLE_6_2 = {"fdes": (0.9, 0), "sequencing": (0.6, 4)}   # success, colli
 
 def max_time_s(default: float = 180.0) -> float:
     """Robot-time limit of an episode; ``FDES_QUICK=1`` shortens it."""
-    return 60.0 if os.environ.get("FDES_QUICK") else default
+    return 40.0 if os.environ.get("FDES_QUICK") else default
 
 
 # --------------------------------------------------------------------------- perception
