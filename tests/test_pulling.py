@@ -80,7 +80,9 @@ def test_range_by_bearing_misreads_an_obstacle_between_robot_and_box():
     _, r_blocked = correlate(QUIET, blocked.sonar(), s.centroid)
     assert r_clear == pytest.approx(2500 - 200 - 1250, abs=5)
     assert r_blocked < r_clear - 500                          # read as the box: too close
-    mask = box_sonars(QUIET, 0.0, r_clear, 283.0)
+    extent = clear.look(0.0).extent
+    assert extent == pytest.approx(np.degrees(np.arctan2(200, 1300)), abs=0.5)  # the near face
+    mask = box_sonars(QUIET, 0.0, extent)
     assert mask[[3, 4]].all() and not mask[[0, 7, 8, 15]].any()
 
 

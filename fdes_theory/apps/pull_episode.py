@@ -98,7 +98,12 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
                 tracker.anchor_xy = _ahead(est, s.anchor, tracker.anchor_range + front)
                 tracker.anchor_time = world.time_s
         bearing = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
-        mask = box_sonars(spec, float(bearing), tracker.box_range, np.hypot(half_box, half_box))
+        if s.extent is None:   # not in view: the extent of the remembered box
+            dist = max(float(np.hypot(*(tracker.box_xy - est[:2]))), 1.0)
+            extent = float(np.degrees(np.arcsin(min(1.0, np.hypot(half_box, half_box) / dist))))
+        else:
+            bearing, extent = s.centroid, s.extent
+        mask = box_sonars(spec, float(bearing), extent)
         obstacle[mask] = max_r          # readings classified as the box (§6.5, Case II)
     recent = (tracker.anchor_xy is not None
               and world.time_s - tracker.anchor_time <= params.anchor_memory_s)
@@ -192,11 +197,12 @@ class PullEpisode:
     t_p: list = field(default_factory=list)
     anchored: list = field(default_factory=list)      # object-anchored at this cycle
     label: list = field(default_factory=list)
+    collisions: list = field(default_factory=list)    # robot collisions so far
     z: list = field(default_factory=list)
     metrics: dict = field(default_factory=dict)
 
     def arrays(self) -> dict:
-        names = ("time_s", "pose", "box_pose", "beta", "t_p", "anchored")
+        names = ("time_s", "pose", "box_pose", "beta", "t_p", "anchored", "collisions")
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
@@ -253,6 +259,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
         ep.beta.append(beta)
         ep.anchored.append(anchored)
         ep.label.append(label)
+        ep.collisions.append(world.collisions)
         ep.z.append(p.z)
         if not anchored:
             anchor_cycles += 1

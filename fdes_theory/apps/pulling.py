@@ -77,7 +77,7 @@ class PullParams:
     # chosen (Fig. 6.3 is lost): the far ends of the ranges, the overlap, d_e
     far_goal_pix: float = 50.0               # z11, z22 range 10–50 pix (200–1000 mm)
     far_object_pix: float = 90.0             # z41, z51, z61 range 30–90 pix (600–1800 mm)
-    angle_range_deg: float = 30.0            # z21, z31, z42, z62 range 0–30°, medium at 15°
+    angle_deg: tuple = (0.0, 30.0)           # z21, z31, z42, z62 range 0–30°, medium at 15°
     overlap: float = 0.2                     # λ, as in Chapter 5
     degrees: float = 0.8                     # d_e of every F_ij, as in Chapter 5
     L: tuple = ((0, 0.4, 0.8), (0.4, 0, 0.4), (0.8, 0.4, 0))   # eq. 4.18 with λ = 0.2
@@ -112,7 +112,7 @@ def membership_sets(params: PullParams = CH6) -> dict:
     """
     o = params.overlap
     f11 = partition(*params.goal_mm, 3, overlap=o)
-    f21 = partition(0.0, params.angle_range_deg, 3, overlap=o)[::-1]
+    f21 = partition(*params.angle_deg, 3, overlap=o)[::-1]
     f41 = partition(*params.object_mm, 3, overlap=o)[::-1]
     rev = lambda f: f[::-1]  # noqa: E731  f^(3−e+1)
     return {(1, 1): f11, (2, 1): f21, (2, 2): rev(f11), (3, 1): f21, (4, 1): f41,
@@ -229,7 +229,7 @@ def readings(angles, force_deg, *, subgoal_mm, anchor_mm, object_mm, obstacle_mm
 
 
 def modulator_readings(mod: Modulator, z: dict):
-    """``readings[i][j]`` for :func:`~fdes_theory.behavior.decide` from the dict of :func:`readings`."""
+    """``readings[i][j]`` for :func:`~fdes_theory.behavior.decide` from a :func:`readings` dict."""
     out = []
     for b in mod.behaviors:
         i = b.priority

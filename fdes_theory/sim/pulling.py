@@ -16,6 +16,8 @@ pulls it (§6.2, §6.5). Here:
   within its field of view, and reports the *bearings* of the box's centroid
   and of the anchor, with Gaussian noise, or nothing when a ray from the
   camera to the target meets another shape (occlusion) or the tape faces away;
+- the camera also gives the box's angular half-width (:attr:`Sighting.extent`):
+  the sonars whose beams overlap it are the box's (:func:`box_sonars`);
 - ranges come, as in the thesis, from correlating a bearing with the sonar
   ring (:func:`correlate`): the reading of the sonar whose axis is nearest to
   the bearing. An obstacle between the robot and the box is therefore read as
@@ -92,7 +94,7 @@ class CameraSpec:
     pan_limit_deg: float = 150.0
     bearing_sd_deg: float = 1.0
     range_mm: float = 8000.0
-    anchor_view_deg: float = 75.0    # the tape is recognised up to this angle off its normal
+    anchor_view_deg: float = 35.0    # the tape is recognised up to this angle off its normal
 
     def __post_init__(self):
         _checks.real(self.fov_deg, "fov_deg", low=0, high=360, strict_low=True)
@@ -104,11 +106,15 @@ class CameraSpec:
 
 @dataclass(frozen=True)
 class Sighting:
-    """What the camera saw: robot-frame bearings (degrees) or None when not seen."""
+    """What the camera saw: robot-frame bearings (degrees) or None when not seen.
+
+    ``extent`` is the box's angular half-width in the image (its red blob), degrees.
+    """
 
     centroid: float | None
     anchor: float | None
     pan: float
+    extent: float | None = None
 
 
 def correlate(spec: RobotSpec, ranges, bearing_deg: float) -> tuple[int, float]:
@@ -127,23 +133,19 @@ def correlate(spec: RobotSpec, ranges, bearing_deg: float) -> tuple[int, float]:
     return k, float(r[k])
 
 
-def box_sonars(spec: RobotSpec, bearing_deg: float, range_mm: float,
-               half_size_mm: float) -> np.ndarray:
-    """Mask of the sonars whose beams overlap the box seen at ``bearing_deg``, ``range_mm``.
+def box_sonars(spec: RobotSpec, bearing_deg: float, extent_deg: float) -> np.ndarray:
+    """Mask of the sonars whose beams overlap the box seen at ``bearing_deg`` ± ``extent_deg``.
 
-    The box subtends ±atan(half size / (range + half size)) about its bearing;
-    a sonar belongs to the box when its beam (± ``beam_half_width_deg``)
-    overlaps that interval. The others are obstacle readings.
+    A sonar belongs to the box when its beam (± ``beam_half_width_deg``)
+    overlaps the box's angular extent; the others are obstacle readings.
 
     Examples
     --------
-    >>> box_sonars(RobotSpec(), 0.0, 3000.0, 200.0).nonzero()[0].tolist()
+    >>> box_sonars(RobotSpec(), 0.0, 5.0).nonzero()[0].tolist()
     [3, 4]
     """
     b = _checks.real(bearing_deg, "bearing_deg")
-    r = max(_checks.real(range_mm, "range_mm", low=0), 0.0)
-    h = _checks.real(half_size_mm, "half_size_mm", low=0)
-    extent = np.degrees(np.arctan2(h, r + h))
+    extent = _checks.real(extent_deg, "extent_deg", low=0)
     diff = np.abs(wrap_deg(np.asarray(spec.sonar_angles_deg) - b))
     return diff <= extent + spec.beam_half_width_deg
 
@@ -291,8 +293,14 @@ class PullingWorld(World):
                   > np.hypot(*to_eye) * np.cos(np.radians(cam.anchor_view_deg)))
         seen_a = facing and self._visible(eye, th, anchor, inside_box=False)
         bearing = lambda p: wrap_deg(np.degrees(np.arctan2(*(p - eye)[::-1])) - th)  # noqa: E731
+        extent = None
+        if seen_c:
+            corners = [self._box_body.local_to_world(v) for v in self._box_shape.get_vertices()]
+            extent = float(max(abs(wrap_deg(bearing(np.array([c.x, c.y])) - bearing(centroid)))
+                               for c in corners))
         return Sighting(wrap_deg(bearing(centroid) + noise[0]) if seen_c else None,
-                        wrap_deg(bearing(anchor) + noise[1]) if seen_a else None, self._pan)
+                        wrap_deg(bearing(anchor) + noise[1]) if seen_a else None, self._pan,
+                        extent)
 
     def _visible(self, eye, heading, target, *, inside_box) -> bool:
         cam = self.camera
