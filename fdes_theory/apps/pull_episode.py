@@ -315,14 +315,16 @@ def wilson(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float,
 
 
 def _run_all(func, tasks):
+    """``[func(t) for t in tasks]``, in parallel through :mod:`fdes_theory.sweep` when present."""
     try:
         from ..sweep import sweep
-    except ImportError:
-        return [func(*t) for t in tasks]
-    return sweep(func, tasks)
+    except ImportError:   # the sweep module (issue 7) is not merged yet
+        return [func(t) for t in tasks]
+    return sweep(func, tasks, progress=False, label="table-6.2")
 
 
-def _trial_task(method, seed, limit):
+def _trial_task(task):
+    method, seed, limit = task
     return pull_trial(3, method, seed, time_limit_s=limit)
 
 

@@ -6,6 +6,8 @@
 - :mod:`~fdes_theory.sim.planner`: configuration space, Voronoi roadmap, A*
   and subgoal tracking (§3.2, §5.2);
 - :mod:`~fdes_theory.sim.metrics`: the navigation measures of §5.5;
+- :mod:`~fdes_theory.sim.pulling`: Chapter 6's box, anchor, tow rope and
+  bearing camera (:class:`~fdes_theory.sim.pulling.PullingWorld`);
 - :mod:`~fdes_theory.sim.geometry`: the plane geometry underneath.
 
 Units: millimetres, seconds, degrees.
@@ -13,13 +15,17 @@ Units: millimetres, seconds, degrees.
 
 from .metrics import episode_metrics
 from .planner import Subgoals, plan, roadmap
+from .pulling import BoxSpec, CameraSpec, PullingWorld
 from .robot import RobotSpec
 from .world import Map, MovingObstacle, Polygon, World, box, u_shape
 
 __all__ = [
+    "BoxSpec",
+    "CameraSpec",
     "Map",
     "MovingObstacle",
     "Polygon",
+    "PullingWorld",
     "RobotSpec",
     "Subgoals",
     "World",
