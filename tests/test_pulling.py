@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from fdes_theory.apps import pulling as pl
 from fdes_theory.apps import sequencing as sq
@@ -219,3 +221,29 @@ def test_initial_states_are_the_printed_ones():
     s = initial_state(pl.modulator(pl.ANCHORING))
     assert np.allclose(s.behaviors, [0.1, 0.9, 0.1])
     assert all(np.allclose(x, [0.1, 0.9, 0.1]) for x in s.sensors)
+
+
+# --- laws (hypothesis) ----------------------------------------------------------------------
+
+angles = st.floats(-720, 720, allow_nan=False)
+
+
+@given(angles, st.floats(0, 90), st.floats(0, 90))
+def test_box_mask_grows_with_the_extent(bearing, a, b):
+    small, large = sorted((a, b))
+    m_small, m_large = box_sonars(QUIET, bearing, small), box_sonars(QUIET, bearing, large)
+    assert (m_large | ~m_small).all()                # small ⊆ large
+
+
+@given(angles)
+def test_correlation_picks_the_nearest_sonar_axis(bearing):
+    k, r = correlate(QUIET, np.arange(16.0), bearing)
+    diff = np.abs((np.asarray(QUIET.sonar_angles_deg) - bearing + 180) % 360 - 180)
+    assert diff[k] == diff.min() and r == k
+
+
+@given(angles)
+def test_velocity_law_of_section_6_5(err):
+    # Ω = κ∠A (κ = 1) with ∠A wrapped to [−180, 180), and v = 180 − |Ω| ≥ 0
+    v, omega = pl.velocity_command(err)
+    assert -180 <= omega < 180 and v == pytest.approx(180 - abs(omega)) and v >= 0
