@@ -28,6 +28,7 @@ from ..behavior import initial_state
 from ..errors import FDESValueError
 from ..sim.planner import Subgoals
 from ..sim.pulling import PullingWorld, box_sonars, correlate
+from ..sim.geometry import rotate
 from ..sim.robot import RobotSpec
 from . import pulling as pl
 from . import sequencing as sq
@@ -104,6 +105,14 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
         else:
             bearing, extent = s.centroid, s.extent
         mask = box_sonars(spec, float(bearing), extent)
+        # close to the box the sonars' mounts see it at other angles than the camera
+        # does (parallax): an echo inside the believed box's footprint is the box's too
+        mount = np.asarray(spec.sonar_mounts, dtype=float)
+        a = np.radians(est[2] + mount[:, 2])
+        echo = (np.array(est[:2]) + rotate(mount[:, :2], est[2])
+                + ranges[:, None] * np.stack([np.cos(a), np.sin(a)], axis=-1))
+        inside = np.hypot(*(echo - tracker.box_xy).T) <= np.hypot(half_box, half_box) + 150.0
+        mask |= inside & (ranges < max_r)
         obstacle[mask] = max_r          # readings classified as the box (§6.5, Case II)
     recent = (tracker.anchor_xy is not None
               and world.time_s - tracker.anchor_time <= params.anchor_memory_s)
