@@ -362,6 +362,7 @@ def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None) 
                                                  float(col.mean() + 1.96 * sd / np.sqrt(len(col)))),
                      "goal_reached_rate": goal / len(got),
                      "goal_reached_ci": wilson(goal, len(got)),
+                     "trials_with_collisions": int((col > 0).sum()),
                      "box_collisions_total": int(sum(r["box_collisions"] for r in got)),
                      "failures_with_box_hit": int(sum(not r["anchoring_success"]
                                                       and r["box_collisions"] > 0
