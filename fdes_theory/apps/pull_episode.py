@@ -26,9 +26,9 @@ import numpy as np
 
 from ..behavior import initial_state
 from ..errors import FDESValueError
+from ..sim.geometry import rotate
 from ..sim.planner import Subgoals
 from ..sim.pulling import PullingWorld, box_sonars, correlate
-from ..sim.geometry import rotate
 from ..sim.robot import RobotSpec
 from . import pulling as pl
 from . import sequencing as sq
