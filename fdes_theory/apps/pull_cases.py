@@ -57,11 +57,31 @@ def _crossing(a, b, frac, amplitude, speed, delay=0.0):
                           start_delay_s=delay)
 
 
-@lru_cache(maxsize=8)
-def route(n: int = 1) -> np.ndarray:
-    """The planned subgoals from the box to the goal on the known map (walls only)."""
-    c = pull_case(n)
-    return thin(plan(c.known, c.box_pose[:2], c.goal, CLEARANCE_MM), SUBGOAL_SPACING_MM)
+@lru_cache(maxsize=16)
+def _route(known: Map, box_xy: tuple, goal: tuple) -> np.ndarray:
+    r = thin(plan(known, box_xy, goal, CLEARANCE_MM), SUBGOAL_SPACING_MM)
+    # In an open room the plan is one straight leg; subgoals every SUBGOAL_SPACING_MM
+    # along it keep "distance to the nearest subgoal" (z11) in its range, as in §3.2.
+    pts = np.vstack([box_xy, r])
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    s = np.arange(SUBGOAL_SPACING_MM, along[-1], SUBGOAL_SPACING_MM)
+    dense = np.column_stack([np.interp(s, along, pts[:, 0]), np.interp(s, along, pts[:, 1])])
+    out = np.vstack([dense, r[-1:]]) if len(dense) else r[-1:].copy()
+    out.setflags(write=False)
+    return out
+
+
+def route(scenario: PullCase | int = 1) -> np.ndarray:
+    """The planned subgoals from the box to the goal on the case's known map (read-only).
+
+    Examples
+    --------
+    >>> r = route(1)
+    >>> r[-1].tolist() == list(GOAL), np.hypot(*np.diff(r, axis=0).T).round().tolist()
+    (True, [1000.0, 1000.0, 1000.0, 482.0])
+    """
+    c = pull_case(scenario) if isinstance(scenario, int) else scenario
+    return _route(c.known, tuple(c.box_pose[:2]), tuple(c.goal))
 
 
 def pull_case(n: int) -> PullCase:

@@ -34,8 +34,9 @@ from . import pulling as pl
 from . import sequencing as sq
 from .pull_cases import PullCase, pull_case, route
 
-__all__ = ["METHODS", "FDESCoordinator", "PullEpisode", "Sequencer", "max_time_s",
-           "pull_trial", "run_pull", "table_6_2", "wilson"]
+__all__ = ["METHODS", "THESIS_TABLE_6_2", "FDESCoordinator", "PullEpisode", "Percept",
+           "Sequencer", "Tracker", "coordinator", "max_time_s", "perceive", "pull_trial",
+           "run_pull", "table_6_2", "wilson"]
 
 METHODS = ("fdes", "sequencing")
 THESIS_TABLE_6_2 = {"fdes": (0.9, 0), "sequencing": (0.6, 4)}   # success, collisions (10 trials)
@@ -215,7 +216,7 @@ class PullEpisode:
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
-def _anchor_object(world: PullingWorld, est, params: pl.PullParams) -> None:
+def _anchor_object(world: PullingWorld, params: pl.PullParams) -> None:
     """One anchor-object cycle: 3000 ms steering at the anchor; the tape fastens on contact."""
     frames = max(1, round(params.t_anchor_object_s / params.t_anchoring_s))
     steps = max(1, round(params.t_anchoring_s / world.dt))
@@ -241,8 +242,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
         raise FDESValueError(f"case: expected a PullCase, got {type(scenario).__name__}")
     ctl = coordinator(method, params)
     limit = max_time_s() if time_limit_s is None else float(time_limit_s)
-    n = {"I": 1, "II": 2, "III": 3}.get(scenario.name, 1)
-    r = route(n) if scenario.name in ("I", "II", "III") else route(1)
+    r = route(scenario)
     world = PullingWorld(scenario.world, scenario.start, scenario.box_pose, seed=int(seed),
                          robot=RobotSpec(rays_per_beam=params.sonar_rays))
     goals = Subgoals(r, params.near_goal_pix * pl.PIX_MM)
@@ -274,7 +274,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
             anchor_cycles += 1
         if fire and not anchored:
             ep.t_p.append(params.t_anchor_object_s)
-            _anchor_object(world, est, params)
+            _anchor_object(world, params)
             attempted, anchored, anchor_time = True, True, world.time_s
             continue
         t_p = params.t_navigate_s if anchored else params.t_anchoring_s
@@ -354,12 +354,13 @@ def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None) 
         goal = sum(r["goal_reached"] for r in got)
         col = np.array([r["collisions"] for r in got], float)
         sd = float(col.std(ddof=1)) if len(col) > 1 else 0.0
+        half = 1.96 * sd / np.sqrt(len(col))     # normal interval of the mean, cut at 0
         rows.append({"method": m, "trials": len(got), "anchoring_success_rate": ok / len(got),
                      "anchoring_success_ci": wilson(ok, len(got)),
                      "collisions_total": int(col.sum()),
                      "collisions_per_trial": float(col.mean()),
-                     "collisions_per_trial_ci": (float(col.mean() - 1.96 * sd / np.sqrt(len(col))),
-                                                 float(col.mean() + 1.96 * sd / np.sqrt(len(col)))),
+                     "collisions_per_trial_ci": (max(0.0, float(col.mean() - half)),
+                                                 float(col.mean() + half)),
                      "goal_reached_rate": goal / len(got),
                      "goal_reached_ci": wilson(goal, len(got)),
                      "trials_with_collisions": int((col > 0).sum()),
