@@ -58,6 +58,11 @@ class Tracker:
     anchor_xy: np.ndarray | None = None
     anchor_range: float = math.inf
     anchor_time: float = -math.inf
+    lost: int = 0                 # camera frames since the box was last seen
+
+
+#: Pan offsets (degrees) tried in turn, around the remembered bearing, while the box is lost.
+SEARCH_PAN_DEG = (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0)
 
 
 @dataclass(frozen=True)
@@ -84,7 +89,9 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
     obstacle = ranges.copy()
     if not anchored:
         aim = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
+        aim = aim + SEARCH_PAN_DEG[tracker.lost % len(SEARCH_PAN_DEG)]   # search when lost
         s = world.look(float(aim))
+        tracker.lost = 0 if s.centroid is not None else tracker.lost + 1
         if s.centroid is not None:
             box_seen = True
             _, r = correlate(spec, ranges, s.centroid)
