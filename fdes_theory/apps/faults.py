@@ -23,13 +23,13 @@ Each level's faults are added to the robot's ordinary noise (:class:`RobotSpec`)
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 from scipy import stats
 
 from ..errors import FDESValueError, count, real_number, sequence
 from ..sim.robot import RobotSpec
+from ..stats import mean_ci, wilson
 from . import navigation as nav
 from .nav_episode import run
 
@@ -114,11 +114,6 @@ def _trial(task_limit):
     return trial(*task, time_limit_s=limit)
 
 
-def _wilson(k: int, n: int) -> tuple[float, float]:
-    ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
-    return float(ci.low), float(ci.high)
-
-
 def summarise(trials) -> list[dict]:
     """One row per (level, coordinator): success rate with its 95 % Wilson interval,
     mean collisions with a 95 % t interval.
@@ -138,11 +133,10 @@ def summarise(trials) -> list[dict]:
         n = len(ts)
         k = sum(t["reached"] for t in ts)
         col = np.array([t["collisions"] for t in ts], dtype=float)
-        half = (stats.t.ppf(0.975, n - 1) * col.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
         rows.append({"level": level, "coordinator": coordinator, "trials": n, "successes": k,
-                     "success_rate": k / n, "success_ci": _wilson(k, n),
+                     "success_rate": k / n, "success_ci": wilson(k, n),
                      "collisions_mean": float(col.mean()),
-                     "collisions_ci": (float(col.mean() - half), float(col.mean() + half))})
+                     "collisions_ci": mean_ci(col)})
     return rows
 
 
