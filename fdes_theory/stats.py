@@ -5,7 +5,7 @@ Examples
 >>> [round(v, 3) for v in wilson(9, 10)]
 [0.596, 0.982]
 >>> [round(v, 2) for v in mean_ci([0, 1, 3])]
-[-2.5, 5.17]
+[-2.46, 5.13]
 """
 
 from __future__ import annotations
