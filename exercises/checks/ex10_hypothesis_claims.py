@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from fdes_theory.automaton import next_state, normalize
+from fdes_theory.automaton import next_state
 from fdes_theory.classroom import expect, expect_equal
 from fdes_theory.structure import event_matrices, reach_structure
 
@@ -56,8 +56,8 @@ def checks(ns):
     else:
         try:
             s, p = (np.asarray(x, dtype=float) for x in ce)
-            ok_in = (s.shape == (3,) and p.shape == (3,) and ((0 <= s) & (s <= 1)).all() and s.max() > 0
-                     and ((0 < p) & (p <= 1)).all())
+            ok_in = (s.shape == (3,) and p.shape == (3,) and ((0 <= s) & (s <= 1)).all()
+                     and s.max() > 0 and ((0 < p) & (p <= 1)).all())
             nxt = next_state(s, event_matrices(reach_structure(3), p)) if ok_in else None
         except (TypeError, ValueError) as exc:
             ok_in, nxt = False, f"{exc}"
