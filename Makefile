@@ -6,7 +6,7 @@ STAMP   := $(VENV)/.installed
 MATHJAX := book/_static/mathjax/tex-mml-chtml.js
 MATHJAX_NPM ?= mathjax@3.2.2
 
-.PHONY: test book lab clean
+.PHONY: test book lab clean exercises check browser-test
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -18,6 +18,22 @@ test: $(STAMP)
 
 book: $(STAMP) $(MATHJAX)
 	$(BIN)/sphinx-build -E -T -W --keep-going -b html book book/_build/html
+	$(MAKE) browser-test
+
+# Opens the built book in headless Chromium (skips, saying why, without chromium).
+browser-test: $(STAMP)
+	$(BIN)/python -m pytest tests/test_book_browser.py -q -rs -p no:cacheprovider
+
+# The student edition: the exercise notebooks without solutions, in build/student/.
+# A notebook a student has edited there is kept; the fresh copy goes alongside (NAME.new.md).
+exercises: $(STAMP)
+	$(BIN)/python -m fdes_theory.classroom student-edition --out build/student
+
+# make check EX=ex01_next_state [NB=path/to/notebook.md]
+check: $(STAMP)
+	@test -n "$(EX)" || { echo "usage: make check EX=<name> [NB=notebook.md]; exercises:"; \
+	  $(BIN)/python -m fdes_theory.classroom list; exit 2; }
+	$(BIN)/python -m fdes_theory.classroom check $(EX) $(if $(NB),--notebook $(NB))
 
 # MathJax 3 for offline use: the es5/ build of the npm package, fonts included
 # (es5/output/chtml/fonts/woff-v2). Extracted in a temp dir, moved into place last.
