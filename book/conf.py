@@ -10,7 +10,15 @@ project = "fdes_theory"
 author = "fdes_theory contributors"
 copyright = "fdes_theory contributors"
 
-extensions = ["myst_nb"]  # sphinx.ext.mathjax is on by default for HTML
+extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.napoleon"]  # + mathjax (default)
+
+# --- API reference (book/api.md): numpydoc docstrings through napoleon ------
+napoleon_google_docstring = False
+napoleon_numpy_docstring = True
+napoleon_use_rtype = False
+autodoc_member_order = "bysource"
+autodoc_typehints = "none"  # the docstrings describe the types
+autodoc_default_options = {"show-inheritance": True}
 
 # The notebooks live in the top-level notebooks/ folder; book/notebooks is a
 # relative symlink to it (../notebooks), which Sphinx follows.
