@@ -63,7 +63,33 @@ html_theme_options = {
 mathjax_path = "mathjax/tex-mml-chtml.js"
 
 
+def _escape_bars(app, what, name, obj, options, lines):
+    """Docstrings write |x| for magnitudes; reST would read a substitution. Escape the bars
+    outside literal and doctest blocks (which show them as they are)."""
+    literal_indent = None
+    in_doctest = False
+    for k, line in enumerate(lines):
+        stripped = line.lstrip()
+        indent = len(line) - len(stripped)
+        if not stripped:
+            in_doctest = False
+            continue
+        if literal_indent is not None:
+            if indent > literal_indent:
+                continue
+            literal_indent = None
+        if stripped.startswith(">>>"):
+            in_doctest = True
+        if in_doctest:
+            continue
+        if stripped.endswith("::"):
+            literal_indent = indent
+        if "|" in line:
+            lines[k] = line.replace("|", "\\|")
+
+
 def setup(app):
+    app.connect("autodoc-process-docstring", _escape_bars, priority=600)
     if not (_HERE / "_static" / mathjax_path).is_file():
         logging.getLogger(__name__).warning(
             "book/_static/%s is missing: run `make book` (or `make %s`) to fetch MathJax",

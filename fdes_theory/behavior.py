@@ -205,6 +205,8 @@ class Modulator:
         below 1 at every cycle and the F_i states decay to zero within a few
         dozen cycles. β, O and the Arbiter's choice do not depend on the scale.
 
+    Notes
+    -----
     A modulator is immutable: it stacks the constant arrays of its F_ij and
     F_i once, when it is built, for the fast path of :func:`decide` (so
     arrays changed in place afterwards are not seen; build a new one).

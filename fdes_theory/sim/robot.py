@@ -91,6 +91,8 @@ class RobotSpec:
         Systematic heading drift per metre driven forward (counter-clockwise
         positive), e.g. unequal wheel diameters.
 
+    Notes
+    -----
     The noise defaults are plausible for a Polaroid-sonar P3-AT with
     gyro-corrected odometry, chosen rather than measured (the thesis gives
     no numbers); :meth:`without_noise` switches all of them off.
