@@ -11,6 +11,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from fdes_theory.classroom import (
@@ -99,3 +100,28 @@ def test_check_command_bad_input(args, message):
     r = _command(*args)
     assert r.returncode == 2
     assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_cell_that_raises_is_reported_and_the_other_answers_still_checked(tmp_path):
+    text = (EX / "solutions" / "ex05_arbiter.md").read_text()
+    broken = text.replace("winner = 3\n", "winner = 3\nraise RuntimeError('oops')\n", 1)
+    assert broken != text
+    path = tmp_path / "ex05_arbiter.md"
+    path.write_text(broken)
+    ns, errors = execute_in_process(path)
+    assert errors == ["code cell 2 raised RuntimeError: oops"]
+    results = {r.name: r for r in run_checks("ex05_arbiter", ns, root=EX)}
+    assert results["winner"].passed and not results["cooperative"].passed
+    assert results["beta"].passed          # later cells ran
+    text = report("ex05_arbiter", list(results.values()), errors)
+    assert "ERROR  code cell 2 raised RuntimeError: oops" in text and "not yet" in text
+
+
+def test_answers_of_the_wrong_type_get_feedback_not_a_crash():
+    ns, _ = execute_in_process(EX / "solutions" / "ex05_arbiter.md")
+    ns["cooperative"] = np.array([2, 3])       # == on arrays is ambiguous
+    ns["beta"] = "0.2, 0.75, 0.72"
+    results = {r.name: r for r in run_checks("ex05_arbiter", ns, root=EX)}
+    assert not results["cooperative"].passed and "expected cooperative = {2, 3}" in \
+        results["cooperative"].message
+    assert not results["beta"].passed and "not numbers" in results["beta"].message
