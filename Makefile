@@ -45,11 +45,11 @@ $(MATHJAX):
 	  mkdir -p $(dir $(patsubst %/,%,$(dir $@))); mv "$$tmp/package/es5" $(dir $@)
 	test -f $@
 
-# JupyterLab on the repository: jupytext.toml pairs every .md notebook with an .ipynb
+# JupyterLab on the repository (notebooks/, exercises/, build/student/): jupytext.toml pairs every .md notebook with an .ipynb
 # copy, and the settings in .jupyter/lab open .md files as notebooks on a double click.
 lab: $(STAMP)
 	JUPYTERLAB_SETTINGS_DIR=$(CURDIR)/.jupyter/lab/user-settings \
-	  $(BIN)/jupyter lab --allow-root --ServerApp.root_dir=$(CURDIR) notebooks
+	  $(BIN)/jupyter lab --allow-root --ServerApp.root_dir=$(CURDIR)
 
 clean:
 	rm -rf book/_build book/_static/mathjax
