@@ -45,8 +45,9 @@ $(MATHJAX):
 	  mkdir -p $(dir $(patsubst %/,%,$(dir $@))); mv "$$tmp/package/es5" $(dir $@)
 	test -f $@
 
-# JupyterLab on the repository (notebooks/, exercises/, build/student/): jupytext.toml pairs every .md notebook with an .ipynb
-# copy, and the settings in .jupyter/lab open .md files as notebooks on a double click.
+# JupyterLab on the repository (notebooks/, exercises/, build/student/): jupytext.toml
+# pairs every .md notebook with an .ipynb copy, and the settings in .jupyter/lab open
+# .md files as notebooks on a double click.
 lab: $(STAMP)
 	JUPYTERLAB_SETTINGS_DIR=$(CURDIR)/.jupyter/lab/user-settings \
 	  $(BIN)/jupyter lab --allow-root --ServerApp.root_dir=$(CURDIR)
