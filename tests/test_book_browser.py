@@ -67,7 +67,7 @@ def test_every_page_loads(doms):
     for page in PAGES:
         d = doms(page)
         assert "<article" in d and "</html>" in d, page
-        assert "Traceback (most recent call last)" not in d, f"{page}: a cell failed"
+        assert "output traceback" not in d, f"{page}: a cell failed"   # myst-nb error output
         # nothing from the network: scripts, styles and images are all local
         for url in re.findall(r'(?:src|href)="(https?://[^"]+)"', d):
             assert not re.search(r"\.(js|css|woff2?|png|svg)(\?|$)", url), (page, url)
