@@ -171,19 +171,28 @@ def execute_in_process(path) -> tuple[dict, list[str]]:
 
     Faster than a kernel (the tests use it); a cell that raises is reported and
     the following cells still run, as a student running all cells would see.
+    The cells run in the notebook's folder, as in a kernel; figures are drawn
+    with matplotlib's Agg backend (switched on for this process) and closed.
     """
+    import contextlib
+
     import jupytext
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path).resolve()
     nb = jupytext.read(path)
     ns = {"__name__": "__main__"}
     errors = []
-    for k, cell in enumerate(c for c in nb.cells if c.cell_type == "code"):
-        try:
-            exec(compile(cell.source, f"<{Path(path).name} cell {k + 1}>", "exec"), ns)
-        except Exception as exc:  # noqa: BLE001
-            errors.append(f"code cell {k + 1} raised {type(exc).__name__}: {exc}")
+    with contextlib.chdir(path.parent):
+        for k, cell in enumerate(c for c in nb.cells if c.cell_type == "code"):
+            try:
+                exec(compile(cell.source, f"<{path.name} cell {k + 1}>", "exec"), ns)
+            except Exception as exc:  # noqa: BLE001
+                errors.append(f"code cell {k + 1} raised {type(exc).__name__}: {exc}")
+    plt.close("all")
     return ns, errors
 
 
