@@ -7,12 +7,14 @@ from fdes_theory.classroom import expect, expect_equal
 from fdes_theory.structure import event_matrices, reach_structure
 
 
-def _inflated(state, events, degrees=None):   # breaks claim A
-    return np.minimum(1.0, 1.5 * next_state(state, events, degrees))
+# Broken versions of next_state: a test of the claim must catch them. Each breaks the claim
+# on almost every input, so hypothesis finds a violation at once (the check stays reliable).
+def _inflated(state, events, degrees=None):   # breaks claim A: raises every component
+    return np.minimum(1.0, next_state(state, events, degrees) + 0.5)
 
 
-def _shifted(state, events, degrees=None):    # breaks claim C (not homogeneous)
-    return np.minimum(1.0, next_state(state, events, degrees) + 0.1 * np.asarray(state))
+def _shifted(state, events, degrees=None):    # breaks claim C: an offset is not homogeneous
+    return np.minimum(1.0, next_state(state, events, degrees) + 0.05)
 
 
 def _runs(fn):
@@ -31,7 +33,8 @@ def _test_checks(ns, name, broken, claim):
     err = _runs(fn)
     out = [expect(name, err is None, passed=f"{name} passes with the real next_state.",
                   failed=f"{name} fails with the real next_state: {err}",
-                  hint=f"claim {claim} holds; allow for rounding (1e-12) or use np.allclose.")]
+                  hint=f"claim {claim} holds in exact arithmetic; allow for rounding (1e-12, "
+                       "np.allclose) and, for C, exclude float underflow with assume().")]
     saved = ns.get("next_state")
     ns["next_state"] = broken
     try:
