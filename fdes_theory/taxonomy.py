@@ -197,7 +197,7 @@ def draw_taxonomy(ax=None, *, highlight=(1, 19)):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots(figsize=(15, 6.5))
+        _, ax = plt.subplots(figsize=(11, 6.5))
     g = classification_graph()
     pos = tree_layout(g)
     fusion = {n: bool(n) and n[0] == "command fusion" for n in g}
@@ -208,7 +208,8 @@ def draw_taxonomy(ax=None, *, highlight=(1, 19)):
                            edgecolors="#444444", linewidths=0.6)
     for n, (x, y) in pos.items():
         leaf = "number" in g.nodes[n]
-        ax.text(x, y - (0.12 if leaf else -0.14), g.nodes[n]["label"], fontsize=7.5,
+        label = g.nodes[n]["label"] if leaf or not n else g.nodes[n]["label"].replace(" ", "\n")
+        ax.text(x, y - (0.12 if leaf else -0.14), label, fontsize=8,
                 ha="right" if leaf else "center", va="top" if leaf else "bottom",
                 rotation=60 if leaf else 0, rotation_mode="anchor")
     ax.set_ylim(-5.6, 0.5)
