@@ -100,6 +100,8 @@ class RobotSpec:
         turned by this fraction (0.1 = 10 % more than the robot moved). A fault
         to inject; 0 by default.
 
+    Notes
+    -----
     The noise defaults are plausible for a Polaroid-sonar P3-AT with
     gyro-corrected odometry, chosen rather than measured (the thesis gives
     no numbers); :meth:`without_noise` switches all of them off.
