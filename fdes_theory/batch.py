@@ -62,16 +62,16 @@ def _sources(p: np.ndarray) -> tuple:
 class BatchFDES:
     """B automata of one transition structure, stepped together (eq. 4.4–4.8).
 
+    Arrays are ``(B, N)`` for states and ``(B, E)`` for possibilities;
+    degrees of observability d_e are ``(E,)`` (shared) or ``(B, E)``, or a
+    scalar. The methods take and return float64 arrays; internally they work
+    on one contiguous row of length B per state and per event.
+
     Parameters
     ----------
     structure
         A structure (networkx, see :mod:`fdes_theory.structure`) or E×N×N
         0/1 patterns. Event e of automaton b is ``c[b, e] · P[e]``.
-
-    Arrays are ``(B, N)`` for states and ``(B, E)`` for possibilities;
-    degrees of observability d_e are ``(E,)`` (shared) or ``(B, E)``, or a
-    scalar. The methods take and return float64 arrays; internally they work
-    on one contiguous row of length B per state and per event.
     """
 
     structure: object

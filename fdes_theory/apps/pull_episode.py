@@ -1,7 +1,7 @@
 """One box-pulling episode of Chapter 6 in the simulator, and Table 6.2 over seeded trials.
 
 Each decision cycle the robot reads its sonar ring, its odometry and its
-camera, builds the schemas V1–V6 and the inputs z_ij (:mod:`.pulling`), lets a
+camera, builds the schemas V1–V6 and the inputs z_ij (:mod:`fdes_theory.apps.pulling`), lets a
 coordinator weigh the schemas, and drives for one cycle with Ω = κ∠A,
 v = 180 − |Ω| (§6.5). The cycle lasts 250 ms while anchoring and 50 ms after.
 When the anchoring behaviour fires (the FDES coordinator: anchor-object
