@@ -17,7 +17,9 @@ Fault kinds (levels are the x axis of a degradation curve):
 ``slip``
     odometry over-reports distance and turn by this fraction (wheel slip).
 
-Each level's faults are added to the robot's ordinary noise (:class:`RobotSpec`).
+The level replaces the standard robot's own value of that kind (:class:`RobotSpec`
+has 2 % dropouts, 1 % spurious echoes, no dead sonar and no slip) and keeps the rest
+of its noise: level 0 of ``dropout`` is a robot that never loses an echo.
 """
 
 from __future__ import annotations
