@@ -15,13 +15,13 @@ Units: millimetres, seconds, degrees.
 
 from .metrics import episode_metrics
 from .planner import Subgoals, plan, roadmap
-from .pulling import BoxSpec, CameraSpec, PullingWorld
+from .pulling import BearingCameraSpec, BoxSpec, PullingWorld
 from .robot import RobotSpec
 from .world import Map, MovingObstacle, Polygon, World, box, u_shape
 
 __all__ = [
     "BoxSpec",
-    "CameraSpec",
+    "BearingCameraSpec",
     "Map",
     "MovingObstacle",
     "Polygon",

@@ -50,7 +50,7 @@ from .geometry import points_in_polygon, rotate, wrap_deg
 from .robot import RobotSpec, body_corners
 from .world import OBSTACLE, Map, World
 
-__all__ = ["BOX", "BoxSpec", "CameraSpec", "PullingWorld", "Sighting", "box_sonars",
+__all__ = ["BOX", "BoxSpec", "BearingCameraSpec", "PullingWorld", "Sighting", "box_sonars",
            "correlate"]
 
 BOX = 3                         # pymunk collision type of the box
@@ -87,8 +87,12 @@ class BoxSpec:
 
 
 @dataclass(frozen=True)
-class CameraSpec:
-    """The pan–tilt camera (chosen; the thesis used a Bumblebee on a pan–tilt unit)."""
+class BearingCameraSpec:
+    """The pan–tilt camera of Chapter 6, which reports bearings.
+
+    Its values are chosen; the thesis used a Bumblebee on a pan–tilt unit. Chapter 7's
+    image-rendering camera is :class:`fdes_theory.sim.camera.CameraSpec`.
+    """
 
     fov_deg: float = 60.0
     pan_limit_deg: float = 150.0
@@ -162,19 +166,19 @@ class PullingWorld(World):
         ``(x_mm, y_mm, theta_deg)`` of the box centre; its anchor faces
         ``theta + 180``.
     box, camera
-        :class:`BoxSpec`, :class:`CameraSpec`.
+        :class:`BoxSpec`, :class:`BearingCameraSpec`.
     """
 
     def __init__(self, map: Map, start_pose, box_pose, *, seed, robot: RobotSpec | None = None,
-                 box: BoxSpec | None = None, camera: CameraSpec | None = None,
+                 box: BoxSpec | None = None, camera: BearingCameraSpec | None = None,
                  dt: float = 0.05):
         super().__init__(map, start_pose, seed=seed, robot=robot, dt=dt)
         self.box = BoxSpec() if box is None else box
-        self.camera = CameraSpec() if camera is None else camera
+        self.camera = BearingCameraSpec() if camera is None else camera
         if not isinstance(self.box, BoxSpec):
             raise FDESTypeError(f"box: expected a BoxSpec, got {type(self.box).__name__}")
-        if not isinstance(self.camera, CameraSpec):
-            raise FDESTypeError(f"camera: expected a CameraSpec, got "
+        if not isinstance(self.camera, BearingCameraSpec):
+            raise FDESTypeError(f"camera: expected a BearingCameraSpec, got "
                                 f"{type(self.camera).__name__}")
         bx, by, bth = _checks.pose(box_pose, "box_pose")
         spec = self.box
