@@ -176,3 +176,69 @@ def plot_pull_episode(ep, scenario, *, names=None):
     b.legend(fontsize=7, loc="upper right", ncol=2)
     fig.tight_layout()
     return fig
+
+
+def animate_paths(scenario, paths, *, frames: int = 40, labels=None, title=""):
+    """An animation of robots (and boxes) moving over ``scenario``'s map.
+
+    ``paths`` are arrays of positions, shape (K, 2) or (K, ≥2), one per mover,
+    all sampled on the same K decision cycles; ``frames`` of them are shown.
+    Returns ``(fig, FuncAnimation)``; see :func:`animation_html` to embed it.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+
+    paths = [np.asarray(p, dtype=float)[:, :2] for p in paths]
+    k = len(paths[0])
+    idx = np.unique(np.linspace(0, k - 1, max(2, frames)).round().astype(int))
+    fig, ax = plt.subplots(figsize=(3.6, 4.2), dpi=72)
+    draw_map(scenario.world, ax=ax, known=scenario.known)
+    ax.plot(*scenario.goal, "r*", ms=10)
+    trails = [ax.plot([], [], "-", lw=1.2, label=None if labels is None else labels[i])[0]
+              for i in range(len(paths))]
+    heads = [ax.plot([], [], "o", color=t.get_color(), ms=5)[0] for t in trails]
+    if labels is not None:
+        ax.legend(fontsize=7, loc="upper left")
+    text = ax.set_title(title, fontsize=8)
+
+    def update(j):
+        n = idx[j]
+        for p, t, h in zip(paths, trails, heads):
+            t.set_data(p[:n + 1, 0], p[:n + 1, 1])
+            h.set_data(p[n:n + 1, 0], p[n:n + 1, 1])
+        text.set_text(f"{title} cycle {n}")
+        return (*trails, *heads, text)
+
+    return fig, FuncAnimation(fig, update, frames=len(idx), blit=False)
+
+
+def animation_html(anim, *, fps: float = 5.0) -> str:
+    """A matplotlib animation as an ``<img>`` holding an animated GIF, for offline pages.
+
+    ``Animation.to_jshtml`` loads its button icons from a CDN; this needs nothing
+    beyond Pillow (a matplotlib dependency), so the book reads offline.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> from matplotlib.animation import FuncAnimation
+    >>> fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
+    >>> line, = ax.plot([0, 1], [0, 0])
+    >>> anim = FuncAnimation(fig, lambda k: line.set_ydata([k, k]), frames=3)
+    >>> animation_html(anim)[:32]
+    '<img src="data:image/gif;base64,'
+    >>> plt.close(fig)
+    """
+    import base64
+    import tempfile
+    from pathlib import Path
+
+    from matplotlib.animation import PillowWriter
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "animation.gif"
+        anim.save(path, writer=PillowWriter(fps=fps))
+        data = base64.b64encode(path.read_bytes()).decode("ascii")
+    return f'<img src="data:image/gif;base64,{data}" alt="animation">'
