@@ -116,9 +116,14 @@ def _trial(task_limit):
     return trial(*task, time_limit_s=limit)
 
 
+def _counts_ci(col):
+    lo, hi = mean_ci(col)   # a count's mean is never negative: the interval stops at 0
+    return (max(0.0, lo) if lo == lo else lo), hi
+
+
 def summarise(trials) -> list[dict]:
     """One row per (level, coordinator): success rate with its 95 % Wilson interval,
-    mean collisions with a 95 % t interval.
+    mean collisions with a 95 % t interval (cut at 0).
 
     Examples
     --------
@@ -138,7 +143,7 @@ def summarise(trials) -> list[dict]:
         rows.append({"level": level, "coordinator": coordinator, "trials": n, "successes": k,
                      "success_rate": k / n, "success_ci": wilson(k, n),
                      "collisions_mean": float(col.mean()),
-                     "collisions_ci": mean_ci(col)})
+                     "collisions_ci": _counts_ci(col)})
     return rows
 
 
