@@ -124,3 +124,16 @@ def test_degrade_command_refuses_bad_arguments(argv, field, capsys):
     assert main(["degrade", *argv, "--time-limit", "1", "--workers", "1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"error: {field}")
+
+
+def test_chapter_6_trials_under_faults_are_pure_and_count_anchoring():
+    from fdes_theory.apps.faults import pull_degradation
+
+    kw = dict(seeds=(0,), methods=("fdes", "sequencing"), time_limit_s=3.0)
+    a = pull_degradation("spurious", [0.0, 0.5], **kw)
+    assert a == pull_degradation("spurious", [0.0, 0.5], **kw)
+    assert [(t["level"], t["coordinator"]) for t in a] == [
+        (0.0, "fdes"), (0.0, "sequencing"), (0.5, "fdes"), (0.5, "sequencing")]
+    assert all(isinstance(t["reached"], bool) and t["collisions"] >= 0 for t in a)
+    with pytest.raises(FDESError, match="^methods:"):
+        pull_degradation("spurious", [0.0], methods=("des",))

@@ -35,7 +35,8 @@ from ..stats import mean_ci, wilson
 from . import navigation as nav
 from .nav_episode import run
 
-__all__ = ["FAULT_KINDS", "compare", "degradation", "faulty_robot", "summarise", "trial"]
+__all__ = ["FAULT_KINDS", "compare", "degradation", "faulty_robot", "pull_degradation",
+           "pull_trial", "summarise", "trial"]
 
 FAULT_KINDS = ("dropout", "spurious", "dead", "slip")
 
@@ -109,6 +110,39 @@ def degradation(kind: str, levels, *, case: int = 2, seeds=tuple(range(10)),
     for lv in levels:
         faulty_robot(kind, lv)  # fail fast on a bad kind or level
     return list(mapper(_trial, [(t, time_limit_s) for t in tasks]))
+
+
+def pull_trial(kind: str, level, method: str, case: int, seed: int, *,
+               time_limit_s: float | None = None) -> dict:
+    """One Chapter 6 episode under a fault; ``reached`` is anchoring success (Table 6.2)."""
+    from .pull_episode import pull_trial as run_trial
+    from .pull_episode import standard_robot
+
+    m = run_trial(case, method, seed, time_limit_s=time_limit_s,
+                  robot=faulty_robot(kind, level, base=standard_robot()))
+    return {"kind": kind, "level": level, "coordinator": method, "case": case, "seed": seed,
+            "reached": bool(m["anchoring_success"]), "collisions": int(m["collisions"]),
+            "goal_reached": bool(m["goal_reached"])}
+
+
+def pull_degradation(kind: str, levels, *, case: int = 3, seeds=tuple(range(10)),
+                     methods=("fdes", "sequencing"), time_limit_s: float | None = None,
+                     mapper=map) -> list[dict]:
+    """:func:`degradation` for Chapter 6's box pulling: ``levels`` × ``methods`` × ``seeds``."""
+    levels = sequence(levels, "levels", "fault levels")
+    seeds = [count(s, "seeds") for s in sequence(seeds, "seeds", "seeds (whole numbers)")]
+    for m in sequence(methods, "methods", "method names"):
+        if m not in ("fdes", "sequencing"):
+            raise FDESValueError(f"methods: expected fdes or sequencing, got {m!r}")
+    for lv in levels:
+        faulty_robot(kind, lv)
+    tasks = [(kind, lv, m, case, s) for lv in levels for m in methods for s in seeds]
+    return list(mapper(_pull_trial, [(t, time_limit_s) for t in tasks]))
+
+
+def _pull_trial(task_limit):
+    task, limit = task_limit
+    return pull_trial(*task, time_limit_s=limit)
 
 
 def _trial(task_limit):

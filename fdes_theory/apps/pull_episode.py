@@ -242,8 +242,12 @@ def _anchor_object(world: PullingWorld, params: pl.PullParams) -> None:
 
 
 def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float | None = None,
-             params: pl.PullParams = pl.CH6) -> PullEpisode:
-    """Run one episode and return its log with ``metrics`` filled in."""
+             params: pl.PullParams = pl.CH6, robot: RobotSpec | None = None) -> PullEpisode:
+    """Run one episode and return its log with ``metrics`` filled in.
+
+    ``robot`` replaces the standard robot (with ``params.sonar_rays`` rays per beam),
+    e.g. a faulty one from :func:`fdes_theory.apps.faults.faulty_robot`.
+    """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
     if not isinstance(scenario, PullCase):
@@ -252,7 +256,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
     limit = max_time_s() if time_limit_s is None else float(time_limit_s)
     r = route(scenario)
     world = PullingWorld(scenario.world, scenario.start, scenario.box_pose, seed=int(seed),
-                         robot=RobotSpec(rays_per_beam=params.sonar_rays))
+                         robot=standard_robot(params) if robot is None else robot)
     goals = Subgoals(r, params.near_goal_pix * pl.PIX_MM)
     est0 = world.odometry()
     d0 = float(np.hypot(*(np.asarray(scenario.box_pose[:2]) - est0[:2])))
@@ -300,7 +304,13 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
     return ep
 
 
-def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None = None) -> dict:
+def standard_robot(params: pl.PullParams = pl.CH6) -> RobotSpec:
+    """The Chapter 6 robot: the standard one with ``params.sonar_rays`` rays per sonar beam."""
+    return RobotSpec(rays_per_beam=params.sonar_rays)
+
+
+def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None = None,
+               robot: RobotSpec | None = None) -> dict:
     """The metrics of one episode of Case ``case`` (1–3) with ``method``: a pure function.
 
     Examples
@@ -309,7 +319,8 @@ def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None 
     >>> m["case"], m["method"], m["goal_reached"], m["time_s"] >= 2.0
     ('III', 'fdes', False, True)
     """
-    return run_pull(pull_case(case), method, seed, time_limit_s=time_limit_s).metrics
+    return run_pull(pull_case(case), method, seed, time_limit_s=time_limit_s,
+                    robot=robot).metrics
 
 
 # --------------------------------------------------------------------------- Table 6.2
