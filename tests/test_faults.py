@@ -137,3 +137,24 @@ def test_chapter_6_trials_under_faults_are_pure_and_count_anchoring():
     assert all(isinstance(t["reached"], bool) and t["collisions"] >= 0 for t in a)
     with pytest.raises(FDESError, match="^methods:"):
         pull_degradation("spurious", [0.0], methods=("des",))
+
+
+def test_camera_faults_hide_or_misplace_the_box():
+    from fdes_theory.apps.faults import faulty_camera
+    from fdes_theory.sim.pulling import PullingWorld
+
+    def look(camera):
+        w = PullingWorld(Map(4000, 4000), (1000, 2000, 0), (2000, 2000, 0), seed=3, camera=camera)
+        return [w.look(0.0) for _ in range(20)]
+
+    clear = look(None)
+    assert all(s.centroid is not None and abs(s.centroid) < 5 for s in clear)
+    assert all(s.centroid is None and s.anchor is None for s in look(faulty_camera("occlusion", 1)))
+    false = look(faulty_camera("false_detection", 1))
+    assert all(abs(s.centroid) <= 30.0 for s in false)         # inside the 60° field of view
+    assert np.std([s.centroid for s in false]) > 5              # spread over it, not at the box
+    assert look(faulty_camera("occlusion", 0)) == clear          # no fault: the same frames
+    with pytest.raises(FDESError, match="^level:"):
+        faulty_camera("occlusion", 1.5)
+    with pytest.raises(FDESError, match="^kind:"):
+        faulty_camera("dropout", 0.1)

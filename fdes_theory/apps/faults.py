@@ -15,7 +15,9 @@ Fault kinds (levels are the x axis of a degradation curve):
 ``dead``
     number of dead sonars, the ones nearest the heading first (no echo ever);
 ``slip``
-    odometry over-reports distance and turn by this fraction (wheel slip).
+    odometry over-reports distance and turn by this fraction (wheel slip);
+``occlusion``, ``false_detection`` (Chapter 6's camera, :func:`pull_degradation`)
+    probability that a frame sees nothing, or reports the box at a random bearing.
 
 The level replaces the standard robot's own value of that kind (:class:`RobotSpec`
 has 2 % dropouts, 1 % spurious echoes, no dead sonar and no slip) and keeps the rest
@@ -35,10 +37,12 @@ from ..stats import mean_ci, wilson
 from . import navigation as nav
 from .nav_episode import run
 
-__all__ = ["FAULT_KINDS", "compare", "degradation", "faulty_robot", "pull_degradation",
-           "pull_trial", "summarise", "trial"]
+__all__ = ["CAMERA_FAULTS", "FAULT_KINDS", "compare", "degradation", "faulty_camera",
+           "faulty_robot", "pull_degradation", "pull_trial", "summarise", "trial"]
 
 FAULT_KINDS = ("dropout", "spurious", "dead", "slip")
+#: Chapter 6's camera faults (:func:`pull_degradation` only).
+CAMERA_FAULTS = ("occlusion", "false_detection")
 
 
 def faulty_robot(kind: str, level, base: RobotSpec | None = None) -> RobotSpec:
@@ -112,14 +116,39 @@ def degradation(kind: str, levels, *, case: int = 2, seeds=tuple(range(10)),
     return list(mapper(_trial, [(t, time_limit_s) for t in tasks]))
 
 
+def faulty_camera(kind: str, level):
+    """Chapter 6's bearing camera with a fault: ``occlusion`` (a frame sees nothing) or
+    ``false_detection`` (the box reported at a random bearing), each with probability
+    ``level``.
+
+    Examples
+    --------
+    >>> faulty_camera("occlusion", 0.2).miss_prob
+    0.2
+    """
+    from ..sim.pulling import BearingCameraSpec
+
+    if kind not in CAMERA_FAULTS:
+        raise FDESValueError(f"kind: expected one of {', '.join(CAMERA_FAULTS)}, got {kind!r}")
+    level = real_number(level, "level")
+    if not 0 <= level <= 1:
+        raise FDESValueError(f"level: expected a probability in [0, 1], got {level}")
+    field = "miss_prob" if kind == "occlusion" else "false_prob"
+    return BearingCameraSpec(**{field: level})
+
+
 def pull_trial(kind: str, level, method: str, case: int, seed: int, *,
                time_limit_s: float | None = None) -> dict:
-    """One Chapter 6 episode under a fault; ``reached`` is anchoring success (Table 6.2)."""
+    """One Chapter 6 episode under a sonar, odometry or camera fault; ``reached`` is
+    anchoring success (Table 6.2)."""
     from .pull_episode import pull_trial as run_trial
     from .pull_episode import standard_robot
 
-    m = run_trial(case, method, seed, time_limit_s=time_limit_s,
-                  robot=faulty_robot(kind, level, base=standard_robot()))
+    if kind in CAMERA_FAULTS:
+        robot, camera = standard_robot(), faulty_camera(kind, level)
+    else:
+        robot, camera = faulty_robot(kind, level, base=standard_robot()), None
+    m = run_trial(case, method, seed, time_limit_s=time_limit_s, robot=robot, camera=camera)
     return {"kind": kind, "level": level, "coordinator": method, "case": case, "seed": seed,
             "reached": bool(m["anchoring_success"]), "collisions": int(m["collisions"]),
             "goal_reached": bool(m["goal_reached"])}
@@ -134,8 +163,8 @@ def pull_degradation(kind: str, levels, *, case: int = 3, seeds=tuple(range(10))
     for m in sequence(methods, "methods", "method names"):
         if m not in ("fdes", "sequencing"):
             raise FDESValueError(f"methods: expected fdes or sequencing, got {m!r}")
-    for lv in levels:
-        faulty_robot(kind, lv)
+    for lv in levels:  # fail fast on a bad kind or level
+        (faulty_camera if kind in CAMERA_FAULTS else faulty_robot)(kind, lv)
     tasks = [(kind, lv, m, case, s) for lv in levels for m in methods for s in seeds]
     return list(mapper(_pull_trial, [(t, time_limit_s) for t in tasks]))
 

@@ -242,11 +242,13 @@ def _anchor_object(world: PullingWorld, params: pl.PullParams) -> None:
 
 
 def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float | None = None,
-             params: pl.PullParams = pl.CH6, robot: RobotSpec | None = None) -> PullEpisode:
+             params: pl.PullParams = pl.CH6, robot: RobotSpec | None = None,
+             camera=None) -> PullEpisode:
     """Run one episode and return its log with ``metrics`` filled in.
 
-    ``robot`` replaces the standard robot (with ``params.sonar_rays`` rays per beam),
-    e.g. a faulty one from :func:`fdes_theory.apps.faults.faulty_robot`.
+    ``robot`` replaces the standard robot (with ``params.sonar_rays`` rays per beam)
+    and ``camera`` the standard :class:`~fdes_theory.sim.pulling.BearingCameraSpec`,
+    e.g. faulty ones from :mod:`fdes_theory.apps.faults`.
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
@@ -256,7 +258,8 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
     limit = max_time_s() if time_limit_s is None else float(time_limit_s)
     r = route(scenario)
     world = PullingWorld(scenario.world, scenario.start, scenario.box_pose, seed=int(seed),
-                         robot=standard_robot(params) if robot is None else robot)
+                         robot=standard_robot(params) if robot is None else robot,
+                         camera=camera)
     goals = Subgoals(r, params.near_goal_pix * pl.PIX_MM)
     est0 = world.odometry()
     d0 = float(np.hypot(*(np.asarray(scenario.box_pose[:2]) - est0[:2])))
@@ -310,7 +313,7 @@ def standard_robot(params: pl.PullParams = pl.CH6) -> RobotSpec:
 
 
 def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None = None,
-               robot: RobotSpec | None = None) -> dict:
+               robot: RobotSpec | None = None, camera=None) -> dict:
     """The metrics of one episode of Case ``case`` (1–3) with ``method``: a pure function.
 
     Examples
@@ -320,7 +323,7 @@ def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None 
     ('III', 'fdes', False, True)
     """
     return run_pull(pull_case(case), method, seed, time_limit_s=time_limit_s,
-                    robot=robot).metrics
+                    robot=robot, camera=camera).metrics
 
 
 # --------------------------------------------------------------------------- Table 6.2

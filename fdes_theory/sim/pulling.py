@@ -99,6 +99,8 @@ class BearingCameraSpec:
     bearing_sd_deg: float = 1.0
     range_mm: float = 8000.0
     anchor_view_deg: float = 35.0    # the tape is recognised up to this angle off its normal
+    miss_prob: float = 0.0           # fault: a frame sees neither box nor anchor (occlusion)
+    false_prob: float = 0.0          # fault: the box is reported at a random bearing in view
 
     def __post_init__(self):
         _checks.real(self.fov_deg, "fov_deg", low=0, high=360, strict_low=True)
@@ -106,6 +108,8 @@ class BearingCameraSpec:
         _checks.real(self.bearing_sd_deg, "bearing_sd_deg", low=0)
         _checks.real(self.range_mm, "range_mm", low=0, strict_low=True)
         _checks.real(self.anchor_view_deg, "anchor_view_deg", low=0, high=90)
+        for name in ("miss_prob", "false_prob"):
+            _checks.real(getattr(self, name), name, low=0, high=1)
 
 
 @dataclass(frozen=True)
@@ -207,6 +211,8 @@ class PullingWorld(World):
         self.space.on_collision(BOX, OBSTACLE, begin=self._on_box_hit)
         self._cam_rng = np.random.default_rng(
             np.random.SeedSequence(self.seed, spawn_key=(_CAMERA_STREAM,)))
+        self._fault_rng = np.random.default_rng(  # used only when camera faults are set
+            np.random.SeedSequence(self.seed, spawn_key=(_CAMERA_STREAM, 1)))
         self._pan = 0.0
 
     def _on_box_hit(self, arbiter, space, data):
@@ -279,7 +285,10 @@ class PullingWorld(World):
         """Pan towards the robot-frame bearing ``aim_deg`` (clipped) and look.
 
         ``None`` keeps the current pan. Returns noisy bearings of what is in
-        view, unoccluded, and (for the anchor) facing the camera.
+        view, unoccluded, and (for the anchor) facing the camera. With the
+        spec's faults, a frame misses everything with ``miss_prob``, or else with
+        ``false_prob`` reports the box at a uniform bearing in the field of view
+        (a false blob, 5° wide when the box itself is not in view).
         """
         cam = self.camera
         if aim_deg is not None:
@@ -302,9 +311,16 @@ class PullingWorld(World):
             corners = [self._box_body.local_to_world(v) for v in self._box_shape.get_vertices()]
             extent = float(max(abs(wrap_deg(bearing(np.array([c.x, c.y])) - bearing(centroid)))
                                for c in corners))
-        return Sighting(wrap_deg(bearing(centroid) + noise[0]) if seen_c else None,
-                        wrap_deg(bearing(anchor) + noise[1]) if seen_a else None, self._pan,
-                        extent)
+        c_deg = wrap_deg(bearing(centroid) + noise[0]) if seen_c else None
+        a_deg = wrap_deg(bearing(anchor) + noise[1]) if seen_a else None
+        if cam.miss_prob or cam.false_prob:
+            u_miss, u_false, u_where = self._fault_rng.random(3)   # three per frame: stable
+            if u_miss < cam.miss_prob:
+                c_deg = a_deg = extent = None
+            elif u_false < cam.false_prob:
+                c_deg = wrap_deg(self._pan + (u_where - 0.5) * cam.fov_deg)
+                extent = extent if extent is not None else 5.0
+        return Sighting(c_deg, a_deg, self._pan, extent)
 
     def _visible(self, eye, heading, target, *, inside_box) -> bool:
         cam = self.camera
