@@ -114,6 +114,12 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _at_least(value, flag: str, least: int) -> None:
+    """Refuse a whole-number option below ``least`` (None: not given, nothing to check)."""
+    if value is not None and value < least:
+        raise FDESError(f"{flag}: expected a whole number >= {least}, got {value}")
+
+
 def _plain(x, exact):
     if x is None:
         return None
@@ -169,8 +175,7 @@ def _nav(args) -> int:
 
     if args.plot and Path(args.plot).exists() and not args.force:
         raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
-    if args.seed < 0:
-        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    _at_least(args.seed, "--seed", 0)
     if args.why is not None and (args.chapter != 5 or args.coordinator == "unmodulated"
                                  or args.why < 0):
         raise FDESError("--why: expected a cycle number >= 0 with a chapter 5 coordinator "
@@ -213,8 +218,7 @@ def _pull(args) -> int:
 
     if args.plot and Path(args.plot).exists() and not args.force:
         raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
-    if args.seed < 0:
-        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    _at_least(args.seed, "--seed", 0)
     if args.time_limit is not None and not args.time_limit > 0:
         raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
     scenario = pull_case(args.case)
@@ -235,10 +239,8 @@ def _reproduce(args) -> int:
     from .apps.nav_episode import table_5_1
     from .apps.pull_episode import table_6_2
 
-    if args.seed < 0:
-        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
-    if args.workers is not None and args.workers < 1:
-        raise FDESError(f"--workers: expected a whole number >= 1, got {args.workers}")
+    _at_least(args.seed, "--seed", 0)
+    _at_least(args.workers, "--workers", 1)
     table = table_6_2 if args.table == "table-6.2" else table_5_1
     rows = table(args.trials, args.seed, time_limit_s=args.time_limit,
                  workers=args.workers, scheduler=args.scheduler, progress=True)
@@ -258,8 +260,8 @@ def _degrade(args) -> int:
     from .apps.faults import degradation, summarise
     from .sweep import sweep
 
-    if args.trials < 1:
-        raise FDESError(f"--trials: expected a whole number >= 1, got {args.trials}")
+    _at_least(args.trials, "--trials", 1)
+    _at_least(args.workers, "--workers", 1)
     levels = [int(v) if args.fault == "dead" and v == int(v) else v for v in args.levels]
     trials = degradation(args.fault, levels, case=args.case, seeds=tuple(range(args.trials)),
                          time_limit_s=args.time_limit,
@@ -280,8 +282,7 @@ def _attention(args) -> int:
     from .apps.attention import run_experiment
     from .apps.frames import check_frames_dir, write_frames
 
-    if args.seed < 0:
-        raise FDESError(f"--seed: expected a whole number >= 0, got {args.seed}")
+    _at_least(args.seed, "--seed", 0)
     if args.frames:
         check_frames_dir(args.frames, force=args.force)
     run = run_experiment(args.experiment, args.seed, keep_frames="all" if args.frames else ())
