@@ -102,18 +102,29 @@ def degradation(kind: str, levels, *, case: int = 2, seeds=tuple(range(10)),
     ``mapper`` runs the trials (the built-in ``map`` by default; a parallel map that
     keeps the order, e.g. ``Pool.map``, gives the same results faster).
     """
+    return _study(trial, faulty_robot, kind, levels, coordinators, nav.COORDINATORS,
+                  "coordinators", case, seeds, time_limit_s, mapper)
+
+
+def _study(run, check_fault, kind, levels, names, allowed, field, case, seeds, limit, mapper):
+    """The trials ``run(kind, level, name, case, seed)`` of ``levels × names × seeds``,
+    validated first and mapped in that order."""
     levels = sequence(levels, "levels", "fault levels")
-    coordinators = sequence(coordinators, "coordinators", "coordinator names")
+    names = sequence(names, field, "names")
     seeds = [count(s, "seeds") for s in sequence(seeds, "seeds", "seeds (whole numbers)")]
-    for c in coordinators:
-        if c not in nav.COORDINATORS:
-            raise FDESValueError(f"coordinators: expected names among "
-                                 f"{', '.join(nav.COORDINATORS)}, got {c!r}")
-    tasks = [(kind, lv, c, case, s) for lv in levels for c in coordinators
-             for s in seeds]
+    for n in names:
+        if n not in allowed:
+            raise FDESValueError(f"{field}: expected names among {', '.join(allowed)}, "
+                                 f"got {n!r}")
     for lv in levels:
-        faulty_robot(kind, lv)  # fail fast on a bad kind or level
-    return list(mapper(_trial, [(t, time_limit_s) for t in tasks]))
+        check_fault(kind, lv)  # fail fast on a bad kind or level
+    tasks = [(run, (kind, lv, n, case, s), limit) for lv in levels for n in names for s in seeds]
+    return list(mapper(_run_task, tasks))
+
+
+def _run_task(task):
+    run, args, limit = task
+    return run(*args, time_limit_s=limit)
 
 
 def faulty_camera(kind: str, level):
@@ -158,25 +169,9 @@ def pull_degradation(kind: str, levels, *, case: int = 3, seeds=tuple(range(10))
                      methods=("fdes", "sequencing"), time_limit_s: float | None = None,
                      mapper=map) -> list[dict]:
     """:func:`degradation` for Chapter 6's box pulling: ``levels`` × ``methods`` × ``seeds``."""
-    levels = sequence(levels, "levels", "fault levels")
-    seeds = [count(s, "seeds") for s in sequence(seeds, "seeds", "seeds (whole numbers)")]
-    for m in sequence(methods, "methods", "method names"):
-        if m not in ("fdes", "sequencing"):
-            raise FDESValueError(f"methods: expected fdes or sequencing, got {m!r}")
-    for lv in levels:  # fail fast on a bad kind or level
-        (faulty_camera if kind in CAMERA_FAULTS else faulty_robot)(kind, lv)
-    tasks = [(kind, lv, m, case, s) for lv in levels for m in methods for s in seeds]
-    return list(mapper(_pull_trial, [(t, time_limit_s) for t in tasks]))
-
-
-def _pull_trial(task_limit):
-    task, limit = task_limit
-    return pull_trial(*task, time_limit_s=limit)
-
-
-def _trial(task_limit):
-    task, limit = task_limit
-    return trial(*task, time_limit_s=limit)
+    check = faulty_camera if kind in CAMERA_FAULTS else faulty_robot
+    return _study(pull_trial, check, kind, levels, methods, ("fdes", "sequencing"), "methods",
+                  case, seeds, time_limit_s, mapper)
 
 
 def _counts_ci(col):
