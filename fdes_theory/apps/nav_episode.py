@@ -198,19 +198,21 @@ def _episode_task(task) -> Episode:
 
 
 def episodes(chapter: int, keys, seeds, *, time_limit_s: float | None = None,
-             workers: int | None = None, progress: bool = False) -> dict:
+             workers: int | None = None, scheduler: str | None = None,
+             progress: bool = False, label: str = "episodes") -> dict:
     """``{(case, coordinator): [Episode per seed]}`` for every key, run in parallel.
 
     The episodes run through :func:`fdes_theory.sweep.sweep` on ``workers`` local
-    processes (default: every core); each carries its own seed, so the result
-    does not depend on the number of workers.
+    processes (default: every core) or the Dask cluster at ``scheduler``; each
+    carries its own seed, so the result does not depend on where it ran.
     """
     from ..sweep import sweep
 
     keys, seeds = list(keys), list(seeds)
     limit = max_time_s() if time_limit_s is None else time_limit_s
     tasks = [(chapter, n, name, s, limit) for n, name in keys for s in seeds]
-    eps = sweep(_episode_task, tasks, workers=workers, progress=progress, label="episodes")
+    eps = sweep(_episode_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
+                label=label)
     k = len(seeds)
     return {key: eps[i * k:(i + 1) * k] for i, key in enumerate(keys)}
 
@@ -225,16 +227,12 @@ def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
     cluster at ``scheduler``. Every episode carries its own seed, so the
     table is the same whatever runs it.
     """
-    from ..sweep import sweep
-
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
     keys = [(n, name) for n in (1, 2, 3) for name in nav.COORDINATORS]
-    limit = max_time_s() if time_limit_s is None else time_limit_s
-    tasks = [(5, n, name, seed + k, limit) for n, name in keys for k in range(trials)]
-    eps = sweep(_episode_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
-                label="table-5.1")
-    return table_rows({key: eps[i * trials:(i + 1) * trials] for i, key in enumerate(keys)})
+    return table_rows(episodes(5, keys, range(seed, seed + trials), time_limit_s=time_limit_s,
+                               workers=workers, scheduler=scheduler, progress=progress,
+                               label="table-5.1"))
 
 
 def table_rows(episodes: dict) -> list[dict]:
