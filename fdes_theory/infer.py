@@ -199,6 +199,18 @@ def search(possibilities, target, structures, *, degrees=None, state=None, tol=0
     return out
 
 
+def _small_state_and_target(state, target, what: str):
+    """``state`` and ``target`` as fuzzy vectors of one length N ≤ 3 (exhaustive searches)."""
+    s = fuzzy_array(state, "state", ndim=1)
+    t = fuzzy_array(target, "target", ndim=1)
+    n = s.shape[0]
+    if n > 3:
+        raise FDESValueError(f"state: exhaustive {what} search is for N ≤ 3, got N = {n}")
+    if t.shape[0] != n:
+        raise FDESValueError(f"target: expected {n} components, got {t.shape[0]}")
+    return s, t
+
+
 def search_patterns(possibility, target, state, *, degree=None, tol=0) -> list[int]:
     """Every pattern of one event (all 2^(N·N) of them) that maps ``state`` to ``target``.
 
@@ -218,13 +230,8 @@ def search_patterns(possibility, target, state, *, degree=None, tol=0) -> list[i
     >>> len(ps), (0b010010010 in ps)
     (4, True)
     """
-    s = fuzzy_array(state, "state", ndim=1)
-    t = fuzzy_array(target, "target", ndim=1)
+    s, t = _small_state_and_target(state, target, "pattern")
     n = s.shape[0]
-    if n > 3:
-        raise FDESValueError(f"state: exhaustive pattern search is for N ≤ 3, got N = {n}")
-    if t.shape[0] != n:
-        raise FDESValueError(f"target: expected {n} components, got {t.shape[0]}")
     tol = _tol(tol)
     poss = fuzzy_array([possibility], "possibility", ndim=1)
     deg = None if degree is None else fuzzy_array([degree], "degree", ndim=1)
@@ -257,14 +264,9 @@ def count_structures(possibilities, target, state, *, degrees=None, tol=0) -> in
     >>> count_structures(ex.possibilities, [0.63, 0.21, 0.07], ex.state, tol=1e-9)
     131072
     """
-    s = fuzzy_array(state, "state", ndim=1)
-    t = fuzzy_array(target, "target", ndim=1)
+    s, t = _small_state_and_target(state, target, "structure")
     poss = fuzzy_array(possibilities, "possibilities", ndim=1)
     n = s.shape[0]
-    if n > 3:
-        raise FDESValueError(f"state: exhaustive structure search is for N ≤ 3, got N = {n}")
-    if t.shape[0] != n:
-        raise FDESValueError(f"target: expected {n} components, got {t.shape[0]}")
     deg = None if degrees is None else fuzzy_array(degrees, "degrees", ndim=1)
     if deg is not None and deg.shape[0] != poss.shape[0]:
         raise FDESValueError(f"degrees: expected one per event ({poss.shape[0]}), "
