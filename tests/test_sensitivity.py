@@ -35,3 +35,17 @@ def test_the_base_set_runs_once_and_every_cell_gets_a_row():
     assert len(base) == len(VARIATIONS)
     same = lambda r: repr({k: v for k, v in r.items() if k not in ("parameter", "value")})  # noqa: E731
     assert {same(r) for r in base} == {same(base[0])}  # repr: NaN equals NaN
+
+
+def test_detected_keeps_exactly_the_points_within_the_radius():
+    # eq. 3.3 sums over the points detected in a cycle; detect_mm = inf keeps every echo
+    import dataclasses
+
+    import numpy as np
+
+    pts = np.array([[100.0, 0.0], [0.0, 999.0], [1000.0, 1.0], [-3000.0, 0.0]])
+    assert np.array_equal(nav.detected(pts, (0, 0, 0)), pts)
+    near = dataclasses.replace(nav.CH5, detect_mm=1000.0)
+    assert nav.detected(pts, (0, 0, 45), near).tolist() == [[100.0, 0.0], [0.0, 999.0]]
+    assert nav.detected(pts, (-3000, 0, 0), near).tolist() == [[-3000.0, 0.0]]
+    assert nav.detected(np.zeros((0, 2)), (0, 0, 0), near).shape == (0, 2)

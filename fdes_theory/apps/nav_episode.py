@@ -52,11 +52,15 @@ class Ch5Controller:
     def start(self):
         return nav.start(self.coord)
 
-    def decide(self, memory, est, nearest, second, points, ranges):
-        s = nav.schemas(est, nearest, second, points)
+    def _situation(self, est, nearest, second, points, ranges):
+        """The schemas and the readings z_ij of one cycle."""
+        s = nav.schemas(est, nearest, second, nav.detected(points, est, self.params))
         d1 = float(np.hypot(*(np.asarray(nearest) - est[:2])))
         d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
-        z = nav.inputs(s, float(ranges.min()), d1, d2)
+        return s, nav.inputs(s, float(ranges.min()), d1, d2)
+
+    def decide(self, memory, est, nearest, second, points, ranges):
+        s, z = self._situation(est, nearest, second, points, ranges)
         beta, oc, memory, decision = nav.step(self.coord, memory, s, z)
         oc = oc if self.modulate else 1.0
         heading = nav.heading(beta, s) if np.any(beta) else None
@@ -69,11 +73,8 @@ class Ch5Controller:
             return None
         from ..explain import explain_decision
 
-        s = nav.schemas(est, nearest, second, points)
-        d1 = float(np.hypot(*(np.asarray(nearest) - est[:2])))
-        d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
-        return explain_decision(self.coord, memory, nav.inputs(s, float(ranges.min()), d1, d2),
-                                s.angles)
+        s, z = self._situation(est, nearest, second, points, ranges)
+        return explain_decision(self.coord, memory, z, s.angles)
 
 
 @dataclass(frozen=True)

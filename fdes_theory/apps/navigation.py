@@ -31,6 +31,7 @@ __all__ = [
     "NavParams",
     "Schemas",
     "coordinator",
+    "detected",
     "inputs",
     "modulator",
     "schemas",
@@ -60,6 +61,9 @@ class NavParams:
     subgoal_gap_mm: tuple = (0.0, 1000.0)    # z12: D2 − D1 (subgoals ~1 m apart)
     angle_deg: tuple = (0.0, 180.0)          # z13, z23: angle between behaviours
     overlap: float = 0.2
+    # chosen: eq. 3.3 sums over the obstacle points "detected" in a cycle; an echo
+    # farther than this is not one (inf: every echo shorter than the sonar's range)
+    detect_mm: float = float("inf")
     # chosen: a decision cycle is never shorter than one physics step
     t_p_min_s: float = 0.01
 
@@ -171,6 +175,22 @@ def schemas(pose, nearest, second, points) -> Schemas:
     normals = wrap(np.array([away + 90.0, away - 90.0]))
     v3 = normals[np.argmin(np.abs(wrap(normals - th)))]
     return Schemas(v1, v2, float(v3))
+
+
+def detected(points, pose, params: NavParams = CH5) -> np.ndarray:
+    """The obstacle points that count as detected: within ``params.detect_mm`` of ``pose``.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> near = dataclasses.replace(CH5, detect_mm=1000.0)
+    >>> detected([[500.0, 0.0], [3000.0, 0.0]], (0, 0, 0), near).tolist()
+    [[500.0, 0.0]]
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if not np.isfinite(params.detect_mm):
+        return pts
+    return pts[np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1]) <= params.detect_mm]
 
 
 def inputs(s: Schemas, obstacle_mm: float, d1_mm: float, d2_mm: float):

@@ -19,11 +19,13 @@ from .nav_episode import Ch5Controller, run_episode
 
 __all__ = ["VARIATIONS", "sensitivity", "variant"]
 
-#: One-at-a-time variations of the chosen Chapter 5 values (the middle one is CH5's).
+#: One-at-a-time variations of the chosen Chapter 5 values, CH5's among them; obstacle_mm's
+#: widest is the sonar's whole range (5 m), detect_mm's finite ones a sphere of influence.
 VARIATIONS = {
-    "obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
+    "obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0), (0.0, 5000.0)),
     "subgoal_gap_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
     "overlap": (0.1, 0.2, 0.35),
+    "detect_mm": (1000.0, 2000.0, float("inf")),
 }
 
 
