@@ -6,6 +6,8 @@ Examples
 [0.596, 0.982]
 >>> [round(v, 2) for v in mean_ci([0, 1, 3])]
 [-2.46, 5.13]
+>>> [round(v, 2) for v in count_ci([0, 1, 3])]
+[0.0, 5.13]
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from scipy import stats
 
 from .errors import FDESValueError
 
-__all__ = ["mean_ci", "wilson"]
+__all__ = ["count_ci", "mean_ci", "wilson"]
 
 
 def wilson(successes: int, n: int) -> tuple[float, float]:
@@ -36,3 +38,9 @@ def mean_ci(values) -> tuple[float, float]:
         return math.nan, math.nan
     half = stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x))
     return float(x.mean() - half), float(x.mean() + half)
+
+
+def count_ci(counts) -> tuple[float, float]:
+    """:func:`mean_ci` of a mean count, which is never negative: the interval stops at 0."""
+    lo, hi = mean_ci(counts)
+    return (max(0.0, lo) if lo == lo else lo), hi

@@ -33,7 +33,7 @@ from scipy import stats
 
 from ..errors import FDESValueError, count, real_number, sequence
 from ..sim.robot import RobotSpec
-from ..stats import mean_ci, wilson
+from ..stats import count_ci, wilson
 from . import navigation as nav
 from .nav_episode import run
 
@@ -174,11 +174,6 @@ def pull_degradation(kind: str, levels, *, case: int = 3, seeds=tuple(range(10))
                   case, seeds, time_limit_s, mapper)
 
 
-def _counts_ci(col):
-    lo, hi = mean_ci(col)   # a count's mean is never negative: the interval stops at 0
-    return (max(0.0, lo) if lo == lo else lo), hi
-
-
 def summarise(trials) -> list[dict]:
     """One row per (level, coordinator): success rate with its 95 % Wilson interval,
     mean collisions with a 95 % t interval (cut at 0).
@@ -201,7 +196,7 @@ def summarise(trials) -> list[dict]:
         rows.append({"level": level, "coordinator": coordinator, "trials": n, "successes": k,
                      "success_rate": k / n, "success_ci": wilson(k, n),
                      "collisions_mean": float(col.mean()),
-                     "collisions_ci": _counts_ci(col)})
+                     "collisions_ci": count_ci(col)})
     return rows
 
 

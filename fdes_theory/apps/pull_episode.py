@@ -30,7 +30,7 @@ from ..sim.geometry import rotate
 from ..sim.planner import Subgoals
 from ..sim.pulling import PullingWorld, box_sonars, correlate
 from ..sim.robot import RobotSpec
-from ..stats import wilson
+from ..stats import count_ci, wilson
 from . import pulling as pl
 from . import sequencing as sq
 from .pull_cases import PullCase, pull_case, route
@@ -339,7 +339,7 @@ def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
     """Table 6.2: Case III over ``trials`` seeded episodes per method (seeds seed…).
 
     Rows hold the rates with Wilson 95 % intervals, the collisions in total
-    and per trial (mean and a normal 95 % interval). The trials run through
+    and per trial (mean and a Student-t 95 % interval, cut at 0). The trials run through
     :func:`fdes_theory.sweep.sweep` (``workers`` local processes, default every
     core, or the Dask cluster at ``scheduler``); the table does not depend on it.
     """
@@ -356,14 +356,11 @@ def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
         ok = sum(r["anchoring_success"] for r in got)
         goal = sum(r["goal_reached"] for r in got)
         col = np.array([r["collisions"] for r in got], float)
-        sd = float(col.std(ddof=1)) if len(col) > 1 else 0.0
-        half = 1.96 * sd / np.sqrt(len(col))     # normal interval of the mean, cut at 0
         rows.append({"method": m, "trials": len(got), "anchoring_success_rate": ok / len(got),
                      "anchoring_success_ci": wilson(ok, len(got)),
                      "collisions_total": int(col.sum()),
                      "collisions_per_trial": float(col.mean()),
-                     "collisions_per_trial_ci": (max(0.0, float(col.mean() - half)),
-                                                 float(col.mean() + half)),
+                     "collisions_per_trial_ci": count_ci(col),
                      "goal_reached_rate": goal / len(got),
                      "goal_reached_ci": wilson(goal, len(got)),
                      "trials_with_collisions": int((col > 0).sum()),
