@@ -134,7 +134,7 @@ class Episode:
 
 
 def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
-                robot=None, velocity=nav.CH5) -> Episode:
+                robot=None, velocity=nav.CH5, route=None, pose=None) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
 
     Parameters
@@ -145,17 +145,25 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         A controller from :func:`controller`.
     seed
         Seeds the sensor and odometry noise.
+    route
+        The subgoals (K, 2); default :func:`~fdes_theory.apps.cases.route` of
+        ``scenario.known`` (the lab's start and goal).
+    pose
+        Where the robot believes it is: a callable ``pose(world, goals)`` returning
+        ``(x, y, θ)``, called once per decision cycle before the subgoals are updated
+        (it may also change ``goals.radius_mm``); default ``world.odometry()``. See
+        :mod:`fdes_theory.apps.localization` (§5.8).
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
     limit = max_time_s() if time_limit_s is None else time_limit_s
-    route = planned_route(scenario.known)
+    route = planned_route(scenario.known) if route is None else route
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     goals = Subgoals(route, SUBGOAL_RADIUS_MM)
     memory = ctl.start()
     ep = Episode(scenario.name, ctl.name, int(seed), route)
     while world.time_s < limit:
-        est = world.odometry()
+        est = world.odometry() if pose is None else pose(world, goals)
         nearest, second = goals.update(est[:2])
         if goals.done:
             ep.reached = True
