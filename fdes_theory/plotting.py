@@ -7,8 +7,8 @@ import numpy as np
 
 from .errors import fuzzy_array
 
-__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_memberships",
-           "plot_pull_episode"]
+__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_localization",
+           "plot_memberships", "plot_pull_episode"]
 
 
 def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
@@ -242,3 +242,31 @@ def animation_html(anim, *, fps: float = 5.0) -> str:
         anim.save(path, writer=PillowWriter(fps=fps))
         data = base64.b64encode(path.read_bytes()).decode("ascii")
     return f'<img src="data:image/gif;base64,{data}" alt="animation">'
+
+
+def plot_localization(lr, scenario, *, ax=None, title=None):
+    """§5.8: one run on the large map: the true path, the believed path, the fixes p1, p2, ….
+
+    ``lr`` is a :class:`~fdes_theory.apps.localization.LocRun`. Returns the Axes.
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(9, 6.3))
+    a = lr.episode.arrays()
+    draw_map(scenario.world, ax=ax)
+    ax.plot(*lr.episode.route.T, "r.", ms=6, label="subgoals")
+    ax.plot(*a["pose"][:, :2].T, "b-", lw=1.2, label="true path")
+    ax.plot(*a["estimate"][:, :2].T, "c--", lw=0.9, label="believed path")
+    for k, f in enumerate(lr.fixes):
+        ax.plot(*f.true[:2], "kx", ms=6)
+        ax.annotate(f"$p_{{{k + 1}}}$", f.true[:2], fontsize=7, xytext=(3, 3),
+                    textcoords="offset points")
+    ax.plot(*scenario.start[:2], "go")
+    ax.plot(*scenario.goal, "r*", ms=12)
+    m = lr.episode.metrics
+    ax.set_title(title or f"{lr.mode}, seed {lr.episode.seed}: "
+                 f"{'reached' if m['reached'] else 'not reached'}, {m['COL']} collisions",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    return ax

@@ -63,6 +63,7 @@ __all__ = [
     "LocParams",
     "Localizer",
     "LocRun",
+    "Study",
     "correct",
     "distance_field",
     "fit_radius",
@@ -77,6 +78,7 @@ __all__ = [
     "runs",
     "scan_cost",
     "should_localize",
+    "study",
     "summary",
     "update_error",
 ]
@@ -660,6 +662,30 @@ def summary(lr: LocRun) -> dict:
             "collisions": int(m["COL"]), "t_nav_s": float(m["t_nav_ms"]) / 1000,
             "D_tra_mm": float(m["D_tra_mm"]), "fixes": len(lr.fixes),
             "final_error_mm": lr.final_error_mm, "goal_miss_mm": lr.goal_miss_mm}
+
+
+@dataclass
+class Study:
+    """The §5.8 experiment: ``runs[mode]`` (one :class:`LocRun` per seed) and the fitted
+    radius model (coefficients, and the observations it was fitted to)."""
+
+    runs: dict
+    coef: np.ndarray
+    distances_mm: np.ndarray
+    radii_mm: np.ndarray
+
+
+def study(seeds, *, params: LocParams = LOC, time_limit_s: float | None = None,
+          workers: int | None = None) -> Study:
+    """Every mode of :data:`MODES` over ``seeds``: first perfect odometry, drifting odometry
+    and the localiser; then the radius model fitted to the localiser's fixes
+    (:func:`radius_model`), and the episodes that grow the radius by it."""
+    first = runs(("ideal", "odometry", "localized"), seeds, params=params,
+                 time_limit_s=time_limit_s, workers=workers)
+    coef, d, r = radius_model(first["localized"], params=params)
+    second = runs(("radius",), seeds, params=params, coef=coef, time_limit_s=time_limit_s,
+                  workers=workers)
+    return Study({**first, **second}, coef, d, r)
 
 
 def replace(params: LocParams = LOC, **changes) -> LocParams:
