@@ -196,8 +196,12 @@ def test_fixes_follow_the_invocation_rule(short_localized):
 
 
 def test_localisation_is_close_to_the_truth_at_each_fix(short_localized):
-    for f in short_localized.fixes:
-        assert np.hypot(f.localized[0] - f.true[0], f.localized[1] - f.true[1]) < 250.0
+    errors = short_localized.fix_errors()
+    assert errors.shape == (len(short_localized.fixes), 3)
+    for f, (loc_err, _, after) in zip(short_localized.fixes, errors):
+        assert loc_err == pytest.approx(np.hypot(f.localized[0] - f.true[0],
+                                                 f.localized[1] - f.true[1]))
+        assert loc_err < 250.0 and after < 250.0
 
 
 def test_the_radius_grows_with_the_distance():

@@ -66,6 +66,7 @@ __all__ = [
     "Study",
     "correct",
     "distance_field",
+    "drift_sensitivity",
     "fit_radius",
     "floor",
     "floor_case",
@@ -584,6 +585,25 @@ class LocRun:
                                            self.episode.estimate[-1][:2])))
 
     @property
+    def odometry_heading_error_deg(self) -> float:
+        """The raw odometry's heading error at the last logged decision cycle."""
+        if not self.episode.pose:
+            return 0.0
+        odo = self.log[len(self.episode.pose) - 1][1]
+        return float(wrap_deg(odo[2] - self.episode.pose[-1][2]))
+
+    def fix_errors(self) -> np.ndarray:
+        """Per fix (n, 3): how far (mm) the localiser's pose, the corrected pose before the
+        fix (the search's centre) and the corrected pose after it were from the truth."""
+        out, e = [], (0.0, 0.0, 0.0)
+        for f in self.fixes:
+            before, after = correct(f.odometry, e), correct(f.odometry, f.error)
+            out.append([float(np.hypot(p[0] - f.true[0], p[1] - f.true[1]))
+                        for p in (f.localized, before, after)])
+            e = f.error
+        return np.array(out).reshape(-1, 3)
+
+    @property
     def goal_miss_mm(self) -> float:
         """Distance from the robot's true final position to the goal."""
         if not self.episode.pose:
@@ -637,6 +657,22 @@ def runs(modes, seeds, *, params: LocParams = LOC, coef=None, time_limit_s=None,
     return {m: out[i * k:(i + 1) * k] for i, m in enumerate(modes)}
 
 
+def drift_sensitivity(biases, *, modes=("odometry", "localized"), seeds=(0,),
+                      params: LocParams = LOC, time_limit_s=None,
+                      workers: int | None = None) -> dict:
+    """``{(bias, mode): [LocRun per seed]}`` with the odometry's heading bias set to each of
+    ``biases`` (deg/m), all in one :func:`fdes_theory.sweep.sweep`."""
+    from ..sweep import sweep
+
+    keys = [(float(b), m) for b in biases for m in modes]
+    seeds = list(seeds)
+    tasks = [(m, s, dataclasses.replace(params, odo_heading_bias_deg_per_m=b), None, time_limit_s)
+             for b, m in keys for s in seeds]
+    out = sweep(_run_task, tasks, workers=workers, progress=False, label="drift")
+    k = len(seeds)
+    return {key: out[i * k:(i + 1) * k] for i, key in enumerate(keys)}
+
+
 def observations(localized_runs, *, n: int = 25) -> tuple[np.ndarray, np.ndarray]:
     """Fig. 5.17's data: (odometry distance travelled, sqrt(xE² + yE²)) at the first ``n``
     fixes of the runs, in order (the positions where the localiser ran)."""
@@ -661,7 +697,8 @@ def summary(lr: LocRun) -> dict:
     return {"mode": lr.mode, "seed": lr.episode.seed, "reached": bool(m["reached"]),
             "collisions": int(m["COL"]), "t_nav_s": float(m["t_nav_ms"]) / 1000,
             "D_tra_mm": float(m["D_tra_mm"]), "fixes": len(lr.fixes),
-            "final_error_mm": lr.final_error_mm, "goal_miss_mm": lr.goal_miss_mm}
+            "final_error_mm": lr.final_error_mm, "goal_miss_mm": lr.goal_miss_mm,
+            "odometry_heading_error_deg": lr.odometry_heading_error_deg}
 
 
 @dataclass
