@@ -27,6 +27,10 @@ decision cycle; ``--frames`` writes the camera images as PNG files.
 one box-pulling episode of Chapter 6; ``reproduce table-6.2 --trials T --seed S
 [--json]`` runs Table 6.2 (Case III) over T seeded trials per method.
 
+``localize --mode {ideal,odometry,localized} --seed S [--json] [--plot FILE]`` runs
+the FDES coordinator once on the large map of §5.8, with perfect odometry, drifting
+odometry, or drifting odometry corrected by the scan-matching localiser.
+
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
 
@@ -111,6 +115,14 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
     pl.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
     pl.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    lo = sub.add_parser("localize", help="one episode on the large map of §5.8 (odometry error "
+                                         "correction by scan matching)")
+    lo.add_argument("--mode", choices=("ideal", "odometry", "localized"), required=True)
+    lo.add_argument("--seed", type=int, default=0)
+    lo.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
+    lo.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    lo.add_argument("--plot", metavar="FILE", help="save the paths and the fixes as an image")
+    lo.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     return p
 
 
@@ -322,6 +334,30 @@ def _bench(args) -> int:
     return 0
 
 
+def _localize(args) -> int:
+    from pathlib import Path
+
+    from .apps import localization as loc
+
+    if args.plot and Path(args.plot).exists() and not args.force:
+        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
+    _at_least(args.seed, "--seed", 0)
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
+    lr = loc.run(args.mode, args.seed, time_limit_s=args.time_limit)
+    doc = {k: _clean(v) for k, v in loc.summary(lr).items()}
+    doc["fixes_at"] = [[round(f.true[0]), round(f.true[1])] for f in lr.fixes]
+    if args.plot:
+        from .plotting import plot_localization
+
+        plot_localization(lr, loc.floor_case()).figure.savefig(args.plot, dpi=100)
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print("\n".join(f"{k:<28} {v}" for k, v in doc.items()))
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -337,6 +373,8 @@ def main(argv=None) -> int:
             return _degrade(args)
         if args.command == "bench":
             return _bench(args)
+        if args.command == "localize":
+            return _localize(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact,
                           explain=args.explain)
     except FDESError as exc:

@@ -360,3 +360,31 @@ def test_reproduce_table_6_2_json(capsys):
         assert {"method", "trials", "anchoring_success_rate", "collisions_total",
                 "goal_reached_rate"} <= set(r)
         assert r["trials"] == 1 and 0 <= r["anchoring_success_rate"] <= 1
+
+
+# --- §5.8: localize -------------------------------------------------------------------------
+
+def test_localize_command_prints_a_summary_and_refuses_to_overwrite(tmp_path, capsys):
+    argv = ["localize", "--mode", "localized", "--seed", 1, "--time-limit", 20, "--json"]
+    code, out, err = call(argv, capsys)
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert doc["mode"] == "localized" and doc["seed"] == 1
+    assert doc["fixes"] == len(doc["fixes_at"]) >= 1      # 20 s covers more than 2 m
+    assert {"reached", "collisions", "final_error_mm", "goal_miss_mm"} <= set(doc)
+    assert call(argv, capsys)[1] == out                         # same seed, same numbers
+    plot = tmp_path / "loc.png"
+    plot.write_text("keep me")
+    code, out, err = call(["localize", "--mode", "ideal", "--plot", plot, "--time-limit", 1],
+                          capsys)
+    assert_one_error_line(code, out, err, "exists")
+    assert plot.read_text() == "keep me"
+
+
+@pytest.mark.parametrize("argv,pattern", [
+    (["localize", "--mode", "teleport"], "mode"),
+    (["localize", "--mode", "ideal", "--seed", -1], "seed"),
+    (["localize", "--mode", "ideal", "--time-limit", 0], "time-limit"),
+])
+def test_localize_bad_arguments(argv, pattern, capsys):
+    assert_one_error_line(*call(argv, capsys), pattern)
