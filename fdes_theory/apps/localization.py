@@ -59,6 +59,8 @@ from .nav_episode import Ch5Controller, Episode, run_episode
 __all__ = [
     "LOC",
     "MODES",
+    "DistanceField",
+    "Fix",
     "GrowingRadius",
     "LocParams",
     "Localizer",
@@ -75,6 +77,7 @@ __all__ = [
     "observations",
     "predicted_ranges",
     "radius_model",
+    "replace",
     "run",
     "runs",
     "scan_cost",
