@@ -154,6 +154,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     goals = Subgoals(route, SUBGOAL_RADIUS_MM)
     memory = ctl.start()
     ep = Episode(scenario.name, ctl.name, int(seed), route)
+    moving = []         # where the moving obstacles were at each cycle, for the clearances
     while world.time_s < limit:
         est = world.odometry()
         nearest, second = goals.update(est[:2])
@@ -176,9 +177,13 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         ep.omega.append(omega)
         ep.v.append(v)
         ep.t_p.append(t_p)
-        ep.clearance.append(world.clearance())
+        if world.map.moving:
+            moving.append(world.moving_positions)
         ep.winner.append(winner)
         world.step(v, omega, t_p)
+    # D_obs(k) of every cycle at once: world.clearance() at each logged pose, the same numbers
+    if ep.pose:
+        ep.clearance = world.clearances(ep.pose, moving if moving else None).tolist()
     ep.collisions = world.collisions
     a = ep.arrays()
     ep.metrics = episode_metrics(a["pose"][:, :2], a["omega"], a["t_p"], a["clearance"],

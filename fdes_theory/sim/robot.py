@@ -284,13 +284,33 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     >>> sonar_points(spec, r, (0, 0, 0)).round(1)
     array([[1234.8,  201.5]])
     """
-    r = _checks.array(ranges, "ranges", (spec.n_sonars,))
-    p = _checks.pose(pose, "pose")
+    if _plain_ranges(ranges, spec.n_sonars):     # what World.sonar returns: no conversion
+        r = ranges
+    else:
+        r = _checks.array(ranges, "ranges", (spec.n_sonars,))
+    p = pose if _plain_pose(pose) else _checks.pose(pose, "pose")
     m = _ray_layout(spec)[0]
     keep = r < spec.sonar_range_mm
+    a = math.radians(p[2])                # rotate() and _to_world() on the kept mounts
+    c, s = math.cos(a), math.sin(a)
+    mx, my, r = m[keep, 0], m[keep, 1], r[keep]
     ang = np.radians(p[2] + m[keep, 2])
-    origins = _to_world(m[keep, :2], p)
-    return origins + r[keep, None] * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    out = np.empty((len(r), 2))
+    out[:, 0] = (c * mx - s * my + p[0]) + r * np.cos(ang)
+    out[:, 1] = (s * mx + c * my + p[1]) + r * np.sin(ang)
+    return out
+
+
+def _plain_ranges(r, n: int) -> bool:
+    """Whether ``r`` is already a finite float64 array of shape (n,)."""
+    return (type(r) is np.ndarray and r.dtype == np.float64 and r.shape == (n,)
+            and bool(np.isfinite(r).all()))
+
+
+def _plain_pose(p) -> bool:
+    """Whether ``p`` is already a tuple of three finite floats (as World.pose returns)."""
+    return (type(p) is tuple and len(p) == 3 and all(type(v) is float for v in p)
+            and math.isfinite(p[0] + p[1] + p[2]))
 
 
 def odometry_increment(spec: RobotSpec, forward_mm, lateral_mm, turn_deg, noise) -> tuple:
@@ -317,8 +337,8 @@ def odometry_increment(spec: RobotSpec, forward_mm, lateral_mm, turn_deg, noise)
     """
     n_t, n_r = noise
     slip = 1.0 + spec.odo_slip
-    f = slip * forward_mm + spec.odo_trans_sd_mm_per_m * np.sqrt(abs(forward_mm) / 1000.0) * n_t
-    t = (slip * turn_deg + spec.odo_rot_sd_deg_per_rev * np.sqrt(abs(turn_deg) / 360.0) * n_r
+    f = slip * forward_mm + spec.odo_trans_sd_mm_per_m * math.sqrt(abs(forward_mm) / 1000.0) * n_t
+    t = (slip * turn_deg + spec.odo_rot_sd_deg_per_rev * math.sqrt(abs(turn_deg) / 360.0) * n_r
          + spec.odo_heading_bias_deg_per_m * forward_mm / 1000.0)
     return float(f), float(lateral_mm), float(t)
 

@@ -332,55 +332,66 @@ class Map:
 
 # --------------------------------------------------------------------------- world
 
-class _Segments:
-    """Segments q0–q1 (K, 2, 2) with the parts of point_segment_distance that depend on
-    them alone computed once (the same operations, so the same numbers)."""
-
-    def __init__(self, segs):
-        self.q0, self.q1 = segs[:, 0], segs[:, 1]
-        self.ab = self.q1 - self.q0
-        den = (self.ab * self.ab).sum(-1)
-        self.den = np.where(den > 0, den, 1.0)
-        self.ends = np.concatenate([self.q0, self.q1])
-
-    def join(self, other: _Segments) -> _Segments:
-        out = _Segments.__new__(_Segments)
-        for k in ("q0", "q1", "ab", "den", "ends"):
-            setattr(out, k, np.concatenate([getattr(self, k), getattr(other, k)]))
-        return out
+_CHUNK = 512                    # poses per block in World.clearances (bounds the memory)
 
 
-def _point_distances(pts, a, ab, den):
-    """point_segment_distance of every point (P, 2) to every segment a–a+ab (K): (P, K)."""
-    apx, apy = pts[:, None, 0] - a[None, :, 0], pts[:, None, 1] - a[None, :, 1]
-    t = np.minimum(np.maximum((apx * ab[:, 0] + apy * ab[:, 1]) / den, 0.0), 1.0)  # clip
-    return np.hypot(pts[:, None, 0] - (a[:, 0] + t * ab[:, 0]),
-                    pts[:, None, 1] - (a[:, 1] + t * ab[:, 1]))
+def _point_distances(px, py, ax, ay, abx, aby, den):
+    """``point_segment_distance`` of points (P, N) to segments a–a+ab (P, K), per row:
+    (P, N, K). A leading 1 broadcasts (the static segments, the same for every pose)."""
+    px, py = px[:, :, None], py[:, :, None]
+    ax, ay, abx, aby, den = (v[:, None, :] for v in (ax, ay, abx, aby, den))
+    t = np.minimum(np.maximum(((px - ax) * abx + (py - ay) * aby) / den, 0.0), 1.0)  # clip
+    return np.hypot(px - (ax + t * abx), py - (ay + t * aby))
 
 
-def _least_distance(body, q: _Segments) -> float:
-    """``segment_distance(body[:, None, 0], body[:, None, 1], q0, q1).min()`` for the closed
-    outline ``body`` (n, 2, 2) and the segments ``q``: the same number, computed once per
-    distinct (point, segment) pair. The body's segment ends are its corners, so the
-    least distance is 0 if two segments cross properly, else the least distance from a
-    corner to a segment of q or from an end of q to a body segment."""
-    p0, p1 = body[:, 0], body[:, 1]
-    u = p1 - p0
+def _inside(qx, qy, ax, ay):
+    """``points_in_polygon`` per row: points (P, V) in the polygons with vertices (P, n):
+    (P, V). A leading 1 broadcasts."""
+    bx, by = np.roll(ax, -1, axis=-1)[:, None, :], np.roll(ay, -1, axis=-1)[:, None, :]
+    ax, ay = ax[:, None, :], ay[:, None, :]
+    x, y = qx[:, :, None], qy[:, :, None]
+    straddles = (ay > y) != (by > y)
+    dy = np.where(straddles, by - ay, 1.0)
+    x_cross = ax + (y - ay) * (bx - ax) / dy
+    return (straddles & (x < x_cross)).sum(axis=-1) % 2 == 1
+
+
+def _outline(x, y):
+    """The closed outline through vertices (P, n) as segments: starts, ends, differences
+    and point_segment_distance's denominators (|ab|², 1 where it is 0), each (P, n).
+    Outlines join along the last axis (``_join``)."""
+    bx, by = np.roll(x, -1, axis=-1), np.roll(y, -1, axis=-1)
+    abx, aby = bx - x, by - y
+    den = abx * abx + aby * aby
+    return x, y, bx, by, abx, aby, np.where(den > 0, den, 1.0)
+
+
+def _join(*outlines):
+    """Several ``_outline`` tuples (with the same leading length) as one."""
+    return tuple(np.concatenate(parts, axis=-1) for parts in zip(*outlines))
+
+
+def _least_distances(body, segs):
+    """For each row, the least distance between the body's outline (P, 4) and the
+    segments ``segs`` (P or 1, K), both ``_outline`` tuples: the same number as
+    ``segment_distance(...).min()`` over every pair of segments. The body's segment ends
+    are its corners, so the least distance is 0 if two segments cross properly, else the
+    least distance from a corner to a segment or from a segment's end to a body side."""
+    px, py, p1x, p1y, ux, uy, uden = body
+    ax, ay, bx, by, vx, vy, vden = segs
     # proper crossings, as geometry._cross of the same differences
-    px, py = p0[:, None, 0], p0[:, None, 1]
-    ux, uy = u[:, None, 0], u[:, None, 1]
-    ax, ay, bx, by = q.q0[:, 0], q.q0[:, 1], q.q1[:, 0], q.q1[:, 1]
-    vx, vy = q.ab[:, 0], q.ab[:, 1]
-    o1 = ux * (ay - py) - uy * (ax - px)
-    o2 = ux * (by - py) - uy * (bx - px)
-    o3 = vx * (py - ay) - vy * (px - ax)
-    o4 = vx * (p1[:, None, 1] - ay) - vy * (p1[:, None, 0] - ax)
-    if ((o1 * o2 < 0) & (o3 * o4 < 0)).any():
-        return 0.0
-    den = (u * u).sum(-1)
-    d1 = _point_distances(p0, q.q0, q.ab, q.den).min()
-    d2 = _point_distances(q.ends, p0, u, np.where(den > 0, den, 1.0)).min()
-    return float(min(d1, d2))
+    p0x, p0y, p1x, p1y = (v[:, :, None] for v in (px, py, p1x, p1y))
+    u0x, u0y = ux[:, :, None], uy[:, :, None]
+    qax, qay, qbx, qby, qvx, qvy = (v[:, None, :] for v in (ax, ay, bx, by, vx, vy))
+    o1 = u0x * (qay - p0y) - u0y * (qax - p0x)
+    o2 = u0x * (qby - p0y) - u0y * (qbx - p0x)
+    o3 = qvx * (p0y - qay) - qvy * (p0x - qax)
+    o4 = qvx * (p1y - qay) - qvy * (p1x - qax)
+    crossing = ((o1 * o2 < 0) & (o3 * o4 < 0)).any(axis=(1, 2))
+    d1 = _point_distances(px, py, ax, ay, vx, vy, vden).min(axis=(1, 2))
+    ends_x, ends_y = np.concatenate([ax, bx], axis=-1), np.concatenate([ay, by], axis=-1)
+    d2 = _point_distances(ends_x, ends_y, px, py, ux, uy, uden).min(axis=(1, 2))
+    return np.where(crossing, 0.0, np.minimum(d1, d2))
 
 
 class World:
@@ -433,8 +444,6 @@ class World:
 
         self.space = space = pymunk.Space()       # not threaded: Space.threads == 1
         space.gravity = (0.0, 0.0)
-        self._static_segments = map.static_segments()
-        self._static_q = _Segments(self._static_segments)
         self._add_static(space)
         self._moving = [self._add_moving(space, m) for m in map.moving]
         self._body, self._control = self._add_robot(space, x, y, theta)
@@ -449,11 +458,16 @@ class World:
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
         self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
+        self._ray_buffer = None         # (rays, cpVect buffer, its numpy view, filter, C filter)
+        # static geometry for clearances(), rows of length 1 that broadcast over poses
         outlines = [np.asarray(o.points) for o in map.obstacles]
-        self._static_vertices = np.concatenate(outlines) if outlines else np.zeros((0, 2))
-        self._static_outlines = outlines
-        self._static_boxes = (np.array([p.min(axis=0) - 1.0 for p in outlines]).reshape(-1, 2),
-                              np.array([p.max(axis=0) + 1.0 for p in outlines]).reshape(-1, 2))
+        self._static_outlines = [(p[None, :, 0], p[None, :, 1]) for p in outlines]
+        self._static_segs = _join(*[_outline(p[None, :, 0], p[None, :, 1])
+                                    for p in [map.walls[:, 0]] + outlines])
+        vertices = np.concatenate(outlines) if outlines else np.zeros((0, 2))
+        self._static_vertices = vertices[None, :, 0], vertices[None, :, 1]
+        hl, hw = robot.length_mm / 2, robot.width_mm / 2     # body_corners' local corners
+        self._body_local = np.array([hl, hl, -hl, -hl]), np.array([-hw, hw, hw, -hw])
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -565,26 +579,41 @@ class World:
         read :attr:`time_s` for the time actually simulated.
         """
         spec = self.robot
-        v = float(np.clip(_checks.real(v_mm_s, "v_mm_s"), -spec.max_speed_mm_s,
-                          spec.max_speed_mm_s))
-        omega = np.radians(float(np.clip(_checks.real(omega_deg_s, "omega_deg_s"),
-                                         -spec.max_omega_deg_s, spec.max_omega_deg_s)))
+        v_max, w_max = spec.max_speed_mm_s, spec.max_omega_deg_s
+        v = min(max(_checks.real(v_mm_s, "v_mm_s"), -v_max), v_max)
+        omega = math.radians(min(max(_checks.real(omega_deg_s, "omega_deg_s"), -w_max), w_max))
         n = max(1, round(_checks.real(duration_s, "duration_s", low=0, strict_low=True) / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
         body, control, dt, space = self._body, self._control, self.dt, self.space
+        if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
+            def position(b):
+                return b.position
+
+            def set_velocity(b, vel):
+                b.velocity = vel
+        else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
+            lib = _CP[1]
+            get_position, cp_velocity = lib.cpBodyGetPosition, lib.cpBodySetVelocity
+
+            def position(b):
+                p = get_position(b._body)
+                return p.x, p.y
+
+            def set_velocity(b, vel):
+                cp_velocity(b._body, vel)
         # scalars through math (the same IEEE functions numpy applies to one number)
+        control.angular_velocity = omega
         for row in noise.tolist():
             t_next = (self._steps + 1) * dt
             for mbody, m in self._moving:
                 target = m.position_at(t_next)
-                mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
-            (x0, y0), a0 = body.position, body.angle
+                set_velocity(mbody, tuple((target - np.array(position(mbody))) / dt))
+            (x0, y0), a0 = position(body), body.angle
             c, s = math.cos(a0), math.sin(a0)
-            control.velocity = (v * c, v * s)
-            control.angular_velocity = omega
+            set_velocity(control, (v * c, v * s))
             space.step(dt)
             self._steps += 1
-            x1, y1 = body.position
+            x1, y1 = position(body)
             dx, dy = x1 - x0, y1 - y0
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
                                           math.degrees(body.angle - a0), row)
@@ -605,35 +634,44 @@ class World:
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
         starts = origins[:, None, :] - back * dirs          # (S, R, 2), as one ray at a time
         ends = starts + reach * dirs
-        alphas = self._first_hits(starts.reshape(-1, 2).tolist(), ends.reshape(-1, 2).tolist())
-        true = np.full(len(origins), spec.sonar_range_mm)
-        rays = dirs.shape[1]
-        for k, alpha in enumerate(alphas):
-            if alpha is not None:
-                i = k // rays
-                true[i] = min(true[i], max(0.0, alpha * reach - back))
+        alphas = self._first_hits(starts.reshape(-1, 2), ends.reshape(-1, 2))
+        # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its hits
+        hit = np.isfinite(alphas)
+        ray_ranges = np.where(hit, np.maximum(0.0, np.where(hit, alphas, 0.0) * reach - back),
+                              spec.sonar_range_mm).reshape(dirs.shape[:2])
+        true = np.minimum(spec.sonar_range_mm, ray_ranges.min(axis=1))
         return corrupt_ranges(spec, true, self._rng["sonar"])
 
-    def _first_hits(self, starts, ends) -> list:
-        """``alpha`` of the first hit of each segment query (None: no hit), robot ignored.
+    def _first_hits(self, starts, ends) -> np.ndarray:
+        """``alpha`` of the first hit of each segment query (K,) (inf: no hit), robot ignored.
 
-        The same chipmunk query as ``Space.segment_query_first``, called directly
-        when pymunk's cffi module is available (a few times quicker per ray: no
-        Python objects for the hit), else through the public method.
+        ``starts`` and ``ends`` are (K, 2) arrays. The same chipmunk query as
+        ``Space.segment_query_first``, called directly when pymunk's cffi module is
+        available (a few times quicker per ray: the ray ends go to chipmunk from one
+        buffer, and no Python objects are made for the hit), else through the public
+        method.
         """
         space, flt = self.space, self._query_filter
+        k = len(starts)
+        out = np.full(k, np.inf)
         if _CP is None:
-            out = []
-            for a, b in zip(starts, ends):
+            for i, (a, b) in enumerate(zip(starts.tolist(), ends.tolist())):
                 hit = space.segment_query_first(tuple(a), tuple(b), 0.0, flt)
-                out.append(None if hit is None else hit.alpha)
+                if hit is not None:
+                    out[i] = hit.alpha
             return out
         ffi, lib = _CP
+        if self._ray_buffer is None or self._ray_buffer[0] < k or self._ray_buffer[3] is not flt:
+            buf = ffi.new(f"cpVect[{2 * k}]")
+            view = np.frombuffer(ffi.buffer(buf), dtype=np.float64).reshape(2, k, 2)
+            cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
+            self._ray_buffer = (k, buf, view, flt, cflt)
+        n, buf, view, _, cflt = self._ray_buffer
+        view[0, :k], view[1, :k] = starts, ends
         query, cspace, info, null = lib.cpSpaceSegmentQueryFirst, space._space, self._info, ffi.NULL
-        out = []
-        for a, b in zip(starts, ends):
-            shape = query(cspace, a, b, 0.0, flt, info)
-            out.append(None if shape == null else info.alpha)
+        for i in range(k):
+            if query(cspace, buf[i], buf[n + i], 0.0, cflt, info) != null:
+                out[i] = info.alpha
         return out
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
@@ -655,29 +693,53 @@ class World:
         obstacle outline (moving ones where they are now); 0 when they touch
         or overlap. This is D_obs(k) of §5.5.
         """
-        pose = self.pose
-        corners = body_corners(self.robot, pose)
-        body = outline_segments(corners)
-        moving = [np.asarray(m.shape.points) + [b.position.x, b.position.y]
-                  for b, m in self._moving]
-        segs = self._static_q
-        if moving:
-            segs = segs.join(_Segments(np.concatenate([outline_segments(p) for p in moving])))
-        d = _least_distance(body, segs)
-        # One inside the other (no outlines cross): an obstacle vertex in the body, or
-        # the centre in an obstacle. A polygon can only contain points of its bounding
-        # box (the even-odd test needs an edge straddling the point, and a crossing to
-        # its right), so the others are skipped: the same answer, sooner.
-        centre = np.array(pose[:2])
-        vertices = np.concatenate([self._static_vertices, *moving]) if moving else \
-            self._static_vertices
-        if points_in_polygon(vertices, corners).any():
-            return 0.0
-        lo, hi = self._static_boxes
-        near = np.flatnonzero(((lo <= centre) & (centre <= hi)).all(axis=1)).tolist()
-        candidates = [self._static_outlines[k] for k in near] + [
-            p for p in moving
-            if ((p.min(axis=0) - 1.0 <= centre) & (centre <= p.max(axis=0) + 1.0)).all()]
-        if any(points_in_polygon(centre, p).any() for p in candidates):
-            return 0.0
-        return float(d)
+        return float(self.clearances([self.pose])[0])
+
+    def clearances(self, poses, moving_positions=None) -> np.ndarray:
+        """:meth:`clearance` with the robot at each of ``poses`` (K, 3), all at once.
+
+        ``moving_positions`` (K, n, 2) puts the n moving obstacles' origins
+        where they were at each pose (default: where they are now), so an
+        episode's D_obs can be computed after it from its log. Each value is
+        the same number :meth:`clearance` gives at that pose, to the last digit
+        (the same operations on the same numbers, one pose per row).
+
+        Examples
+        --------
+        >>> w = World(Map(), (4500, 11000, 90), seed=0)
+        >>> w.clearances([(4500, 11000, 90), (1000, 1000, 0)])
+        array([750., 750.])
+        >>> float(w.clearances([w.pose])[0]) == w.clearance()
+        True
+        """
+        p = _checks.array(poses, "poses", (None, 3))
+        n = len(self._moving)
+        if moving_positions is None:
+            mov = np.broadcast_to(self.moving_positions, (len(p), n, 2))
+        else:
+            mov = _checks.array(moving_positions, "moving_positions", (len(p), n, 2))
+        out = np.empty(len(p))
+        for k in range(0, len(p), _CHUNK):
+            out[k:k + _CHUNK] = self._clearances(p[k:k + _CHUNK], mov[k:k + _CHUNK])
+        return out
+
+    def _clearances(self, p, mov) -> np.ndarray:
+        """clearances() of one block of poses (P, 3), moving origins (P, n, 2)."""
+        x, y = p[:, :1], p[:, 1:2]
+        a = np.radians(p[:, 2:])
+        c, s = np.cos(a), np.sin(a)
+        lx, ly = self._body_local                     # body_corners: rotate, then shift
+        cx, cy = c * lx - s * ly + x, s * lx + c * ly + y
+        body = _outline(cx, cy)
+        d = _least_distances(body, self._static_segs)
+        vx, vy = self._static_vertices
+        inside = _inside(vx, vy, cx, cy).any(axis=1)  # an obstacle vertex in the body
+        for ox, oy in self._static_outlines:          # the centre in an obstacle
+            inside |= _inside(x, y, ox, oy)[:, 0]
+        for j, (_, m) in enumerate(self._moving):
+            shape = np.asarray(m.shape.points)
+            mx, my = shape[:, 0] + mov[:, j, :1], shape[:, 1] + mov[:, j, 1:]
+            d = np.minimum(d, _least_distances(body, _outline(mx, my)))
+            inside |= _inside(mx, my, cx, cy).any(axis=1) | _inside(x, y, mx, my)[:, 0]
+        # One inside the other, with no outlines crossing: the distance is 0 as well.
+        return np.where(inside, 0.0, d)
