@@ -42,12 +42,12 @@ from .geometry import (
 )
 from .robot import (
     RobotSpec,
+    _ray_layout,
     body_corners,
     compose,
     corrupt_ranges,
     odometry_increment,
     sonar_points,
-    sonar_rays,
 )
 
 __all__ = [
@@ -458,7 +458,9 @@ class World:
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
         self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
-        self._ray_buffer = None         # (rays, cpVect buffer, its numpy view, filter, C filter)
+        self._rays = None               # _first_hits' buffer: (rays, filter, buffer, view, ...)
+        m, spread = _ray_layout(robot)
+        self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread
         # static geometry for clearances(), rows of length 1 that broadcast over poses
         outlines = [np.asarray(o.points) for o in map.obstacles]
         self._static_outlines = [(p[None, :, 0], p[None, :, 1]) for p in outlines]
@@ -630,49 +632,53 @@ class World:
         fraction of a mm of overlap) still sees it at range ≈ 0.
         """
         spec = self.robot
-        origins, dirs = sonar_rays(spec, self.pose)
+        x, y, theta = self.pose
+        # sonar_rays(spec, pose), one component at a time: the same operations
+        mx, my, heading, spread = self._ray_layout
+        a = math.radians(theta)
+        c, s = math.cos(a), math.sin(a)
+        ang = np.radians((theta + heading) + spread)                    # (S, R)
+        dx, dy = np.cos(ang), np.sin(ang)
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
-        starts = origins[:, None, :] - back * dirs          # (S, R, 2), as one ray at a time
-        ends = starts + reach * dirs
-        alphas = self._first_hits(starts.reshape(-1, 2), ends.reshape(-1, 2))
-        # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its hits
-        hit = np.isfinite(alphas)
-        ray_ranges = np.where(hit, np.maximum(0.0, np.where(hit, alphas, 0.0) * reach - back),
-                              spec.sonar_range_mm).reshape(dirs.shape[:2])
-        true = np.minimum(spec.sonar_range_mm, ray_ranges.min(axis=1))
+        sx = (c * mx - s * my + x) - back * dx                           # ray starts
+        sy = (s * mx + c * my + y) - back * dy
+        alphas = self._first_hits(sx, sy, sx + reach * dx, sy + reach * dy)
+        # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its
+        # rays (a ray that hits nothing has alpha = inf)
+        true = np.minimum(spec.sonar_range_mm,
+                          np.maximum(0.0, alphas * reach - back).min(axis=1))
         return corrupt_ranges(spec, true, self._rng["sonar"])
 
-    def _first_hits(self, starts, ends) -> np.ndarray:
-        """``alpha`` of the first hit of each segment query (K,) (inf: no hit), robot ignored.
+    def _first_hits(self, sx, sy, ex, ey) -> np.ndarray:
+        """``alpha`` of the first hit of each segment query (inf: no hit), robot ignored.
 
-        ``starts`` and ``ends`` are (K, 2) arrays. The same chipmunk query as
-        ``Space.segment_query_first``, called directly when pymunk's cffi module is
-        available (a few times quicker per ray: the ray ends go to chipmunk from one
-        buffer, and no Python objects are made for the hit), else through the public
-        method.
+        The rays run from (sx, sy) to (ex, ey), arrays of one shape; so is the
+        answer. The same chipmunk query as ``Space.segment_query_first``, called
+        directly when pymunk's cffi module is available (a few times quicker per ray:
+        the ray ends go to chipmunk from one buffer, and no Python objects are made
+        for the hit), else through the public method.
         """
         space, flt = self.space, self._query_filter
-        k = len(starts)
-        out = np.full(k, np.inf)
+        shape, k = sx.shape, sx.size
         if _CP is None:
-            for i, (a, b) in enumerate(zip(starts.tolist(), ends.tolist())):
-                hit = space.segment_query_first(tuple(a), tuple(b), 0.0, flt)
-                if hit is not None:
-                    out[i] = hit.alpha
-            return out
+            ends = zip(zip(sx.ravel().tolist(), sy.ravel().tolist()),
+                       zip(ex.ravel().tolist(), ey.ravel().tolist()))
+            hits = [space.segment_query_first(a, b, 0.0, flt) for a, b in ends]
+            return np.array([np.inf if h is None else h.alpha for h in hits]).reshape(shape)
         ffi, lib = _CP
-        if self._ray_buffer is None or self._ray_buffer[0] < k or self._ray_buffer[3] is not flt:
+        if self._rays is None or self._rays[0] != k or self._rays[1] is not flt:
             buf = ffi.new(f"cpVect[{2 * k}]")
             view = np.frombuffer(ffi.buffer(buf), dtype=np.float64).reshape(2, k, 2)
             cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
-            self._ray_buffer = (k, buf, view, flt, cflt)
-        n, buf, view, _, cflt = self._ray_buffer
-        view[0, :k], view[1, :k] = starts, ends
-        query, cspace, info, null = lib.cpSpaceSegmentQueryFirst, space._space, self._info, ffi.NULL
-        for i in range(k):
-            if query(cspace, buf[i], buf[n + i], 0.0, cflt, info) != null:
-                out[i] = info.alpha
-        return out
+            pairs = [(buf[i], buf[k + i]) for i in range(k)]
+            self._rays = (k, flt, buf, view, cflt, pairs)
+        _, _, _, view, cflt, pairs = self._rays
+        view[0, :, 0], view[0, :, 1] = sx.ravel(), sy.ravel()
+        view[1, :, 0], view[1, :, 1] = ex.ravel(), ey.ravel()
+        query, cspace, info, null, inf = (lib.cpSpaceSegmentQueryFirst, space._space,
+                                          self._info, ffi.NULL, math.inf)
+        return np.array([info.alpha if query(cspace, a, b, 0.0, cflt, info) != null else inf
+                         for a, b in pairs]).reshape(shape)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
         """Map-frame points (K, 2) of the echoes shorter than the maximum range.
