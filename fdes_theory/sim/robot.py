@@ -260,8 +260,8 @@ def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np
     """
     r = np.asarray(true_ranges, dtype=float)
     n = r.shape
-    gauss, u_spur, u_len, u_drop = (rng.standard_normal(n), rng.random(n), rng.random(n),
-                                    rng.random(n))
+    gauss = rng.standard_normal(n)
+    u_spur, u_len, u_drop = rng.random((3, *n))     # the same numbers as three random(n)
     echo = r < spec.sonar_range_mm
     out = np.where(echo, r + spec.range_sd_mm * gauss, r)
     out = np.where(u_spur < spec.spurious_prob, u_len * np.clip(out, 0, None), out)

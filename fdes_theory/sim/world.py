@@ -38,7 +38,6 @@ from .geometry import (
     segment_distance,
     signed_area,
     triangulate,
-    wrap_deg,
 )
 from .robot import (
     RobotSpec,
@@ -532,8 +531,13 @@ class World:
     @property
     def pose(self) -> tuple[float, float, float]:
         """True pose ``(x_mm, y_mm, theta_deg)``, theta in (−180, 180]."""
-        p = self._body.position
-        return float(p.x), float(p.y), wrap_deg(np.degrees(self._body.angle))
+        if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
+            p, angle = self._body.position, self._body.angle
+        else:            # the same chipmunk calls, without the Vec2d
+            p, angle = _CP[1].cpBodyGetPosition(self._body._body), _CP[1].cpBodyGetAngle(
+                self._body._body)
+        # wrap_deg(np.degrees(angle)) on one number, in math: the same IEEE operations
+        return float(p.x), float(p.y), 180.0 - (180.0 - math.degrees(angle)) % 360.0
 
     @property
     def body(self) -> pymunk.Body:
@@ -591,34 +595,43 @@ class World:
             def position(b):
                 return b.position
 
+            def angle(b):
+                return b.angle
+
             def set_velocity(b, vel):
                 b.velocity = vel
         else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
             lib = _CP[1]
-            get_position, cp_velocity = lib.cpBodyGetPosition, lib.cpBodySetVelocity
+            get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+            cp_velocity = lib.cpBodySetVelocity
 
             def position(b):
                 p = get_position(b._body)
                 return p.x, p.y
 
+            def angle(b):
+                return get_angle(b._body)
+
             def set_velocity(b, vel):
                 cp_velocity(b._body, vel)
         # scalars through math (the same IEEE functions numpy applies to one number)
+        cos, sin, degrees = math.cos, math.sin, math.degrees
         control.angular_velocity = omega
         for row in noise.tolist():
-            t_next = (self._steps + 1) * dt
-            for mbody, m in self._moving:
-                target = m.position_at(t_next)
-                set_velocity(mbody, tuple((target - np.array(position(mbody))) / dt))
-            (x0, y0), a0 = position(body), body.angle
-            c, s = math.cos(a0), math.sin(a0)
+            if self._moving:
+                t_next = (self._steps + 1) * dt
+                for mbody, m in self._moving:
+                    target = m.position_at(t_next)
+                    set_velocity(mbody, tuple((target - np.array(position(mbody))) / dt))
+            (x0, y0), a0 = position(body), angle(body)
+            c, s = cos(a0), sin(a0)
             set_velocity(control, (v * c, v * s))
             space.step(dt)
             self._steps += 1
             x1, y1 = position(body)
             dx, dy = x1 - x0, y1 - y0
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          math.degrees(body.angle - a0), row)
+                                          degrees(angle(body) - a0), row)
             self._odometry = compose(self._odometry, *measured)
 
     # -- sensing -------------------------------------------------------------------------
