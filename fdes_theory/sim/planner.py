@@ -22,6 +22,8 @@ Examples
 
 from __future__ import annotations
 
+import math
+
 import networkx as nx
 import numpy as np
 from scipy.spatial import Voronoi
@@ -297,7 +299,11 @@ class Subgoals:
 
     def update(self, position) -> tuple[np.ndarray, np.ndarray]:
         """Discard the subgoals reached from ``position``; return :meth:`current`."""
-        p = np.array(_checks.point(position, "position"))
+        if type(position) is tuple and len(position) == 2 and all(   # World.odometry()[:2]
+                type(v) is float and math.isfinite(v) for v in position):
+            p = np.array(position)
+        else:
+            p = np.array(_checks.point(position, "position"))
         rest = self._route[self._next:]
         hit = np.flatnonzero(np.hypot(*(rest - p).T) <= self.radius_mm)
         if len(hit):

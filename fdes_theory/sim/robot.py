@@ -284,33 +284,40 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     >>> sonar_points(spec, r, (0, 0, 0)).round(1)
     array([[1234.8,  201.5]])
     """
-    if _plain_ranges(ranges, spec.n_sonars):     # what World.sonar returns: no conversion
-        r = ranges
-    else:
-        r = _checks.array(ranges, "ranges", (spec.n_sonars,))
-    p = pose if _plain_pose(pose) else _checks.pose(pose, "pose")
-    m = _ray_layout(spec)[0]
-    keep = r < spec.sonar_range_mm
-    a = math.radians(p[2])                # rotate() and _to_world() on the kept mounts
+    r = _checked_ranges(ranges, spec.n_sonars)
+    p = _checked_pose(pose)
+    return _echo_points(_ray_layout(spec)[0], spec.sonar_range_mm, r, p)
+
+
+def _echo_points(mounts, max_range, r, p) -> np.ndarray:
+    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given."""
+    a = math.radians(p[2])                 # _to_world() of the mounts, one axis at a time
     c, s = math.cos(a), math.sin(a)
-    mx, my, r = m[keep, 0], m[keep, 1], r[keep]
-    ang = np.radians(p[2] + m[keep, 2])
+    mx, my = mounts[:, 0], mounts[:, 1]
+    ang = np.radians(p[2] + mounts[:, 2])
+    keep = r < max_range
     out = np.empty((len(r), 2))
     out[:, 0] = (c * mx - s * my + p[0]) + r * np.cos(ang)
     out[:, 1] = (s * mx + c * my + p[1]) + r * np.sin(ang)
-    return out
+    return out[keep]
 
 
-def _plain_ranges(r, n: int) -> bool:
-    """Whether ``r`` is already a finite float64 array of shape (n,)."""
-    return (type(r) is np.ndarray and r.dtype == np.float64 and r.shape == (n,)
-            and bool(np.isfinite(r).all()))
+def _checked_ranges(r, n: int) -> np.ndarray:
+    """``ranges`` as a finite float array (n,); a float64 array of that shape (what
+    World.sonar returns) is checked without a copy."""
+    if (type(r) is np.ndarray and r.dtype == np.float64 and r.shape == (n,)
+            and bool(np.isfinite(r).all())):
+        return r
+    return _checks.array(r, "ranges", (n,))
 
 
-def _plain_pose(p) -> bool:
-    """Whether ``p`` is already a tuple of three finite floats (as World.pose returns)."""
-    return (type(p) is tuple and len(p) == 3 and all(type(v) is float for v in p)
-            and math.isfinite(p[0] + p[1] + p[2]))
+def _checked_pose(p) -> tuple:
+    """``pose`` as a tuple of three finite floats; such a tuple (what World.pose and
+    World.odometry return) is taken as it is."""
+    if (type(p) is tuple and len(p) == 3 and all(type(v) is float for v in p)
+            and math.isfinite(p[0]) and math.isfinite(p[1]) and math.isfinite(p[2])):
+        return p
+    return _checks.pose(p, "pose")
 
 
 def odometry_increment(spec: RobotSpec, forward_mm, lateral_mm, turn_deg, noise) -> tuple:

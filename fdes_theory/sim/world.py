@@ -41,12 +41,14 @@ from .geometry import (
 )
 from .robot import (
     RobotSpec,
+    _checked_pose,
+    _checked_ranges,
+    _echo_points,
     _ray_layout,
     body_corners,
     compose,
     corrupt_ranges,
     odometry_increment,
-    sonar_points,
 )
 
 __all__ = [
@@ -459,7 +461,7 @@ class World:
         self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
         self._rays = None               # _first_hits' buffer: (rays, filter, buffer, view, ...)
         m, spread = _ray_layout(robot)
-        self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread
+        self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
         # static geometry for clearances(), rows of length 1 that broadcast over poses
         outlines = [np.asarray(o.points) for o in map.obstacles]
         self._static_outlines = [(p[None, :, 0], p[None, :, 1]) for p in outlines]
@@ -590,48 +592,41 @@ class World:
         omega = math.radians(min(max(_checks.real(omega_deg_s, "omega_deg_s"), -w_max), w_max))
         n = max(1, round(_checks.real(duration_s, "duration_s", low=0, strict_low=True) / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
-        body, control, dt, space = self._body, self._control, self.dt, self.space
+        dt, space, moving = self.dt, self.space, self._moving
         if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
-            def position(b):
+            body, control = self._body, self._control
+
+            def get_position(b):
                 return b.position
 
-            def angle(b):
+            def get_angle(b):
                 return b.angle
 
             def set_velocity(b, vel):
                 b.velocity = vel
         else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
+            body, control = self._body._body, self._control._body
             lib = _CP[1]
             get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
-            cp_velocity = lib.cpBodySetVelocity
-
-            def position(b):
-                p = get_position(b._body)
-                return p.x, p.y
-
-            def angle(b):
-                return get_angle(b._body)
-
-            def set_velocity(b, vel):
-                cp_velocity(b._body, vel)
+            set_velocity = lib.cpBodySetVelocity
         # scalars through math (the same IEEE functions numpy applies to one number)
         cos, sin, degrees = math.cos, math.sin, math.degrees
-        control.angular_velocity = omega
+        self._control.angular_velocity = omega
         for row in noise.tolist():
-            if self._moving:
+            if moving:
                 t_next = (self._steps + 1) * dt
-                for mbody, m in self._moving:
+                for mbody, m in moving:
                     target = m.position_at(t_next)
-                    set_velocity(mbody, tuple((target - np.array(position(mbody))) / dt))
-            (x0, y0), a0 = position(body), angle(body)
+                    mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
+            p0, a0 = get_position(body), get_angle(body)
             c, s = cos(a0), sin(a0)
             set_velocity(control, (v * c, v * s))
             space.step(dt)
             self._steps += 1
-            x1, y1 = position(body)
-            dx, dy = x1 - x0, y1 - y0
+            p1 = get_position(body)
+            dx, dy = p1.x - p0.x, p1.y - p0.y
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          degrees(angle(body) - a0), row)
+                                          degrees(get_angle(body) - a0), row)
             self._odometry = compose(self._odometry, *measured)
 
     # -- sensing -------------------------------------------------------------------------
@@ -647,7 +642,7 @@ class World:
         spec = self.robot
         x, y, theta = self.pose
         # sonar_rays(spec, pose), one component at a time: the same operations
-        mx, my, heading, spread = self._ray_layout
+        mx, my, heading, spread, _ = self._ray_layout
         a = math.radians(theta)
         c, s = math.cos(a), math.sin(a)
         ang = np.radians((theta + heading) + spread)                    # (S, R)
@@ -699,7 +694,9 @@ class World:
         ``pose`` defaults to the true pose; pass :meth:`odometry` to see the
         echoes where the robot believes they are.
         """
-        return sonar_points(self.robot, ranges, self.pose if pose is None else pose)
+        p = self.pose if pose is None else _checked_pose(pose)
+        return _echo_points(self._ray_layout[4], self.robot.sonar_range_mm,
+                            _checked_ranges(ranges, self.robot.n_sonars), p)
 
     def odometry(self) -> tuple[float, float, float]:
         """The odometry's estimate of the pose: the true motion integrated with drift."""
