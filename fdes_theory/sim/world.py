@@ -333,7 +333,7 @@ class Map:
 
 # --------------------------------------------------------------------------- world
 
-_CHUNK = 512                    # poses per block in World.clearances (bounds the memory)
+_CHUNK = 256                    # poses per block in World.clearances (bounds the memory)
 
 
 def _point_distances(px, py, ax, ay, abx, aby, den):
@@ -377,7 +377,9 @@ def _least_distances(body, segs):
     segments ``segs`` (P or 1, K), both ``_outline`` tuples: the same number as
     ``segment_distance(...).min()`` over every pair of segments. The body's segment ends
     are its corners, so the least distance is 0 if two segments cross properly, else the
-    least distance from a corner to a segment or from a segment's end to a body side."""
+    least distance from a corner to a segment or from a segment's end to a body side.
+    The segments must form closed outlines (``_outline``, ``_join``): their ends are then
+    their starts."""
     px, py, p1x, p1y, ux, uy, uden = body
     ax, ay, bx, by, vx, vy, vden = segs
     # proper crossings, as geometry._cross of the same differences
@@ -390,8 +392,8 @@ def _least_distances(body, segs):
     o4 = qvx * (p1y - qay) - qvy * (p1x - qax)
     crossing = ((o1 * o2 < 0) & (o3 * o4 < 0)).any(axis=(1, 2))
     d1 = _point_distances(px, py, ax, ay, vx, vy, vden).min(axis=(1, 2))
-    ends_x, ends_y = np.concatenate([ax, bx], axis=-1), np.concatenate([ay, by], axis=-1)
-    d2 = _point_distances(ends_x, ends_y, px, py, ux, uy, uden).min(axis=(1, 2))
+    # the segments' ends: each end of a closed outline is the start of the next segment
+    d2 = _point_distances(ax, ay, px, py, ux, uy, uden).min(axis=(1, 2))
     return np.where(crossing, 0.0, np.minimum(d1, d2))
 
 
