@@ -264,8 +264,11 @@ def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np
     u_spur, u_len, u_drop = rng.random((3, *n))     # the same numbers as three random(n)
     echo = r < spec.sonar_range_mm
     out = np.where(echo, r + spec.range_sd_mm * gauss, r)
-    out = np.where(u_spur < spec.spurious_prob, u_len * np.clip(out, 0, None), out)
-    out = np.where(u_drop < spec.dropout_prob, spec.sonar_range_mm, out)
+    spurious, dropped = u_spur < spec.spurious_prob, u_drop < spec.dropout_prob
+    if spurious.any():                    # (most calls have neither: nothing to replace)
+        out = np.where(spurious, u_len * np.clip(out, 0, None), out)
+    if dropped.any():
+        out = np.where(dropped, spec.sonar_range_mm, out)
     if spec.dead_sonars:
         out[..., list(spec.dead_sonars)] = spec.sonar_range_mm
     return np.clip(out, 0.0, spec.sonar_range_mm)

@@ -149,6 +149,11 @@ class Polygon:
         return Polygon(tuple((x + dx, y + dy) for x, y in self.points))
 
 
+def _real(value, name: str) -> float:
+    """``_checks.real(value, name)``, with a float taken as it is when finite."""
+    return value if type(value) is float and math.isfinite(value) else _checks.real(value, name)
+
+
 def _is_sequence(v) -> bool:
     return isinstance(v, list | tuple | np.ndarray)
 
@@ -590,9 +595,12 @@ class World:
         """
         spec = self.robot
         v_max, w_max = spec.max_speed_mm_s, spec.max_omega_deg_s
-        v = min(max(_checks.real(v_mm_s, "v_mm_s"), -v_max), v_max)
-        omega = math.radians(min(max(_checks.real(omega_deg_s, "omega_deg_s"), -w_max), w_max))
-        n = max(1, round(_checks.real(duration_s, "duration_s", low=0, strict_low=True) / self.dt))
+        v = min(max(_real(v_mm_s, "v_mm_s"), -v_max), v_max)
+        omega = math.radians(min(max(_real(omega_deg_s, "omega_deg_s"), -w_max), w_max))
+        duration = _real(duration_s, "duration_s")
+        if not duration > 0:
+            _checks.real(duration_s, "duration_s", low=0, strict_low=True)   # raises
+        n = max(1, round(duration / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
         dt, space, moving = self.dt, self.space, self._moving
         if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
