@@ -465,7 +465,6 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
-        self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
         self._rays = None               # _first_hits' buffer: (rays, filter, buffer, view, ...)
         m, spread = _ray_layout(robot)
         self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
@@ -685,18 +684,25 @@ class World:
             return np.array([np.inf if h is None else h.alpha for h in hits]).reshape(shape)
         ffi, lib = _CP
         if self._rays is None or self._rays[0] != k or self._rays[1] is not flt:
-            buf = ffi.new(f"cpVect[{2 * k}]")
-            view = np.frombuffer(ffi.buffer(buf), dtype=np.float64).reshape(2, k, 2)
+            ends = ffi.new(f"cpVect[{2 * k}]")          # k starts, then k ends
+            view = np.frombuffer(ffi.buffer(ends), dtype=np.float64).reshape(2, k, 2)
+            infos = ffi.new(f"cpSegmentQueryInfo[{k}]")  # one answer per ray
+            raw = np.frombuffer(ffi.buffer(infos), dtype=np.uint8)
+            size = ffi.sizeof("cpSegmentQueryInfo")
+            at_shape = ffi.offsetof("cpSegmentQueryInfo", "shape")
+            at_alpha = ffi.offsetof("cpSegmentQueryInfo", "alpha")
+            shapes = np.ndarray((k,), np.uintp, raw, at_shape, (size,))   # NULL: no hit
+            alphas = np.ndarray((k,), np.float64, raw, at_alpha, (size,))
             cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
-            pairs = [(buf[i], buf[k + i]) for i in range(k)]
-            self._rays = (k, flt, buf, view, cflt, pairs)
-        _, _, _, view, cflt, pairs = self._rays
+            rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
+            self._rays = (k, flt, (ends, infos), view, shapes, alphas, cflt, rays)
+        _, _, _, view, shapes, alphas, cflt, rays = self._rays
         view[0, :, 0], view[0, :, 1] = sx.ravel(), sy.ravel()
         view[1, :, 0], view[1, :, 1] = ex.ravel(), ey.ravel()
-        query, cspace, info, null, inf = (lib.cpSpaceSegmentQueryFirst, space._space,
-                                          self._info, ffi.NULL, math.inf)
-        return np.array([info.alpha if query(cspace, a, b, 0.0, cflt, info) != null else inf
-                         for a, b in pairs]).reshape(shape)
+        query, cspace = lib.cpSpaceSegmentQueryFirst, space._space
+        for a, b, info in rays:
+            query(cspace, a, b, 0.0, cflt, info)
+        return np.where(shapes != 0, alphas, np.inf).reshape(shape)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
         """Map-frame points (K, 2) of the echoes shorter than the maximum range.
