@@ -725,7 +725,7 @@ class World:
         obstacle outline (moving ones where they are now); 0 when they touch
         or overlap. This is D_obs(k) of §5.5.
         """
-        return float(self.clearances([self.pose])[0])
+        return float(self._clearances(np.array([self.pose]), self.moving_positions[None])[0])
 
     def clearances(self, poses, moving_positions=None) -> np.ndarray:
         """:meth:`clearance` with the robot at each of ``poses`` (K, 3), all at once.
