@@ -465,7 +465,7 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
-        self._rays = None               # _first_hits' buffer: (rays, filter, buffer, view, ...)
+        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers)
         m, spread = _ray_layout(robot)
         self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
         # static geometry for clearances(), rows of length 1 that broadcast over poses
@@ -650,59 +650,85 @@ class World:
         """
         spec = self.robot
         x, y, theta = self.pose
-        # sonar_rays(spec, pose), one component at a time: the same operations
         mx, my, heading, spread, _ = self._ray_layout
         a = math.radians(theta)
         c, s = math.cos(a), math.sin(a)
         ang = np.radians((theta + heading) + spread)                    # (S, R)
-        dx, dy = np.cos(ang), np.sin(ang)
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
-        sx = (c * mx - s * my + x) - back * dx                           # ray starts
-        sy = (s * mx + c * my + y) - back * dy
-        alphas = self._first_hits(sx, sy, sx + reach * dx, sy + reach * dy)
+        starts, ends, d, coef = self._ray_arrays(ang.shape)
+        # sonar_rays(spec, pose) and the rays' ends, x and y at once, with the same
+        # operations: origins c·mx − s·my + x (as c·mx + (−s)·my + x, the same bits) and
+        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction
+        coef.ravel()[:] = c, s, -s, c, x, y
+        np.cos(ang, out=d[0])
+        np.sin(ang, out=d[1])
+        np.subtract((coef[0] * mx + coef[1] * my) + coef[2], back * d, out=starts)
+        np.add(starts, reach * d, out=ends)
+        alphas = self._first_hits(starts, ends)
         # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its
         # rays (a ray that hits nothing has alpha = inf)
         true = np.minimum(spec.sonar_range_mm,
                           np.maximum(0.0, alphas * reach - back).min(axis=1))
         return corrupt_ranges(spec, true, self._rng["sonar"])
 
-    def _first_hits(self, sx, sy, ex, ey) -> np.ndarray:
-        """``alpha`` of the first hit of each segment query (inf: no hit), robot ignored.
-
-        The rays run from (sx, sy) to (ex, ey), arrays of one shape; so is the
-        answer. The same chipmunk query as ``Space.segment_query_first``, called
-        directly when pymunk's cffi module is available (a few times quicker per ray:
-        the ray ends go to chipmunk from one buffer, and no Python objects are made
-        for the hit), else through the public method.
-        """
-        space, flt = self.space, self._query_filter
-        shape, k = sx.shape, sx.size
+    def _ray_arrays(self, shape):
+        """Work arrays for rays (S, R) = ``shape``: starts, ends and directions, each
+        (2, S, R) with x then y, and the (3, 2, 1, 1) rotation and shift of the mounts.
+        The starts and ends are _first_hits' query buffer when chipmunk is called
+        directly."""
+        flt = self._query_filter
+        if self._rays is not None and self._rays[0] == shape and self._rays[1] is flt:
+            return self._rays[2]
+        n_s, n_r = shape
+        k = n_s * n_r
+        d, coef = np.empty((2, n_s, n_r)), np.empty((3, 2, 1, 1))
         if _CP is None:
-            ends = zip(zip(sx.ravel().tolist(), sy.ravel().tolist()),
-                       zip(ex.ravel().tolist(), ey.ravel().tolist()))
-            hits = [space.segment_query_first(a, b, 0.0, flt) for a, b in ends]
+            self._rays = (shape, flt, (np.empty((2, *shape)), np.empty((2, *shape)), d, coef),
+                          None)
+            return self._rays[2]
+        ffi = _CP[0]
+        ends = ffi.new(f"cpVect[{2 * k}]")                  # k starts, then k ends
+        xy = np.frombuffer(ffi.buffer(ends), dtype=np.float64)
+        # x (0) or y (1) of ray (sonar i, ray j), where chipmunk reads it: 16 bytes a cpVect
+        start, stop = (np.ndarray((2, n_s, n_r), np.float64, xy, at, (8, 16 * n_r, 16))
+                       for at in (0, 16 * k))
+        infos = ffi.new(f"cpSegmentQueryInfo[{k}]")          # one answer per ray
+        raw = np.frombuffer(ffi.buffer(infos), dtype=np.uint8)
+        size = ffi.sizeof("cpSegmentQueryInfo")
+        hit, alpha = (np.ndarray(shape, dtype, raw, ffi.offsetof("cpSegmentQueryInfo", field),
+                                 (size * n_r, size))
+                      for dtype, field in ((np.uintp, "shape"), (np.float64, "alpha")))
+        cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
+        rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
+        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays))
+        return self._rays[2]
+
+    def _first_hits(self, starts, ends) -> np.ndarray:
+        """``alpha`` of the first hit of each ray (S, R) (inf: no hit), robot ignored.
+
+        The rays run from ``starts`` to ``ends``, (2, S, R) arrays of x then y
+        (best the ones :meth:`_ray_arrays` gives). The same chipmunk query as
+        ``Space.segment_query_first``, called directly when pymunk's cffi module is
+        available (a few times quicker per ray: the ray ends go to chipmunk from one
+        buffer and the answers come back in one, no Python objects on the way), else
+        through the public method.
+        """
+        shape = starts.shape[1:]
+        work = self._ray_arrays(shape)
+        if _CP is None:
+            space, flt = self.space, self._query_filter
+            rays = zip(zip(*starts.reshape(2, -1).tolist()), zip(*ends.reshape(2, -1).tolist()))
+            hits = [space.segment_query_first(a, b, 0.0, flt) for a, b in rays]
             return np.array([np.inf if h is None else h.alpha for h in hits]).reshape(shape)
-        ffi, lib = _CP
-        if self._rays is None or self._rays[0] != k or self._rays[1] is not flt:
-            ends = ffi.new(f"cpVect[{2 * k}]")          # k starts, then k ends
-            view = np.frombuffer(ffi.buffer(ends), dtype=np.float64).reshape(2, k, 2)
-            infos = ffi.new(f"cpSegmentQueryInfo[{k}]")  # one answer per ray
-            raw = np.frombuffer(ffi.buffer(infos), dtype=np.uint8)
-            size = ffi.sizeof("cpSegmentQueryInfo")
-            at_shape = ffi.offsetof("cpSegmentQueryInfo", "shape")
-            at_alpha = ffi.offsetof("cpSegmentQueryInfo", "alpha")
-            shapes = np.ndarray((k,), np.uintp, raw, at_shape, (size,))   # NULL: no hit
-            alphas = np.ndarray((k,), np.float64, raw, at_alpha, (size,))
-            cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
-            rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
-            self._rays = (k, flt, (ends, infos), view, shapes, alphas, cflt, rays)
-        _, _, _, view, shapes, alphas, cflt, rays = self._rays
-        view[0, :, 0], view[0, :, 1] = sx.ravel(), sy.ravel()
-        view[1, :, 0], view[1, :, 1] = ex.ravel(), ey.ravel()
-        query, cspace = lib.cpSpaceSegmentQueryFirst, space._space
+        if starts is not work[0]:
+            work[0][...] = starts
+        if ends is not work[1]:
+            work[1][...] = ends
+        _, hit, alpha, cflt, rays = self._rays[3]
+        query, cspace = _CP[1].cpSpaceSegmentQueryFirst, self.space._space
         for a, b, info in rays:
             query(cspace, a, b, 0.0, cflt, info)
-        return np.where(shapes != 0, alphas, np.inf).reshape(shape)
+        return np.where(hit != 0, alpha, np.inf)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
         """Map-frame points (K, 2) of the echoes shorter than the maximum range.
