@@ -1,11 +1,11 @@
 """The simulator's quick paths give the same numbers as the straightforward ones.
 
-World.clearance computes each distinct (point, segment) distance once and skips
-polygons whose bounding box cannot contain the robot; World.sonar calls
-chipmunk's segment query directly. Both must agree exactly with the plain
-formulas (geometry.segment_distance and points_in_polygon over every outline;
-pymunk's public Space.segment_query_first), including poses where the robot
-overlaps an obstacle.
+World.clearance (through World.clearances, many poses at once) computes each distinct
+(point, segment) distance once and tests every obstacle for containing the robot's
+centre in one array operation; World.sonar calls chipmunk's segment query directly
+from one buffer. Both must agree exactly with the plain formulas
+(geometry.segment_distance and points_in_polygon over every outline; pymunk's public
+Space.segment_query_first), including poses where the robot overlaps an obstacle.
 """
 
 import numpy as np
