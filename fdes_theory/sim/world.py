@@ -621,22 +621,23 @@ class World:
         # scalars through math (the same IEEE functions numpy applies to one number)
         cos, sin, degrees = math.cos, math.sin, math.degrees
         self._control.angular_velocity = omega
+        p0, a0 = get_position(body), get_angle(body)
         for row in noise.tolist():
             if moving:
                 t_next = (self._steps + 1) * dt
                 for mbody, m in moving:
                     target = m.position_at(t_next)
                     mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
-            p0, a0 = get_position(body), get_angle(body)
             c, s = cos(a0), sin(a0)
             set_velocity(control, (v * c, v * s))
             space.step(dt)
             self._steps += 1
-            p1 = get_position(body)
+            p1, a1 = get_position(body), get_angle(body)   # the next step starts here
             dx, dy = p1.x - p0.x, p1.y - p0.y
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          degrees(get_angle(body) - a0), row)
+                                          degrees(a1 - a0), row)
             self._odometry = compose(self._odometry, *measured)
+            p0, a0 = p1, a1
 
     # -- sensing -------------------------------------------------------------------------
     def sonar(self) -> np.ndarray:
