@@ -22,6 +22,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -217,19 +218,34 @@ def path_position(waypoints, speed_mm_s: float, mode: str, t_s: float) -> np.nda
     >>> path_position([(0, 0), (100, 0)], 50, "pingpong", 3.0)
     array([50.,  0.])
     """
-    p = np.asarray(waypoints, dtype=float)
-    if mode == "loop":
-        p = np.vstack([p, p[:1]])
-    seg = np.hypot(*np.diff(p, axis=0).T)
-    total = seg.sum()
+    try:   # a MovingObstacle's waypoints (a tuple of tuples): its path is worked out once
+        p, seg, along, total = _cached_path(waypoints, mode)
+    except TypeError:  # unhashable waypoints (a list, an array)
+        p, seg, along, total = _path(waypoints, mode)
     if total == 0 or speed_mm_s == 0:
         return p[0].copy()
     s = speed_mm_s * max(t_s, 0.0)
     s = s % total if mode == "loop" else total - abs(s % (2 * total) - total)
-    k = min(int(np.searchsorted(np.cumsum(seg), s, side="right")), len(seg) - 1)
-    start = np.cumsum(seg)[k] - seg[k]
+    k = min(int(np.searchsorted(along, s, side="right")), len(seg) - 1)
+    start = along[k] - seg[k]
     frac = 0.0 if seg[k] == 0 else (s - start) / seg[k]
     return p[k] + frac * (p[k + 1] - p[k])
+
+
+def _path(waypoints, mode: str):
+    """path_position's vertices (closed for ``"loop"``), segment lengths, their running
+    sum and the total."""
+    p = np.asarray(waypoints, dtype=float)
+    if mode == "loop":
+        p = np.vstack([p, p[:1]])
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    out = p, seg, np.cumsum(seg)
+    for a in out:
+        a.flags.writeable = False
+    return (*out, seg.sum())
+
+
+_cached_path = functools.lru_cache(maxsize=64)(_path)
 
 
 @dataclass(frozen=True)
@@ -615,6 +631,7 @@ class World:
                 b.velocity = vel
         else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
             body, control = self._body._body, self._control._body
+            moving = [(b._body, m) for b, m in moving]
             lib = _CP[1]
             get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
             set_velocity = lib.cpBodySetVelocity
@@ -626,8 +643,8 @@ class World:
             if moving:
                 t_next = (self._steps + 1) * dt
                 for mbody, m in moving:
-                    target = m.position_at(t_next)
-                    mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
+                    (tx, ty), q = m.position_at(t_next), get_position(mbody)
+                    set_velocity(mbody, ((tx - q.x) / dt, (ty - q.y) / dt))
             c, s = cos(a0), sin(a0)
             set_velocity(control, (v * c, v * s))
             space.step(dt)

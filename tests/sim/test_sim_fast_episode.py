@@ -13,7 +13,7 @@ from fdes_theory.apps.cases import ch5_case
 from fdes_theory.errors import FDESValueError
 from fdes_theory.sim import world as world_module
 from fdes_theory.sim.robot import RobotSpec, corrupt_ranges, sonar_points
-from fdes_theory.sim.world import Map, MovingObstacle, World, box, u_shape
+from fdes_theory.sim.world import Map, MovingObstacle, World, box, path_position, u_shape
 
 
 def random_poses(w: World, k: int, seed: int) -> np.ndarray:
@@ -157,3 +157,14 @@ def test_a_scripted_run_gives_the_numbers_it_gave_before_the_quick_paths():
     assert float(np.sum(sonar)) == 2622838.8930011354
     assert float(np.sum(clear)) == 91734.6417852012
     assert float(np.sum(pts)) == 5835776.911769258
+
+
+@pytest.mark.parametrize("mode", ["loop", "pingpong"])
+def test_path_position_is_the_same_with_its_path_worked_out_once(mode):
+    """A tuple of waypoints (a MovingObstacle's) is cached; a list is worked out each call."""
+    wp = ((4383.8, 5515.5), (5269.1, 4304.6), (6000.0, 5000.0))
+    for t in np.random.default_rng(4).uniform(-5, 200, 50):
+        cached = path_position(wp, 300.0, mode, float(t))
+        assert np.array_equal(cached, path_position([list(p) for p in wp], 300.0, mode, float(t)))
+    cached[0] = -1.0                                 # the answer is the caller's to keep
+    assert path_position(wp, 300.0, mode, 0.0)[0] == wp[0][0]
