@@ -260,12 +260,15 @@ def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np
     """
     r = np.asarray(true_ranges, dtype=float)
     n = r.shape
-    gauss, u_spur, u_len, u_drop = (rng.standard_normal(n), rng.random(n), rng.random(n),
-                                    rng.random(n))
+    gauss = rng.standard_normal(n)
+    u_spur, u_len, u_drop = rng.random((3, *n))     # the same numbers as three random(n)
     echo = r < spec.sonar_range_mm
     out = np.where(echo, r + spec.range_sd_mm * gauss, r)
-    out = np.where(u_spur < spec.spurious_prob, u_len * np.clip(out, 0, None), out)
-    out = np.where(u_drop < spec.dropout_prob, spec.sonar_range_mm, out)
+    spurious, dropped = u_spur < spec.spurious_prob, u_drop < spec.dropout_prob
+    if spurious.any():                    # (most calls have neither: nothing to replace)
+        out = np.where(spurious, u_len * np.clip(out, 0, None), out)
+    if dropped.any():
+        out = np.where(dropped, spec.sonar_range_mm, out)
     if spec.dead_sonars:
         out[..., list(spec.dead_sonars)] = spec.sonar_range_mm
     return np.clip(out, 0.0, spec.sonar_range_mm)
@@ -284,13 +287,40 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     >>> sonar_points(spec, r, (0, 0, 0)).round(1)
     array([[1234.8,  201.5]])
     """
-    r = _checks.array(ranges, "ranges", (spec.n_sonars,))
-    p = _checks.pose(pose, "pose")
-    m = _ray_layout(spec)[0]
-    keep = r < spec.sonar_range_mm
-    ang = np.radians(p[2] + m[keep, 2])
-    origins = _to_world(m[keep, :2], p)
-    return origins + r[keep, None] * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    r = _checked_ranges(ranges, spec.n_sonars)
+    p = _checked_pose(pose)
+    return _echo_points(_ray_layout(spec)[0], spec.sonar_range_mm, r, p)
+
+
+def _echo_points(mounts, max_range, r, p) -> np.ndarray:
+    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given."""
+    a = math.radians(p[2])                 # _to_world() of the mounts, one axis at a time
+    c, s = math.cos(a), math.sin(a)
+    mx, my = mounts[:, 0], mounts[:, 1]
+    ang = np.radians(p[2] + mounts[:, 2])
+    keep = r < max_range
+    out = np.empty((len(r), 2))
+    out[:, 0] = (c * mx - s * my + p[0]) + r * np.cos(ang)
+    out[:, 1] = (s * mx + c * my + p[1]) + r * np.sin(ang)
+    return out[keep]
+
+
+def _checked_ranges(r, n: int) -> np.ndarray:
+    """``ranges`` as a finite float array (n,); a float64 array of that shape (what
+    World.sonar returns) is checked without a copy."""
+    if (type(r) is np.ndarray and r.dtype == np.float64 and r.shape == (n,)
+            and bool(np.isfinite(r).all())):
+        return r
+    return _checks.array(r, "ranges", (n,))
+
+
+def _checked_pose(p) -> tuple:
+    """``pose`` as a tuple of three finite floats; such a tuple (what World.pose and
+    World.odometry return) is taken as it is."""
+    if (type(p) is tuple and len(p) == 3 and all(type(v) is float for v in p)
+            and math.isfinite(p[0]) and math.isfinite(p[1]) and math.isfinite(p[2])):
+        return p
+    return _checks.pose(p, "pose")
 
 
 def odometry_increment(spec: RobotSpec, forward_mm, lateral_mm, turn_deg, noise) -> tuple:
@@ -317,8 +347,8 @@ def odometry_increment(spec: RobotSpec, forward_mm, lateral_mm, turn_deg, noise)
     """
     n_t, n_r = noise
     slip = 1.0 + spec.odo_slip
-    f = slip * forward_mm + spec.odo_trans_sd_mm_per_m * np.sqrt(abs(forward_mm) / 1000.0) * n_t
-    t = (slip * turn_deg + spec.odo_rot_sd_deg_per_rev * np.sqrt(abs(turn_deg) / 360.0) * n_r
+    f = slip * forward_mm + spec.odo_trans_sd_mm_per_m * math.sqrt(abs(forward_mm) / 1000.0) * n_t
+    t = (slip * turn_deg + spec.odo_rot_sd_deg_per_rev * math.sqrt(abs(turn_deg) / 360.0) * n_r
          + spec.odo_heading_bias_deg_per_m * forward_mm / 1000.0)
     return float(f), float(lateral_mm), float(t)
 

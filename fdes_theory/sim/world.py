@@ -22,6 +22,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -38,16 +39,17 @@ from .geometry import (
     segment_distance,
     signed_area,
     triangulate,
-    wrap_deg,
 )
 from .robot import (
     RobotSpec,
+    _checked_pose,
+    _checked_ranges,
+    _echo_points,
+    _ray_layout,
     body_corners,
     compose,
     corrupt_ranges,
     odometry_increment,
-    sonar_points,
-    sonar_rays,
 )
 
 __all__ = [
@@ -148,6 +150,11 @@ class Polygon:
         return Polygon(tuple((x + dx, y + dy) for x, y in self.points))
 
 
+def _real(value, name: str) -> float:
+    """``_checks.real(value, name)``, with a float taken as it is when finite."""
+    return value if type(value) is float and math.isfinite(value) else _checks.real(value, name)
+
+
 def _is_sequence(v) -> bool:
     return isinstance(v, list | tuple | np.ndarray)
 
@@ -211,19 +218,34 @@ def path_position(waypoints, speed_mm_s: float, mode: str, t_s: float) -> np.nda
     >>> path_position([(0, 0), (100, 0)], 50, "pingpong", 3.0)
     array([50.,  0.])
     """
-    p = np.asarray(waypoints, dtype=float)
-    if mode == "loop":
-        p = np.vstack([p, p[:1]])
-    seg = np.hypot(*np.diff(p, axis=0).T)
-    total = seg.sum()
+    try:   # a MovingObstacle's waypoints (a tuple of tuples): its path is worked out once
+        p, seg, along, total = _cached_path(waypoints, mode)
+    except TypeError:  # unhashable waypoints (a list, an array)
+        p, seg, along, total = _path(waypoints, mode)
     if total == 0 or speed_mm_s == 0:
         return p[0].copy()
     s = speed_mm_s * max(t_s, 0.0)
     s = s % total if mode == "loop" else total - abs(s % (2 * total) - total)
-    k = min(int(np.searchsorted(np.cumsum(seg), s, side="right")), len(seg) - 1)
-    start = np.cumsum(seg)[k] - seg[k]
+    k = min(int(np.searchsorted(along, s, side="right")), len(seg) - 1)
+    start = along[k] - seg[k]
     frac = 0.0 if seg[k] == 0 else (s - start) / seg[k]
     return p[k] + frac * (p[k + 1] - p[k])
+
+
+def _path(waypoints, mode: str):
+    """path_position's vertices (closed for ``"loop"``), segment lengths, their running
+    sum and the total."""
+    p = np.asarray(waypoints, dtype=float)
+    if mode == "loop":
+        p = np.vstack([p, p[:1]])
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    out = p, seg, np.cumsum(seg)
+    for a in out:
+        a.flags.writeable = False
+    return (*out, seg.sum())
+
+
+_cached_path = functools.lru_cache(maxsize=64)(_path)
 
 
 @dataclass(frozen=True)
@@ -332,55 +354,68 @@ class Map:
 
 # --------------------------------------------------------------------------- world
 
-class _Segments:
-    """Segments q0–q1 (K, 2, 2) with the parts of point_segment_distance that depend on
-    them alone computed once (the same operations, so the same numbers)."""
-
-    def __init__(self, segs):
-        self.q0, self.q1 = segs[:, 0], segs[:, 1]
-        self.ab = self.q1 - self.q0
-        den = (self.ab * self.ab).sum(-1)
-        self.den = np.where(den > 0, den, 1.0)
-        self.ends = np.concatenate([self.q0, self.q1])
-
-    def join(self, other: _Segments) -> _Segments:
-        out = _Segments.__new__(_Segments)
-        for k in ("q0", "q1", "ab", "den", "ends"):
-            setattr(out, k, np.concatenate([getattr(self, k), getattr(other, k)]))
-        return out
+_CHUNK = 256                    # poses per block in World.clearances (bounds the memory)
 
 
-def _point_distances(pts, a, ab, den):
-    """point_segment_distance of every point (P, 2) to every segment a–a+ab (K): (P, K)."""
-    apx, apy = pts[:, None, 0] - a[None, :, 0], pts[:, None, 1] - a[None, :, 1]
-    t = np.minimum(np.maximum((apx * ab[:, 0] + apy * ab[:, 1]) / den, 0.0), 1.0)  # clip
-    return np.hypot(pts[:, None, 0] - (a[:, 0] + t * ab[:, 0]),
-                    pts[:, None, 1] - (a[:, 1] + t * ab[:, 1]))
+def _point_distances(px, py, ax, ay, abx, aby, den):
+    """``point_segment_distance`` of points (P, N) to segments a–a+ab (P, K), per row:
+    (P, N, K). A leading 1 broadcasts (the static segments, the same for every pose)."""
+    px, py = px[:, :, None], py[:, :, None]
+    ax, ay, abx, aby, den = (v[:, None, :] for v in (ax, ay, abx, aby, den))
+    t = np.minimum(np.maximum(((px - ax) * abx + (py - ay) * aby) / den, 0.0), 1.0)  # clip
+    return np.hypot(px - (ax + t * abx), py - (ay + t * aby))
 
 
-def _least_distance(body, q: _Segments) -> float:
-    """``segment_distance(body[:, None, 0], body[:, None, 1], q0, q1).min()`` for the closed
-    outline ``body`` (n, 2, 2) and the segments ``q``: the same number, computed once per
-    distinct (point, segment) pair. The body's segment ends are its corners, so the
-    least distance is 0 if two segments cross properly, else the least distance from a
-    corner to a segment of q or from an end of q to a body segment."""
-    p0, p1 = body[:, 0], body[:, 1]
-    u = p1 - p0
+def _inside(qx, qy, ax, ay):
+    """``points_in_polygon`` per row: points (P, V) in the polygons with vertices (P, n):
+    (P, V). A leading 1 broadcasts."""
+    bx, by = np.roll(ax, -1, axis=-1)[:, None, :], np.roll(ay, -1, axis=-1)[:, None, :]
+    ax, ay = ax[:, None, :], ay[:, None, :]
+    x, y = qx[:, :, None], qy[:, :, None]
+    straddles = (ay > y) != (by > y)
+    dy = np.where(straddles, by - ay, 1.0)
+    x_cross = ax + (y - ay) * (bx - ax) / dy
+    return (straddles & (x < x_cross)).sum(axis=-1) % 2 == 1
+
+
+def _outline(x, y):
+    """The closed outline through vertices (P, n) as segments: starts, ends, differences
+    and point_segment_distance's denominators (|ab|², 1 where it is 0), each (P, n).
+    Outlines join along the last axis (``_join``)."""
+    bx, by = np.roll(x, -1, axis=-1), np.roll(y, -1, axis=-1)
+    abx, aby = bx - x, by - y
+    den = abx * abx + aby * aby
+    return x, y, bx, by, abx, aby, np.where(den > 0, den, 1.0)
+
+
+def _join(*outlines):
+    """Several ``_outline`` tuples (with the same leading length) as one."""
+    return tuple(np.concatenate(parts, axis=-1) for parts in zip(*outlines))
+
+
+def _least_distances(body, segs):
+    """For each row, the least distance between the body's outline (P, 4) and the
+    segments ``segs`` (P or 1, K), both ``_outline`` tuples: the same number as
+    ``segment_distance(...).min()`` over every pair of segments. The body's segment ends
+    are its corners, so the least distance is 0 if two segments cross properly, else the
+    least distance from a corner to a segment or from a segment's end to a body side.
+    The segments must form closed outlines (``_outline``, ``_join``): their ends are then
+    their starts."""
+    px, py, p1x, p1y, ux, uy, uden = body
+    ax, ay, bx, by, vx, vy, vden = segs
     # proper crossings, as geometry._cross of the same differences
-    px, py = p0[:, None, 0], p0[:, None, 1]
-    ux, uy = u[:, None, 0], u[:, None, 1]
-    ax, ay, bx, by = q.q0[:, 0], q.q0[:, 1], q.q1[:, 0], q.q1[:, 1]
-    vx, vy = q.ab[:, 0], q.ab[:, 1]
-    o1 = ux * (ay - py) - uy * (ax - px)
-    o2 = ux * (by - py) - uy * (bx - px)
-    o3 = vx * (py - ay) - vy * (px - ax)
-    o4 = vx * (p1[:, None, 1] - ay) - vy * (p1[:, None, 0] - ax)
-    if ((o1 * o2 < 0) & (o3 * o4 < 0)).any():
-        return 0.0
-    den = (u * u).sum(-1)
-    d1 = _point_distances(p0, q.q0, q.ab, q.den).min()
-    d2 = _point_distances(q.ends, p0, u, np.where(den > 0, den, 1.0)).min()
-    return float(min(d1, d2))
+    p0x, p0y, p1x, p1y = (v[:, :, None] for v in (px, py, p1x, p1y))
+    u0x, u0y = ux[:, :, None], uy[:, :, None]
+    qax, qay, qbx, qby, qvx, qvy = (v[:, None, :] for v in (ax, ay, bx, by, vx, vy))
+    o1 = u0x * (qay - p0y) - u0y * (qax - p0x)
+    o2 = u0x * (qby - p0y) - u0y * (qbx - p0x)
+    o3 = qvx * (p0y - qay) - qvy * (p0x - qax)
+    o4 = qvx * (p1y - qay) - qvy * (p1x - qax)
+    crossing = ((o1 * o2 < 0) & (o3 * o4 < 0)).any(axis=(1, 2))
+    d1 = _point_distances(px, py, ax, ay, vx, vy, vden).min(axis=(1, 2))
+    # the segments' ends: each end of a closed outline is the start of the next segment
+    d2 = _point_distances(ax, ay, px, py, ux, uy, uden).min(axis=(1, 2))
+    return np.where(crossing, 0.0, np.minimum(d1, d2))
 
 
 class World:
@@ -433,8 +468,6 @@ class World:
 
         self.space = space = pymunk.Space()       # not threaded: Space.threads == 1
         space.gravity = (0.0, 0.0)
-        self._static_segments = map.static_segments()
-        self._static_q = _Segments(self._static_segments)
         self._add_static(space)
         self._moving = [self._add_moving(space, m) for m in map.moving]
         self._body, self._control = self._add_robot(space, x, y, theta)
@@ -448,12 +481,18 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
-        self._info = None if _CP is None else _CP[0].new("cpSegmentQueryInfo *")
+        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers)
+        m, spread = _ray_layout(robot)
+        self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
+        # static geometry for clearances(), rows of length 1 that broadcast over poses
         outlines = [np.asarray(o.points) for o in map.obstacles]
-        self._static_vertices = np.concatenate(outlines) if outlines else np.zeros((0, 2))
-        self._static_outlines = outlines
-        self._static_boxes = (np.array([p.min(axis=0) - 1.0 for p in outlines]).reshape(-1, 2),
-                              np.array([p.max(axis=0) + 1.0 for p in outlines]).reshape(-1, 2))
+        self._static_outlines = [(p[None, :, 0], p[None, :, 1]) for p in outlines]
+        self._static_segs = _join(*[_outline(p[None, :, 0], p[None, :, 1])
+                                    for p in [map.walls[:, 0]] + outlines])
+        vertices = np.concatenate(outlines) if outlines else np.zeros((0, 2))
+        self._static_vertices = vertices[None, :, 0], vertices[None, :, 1]
+        hl, hw = robot.length_mm / 2, robot.width_mm / 2     # body_corners' local corners
+        self._body_local = np.array([hl, hl, -hl, -hl]), np.array([-hw, hw, hw, -hw])
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -516,8 +555,13 @@ class World:
     @property
     def pose(self) -> tuple[float, float, float]:
         """True pose ``(x_mm, y_mm, theta_deg)``, theta in (−180, 180]."""
-        p = self._body.position
-        return float(p.x), float(p.y), wrap_deg(np.degrees(self._body.angle))
+        if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
+            p, angle = self._body.position, self._body.angle
+        else:            # the same chipmunk calls, without the Vec2d
+            p, angle = _CP[1].cpBodyGetPosition(self._body._body), _CP[1].cpBodyGetAngle(
+                self._body._body)
+        # wrap_deg(np.degrees(angle)) on one number, in math: the same IEEE operations
+        return float(p.x), float(p.y), 180.0 - (180.0 - math.degrees(angle)) % 360.0
 
     @property
     def body(self) -> pymunk.Body:
@@ -565,30 +609,52 @@ class World:
         read :attr:`time_s` for the time actually simulated.
         """
         spec = self.robot
-        v = float(np.clip(_checks.real(v_mm_s, "v_mm_s"), -spec.max_speed_mm_s,
-                          spec.max_speed_mm_s))
-        omega = np.radians(float(np.clip(_checks.real(omega_deg_s, "omega_deg_s"),
-                                         -spec.max_omega_deg_s, spec.max_omega_deg_s)))
-        n = max(1, round(_checks.real(duration_s, "duration_s", low=0, strict_low=True) / self.dt))
+        v_max, w_max = spec.max_speed_mm_s, spec.max_omega_deg_s
+        v = min(max(_real(v_mm_s, "v_mm_s"), -v_max), v_max)
+        omega = math.radians(min(max(_real(omega_deg_s, "omega_deg_s"), -w_max), w_max))
+        duration = _real(duration_s, "duration_s")
+        if not duration > 0:
+            _checks.real(duration_s, "duration_s", low=0, strict_low=True)   # raises
+        n = max(1, round(duration / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
-        body, control, dt, space = self._body, self._control, self.dt, self.space
+        dt, space, moving = self.dt, self.space, self._moving
+        if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
+            body, control = self._body, self._control
+
+            def get_position(b):
+                return b.position
+
+            def get_angle(b):
+                return b.angle
+
+            def set_velocity(b, vel):
+                b.velocity = vel
+        else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
+            body, control = self._body._body, self._control._body
+            moving = [(b._body, m) for b, m in moving]
+            lib = _CP[1]
+            get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+            set_velocity = lib.cpBodySetVelocity
         # scalars through math (the same IEEE functions numpy applies to one number)
+        cos, sin, degrees = math.cos, math.sin, math.degrees
+        self._control.angular_velocity = omega
+        p0, a0 = get_position(body), get_angle(body)
         for row in noise.tolist():
-            t_next = (self._steps + 1) * dt
-            for mbody, m in self._moving:
-                target = m.position_at(t_next)
-                mbody.velocity = tuple((target - np.array(mbody.position)) / dt)
-            (x0, y0), a0 = body.position, body.angle
-            c, s = math.cos(a0), math.sin(a0)
-            control.velocity = (v * c, v * s)
-            control.angular_velocity = omega
+            if moving:
+                t_next = (self._steps + 1) * dt
+                for mbody, m in moving:
+                    (tx, ty), q = m.position_at(t_next), get_position(mbody)
+                    set_velocity(mbody, ((tx - q.x) / dt, (ty - q.y) / dt))
+            c, s = cos(a0), sin(a0)
+            set_velocity(control, (v * c, v * s))
             space.step(dt)
             self._steps += 1
-            x1, y1 = body.position
-            dx, dy = x1 - x0, y1 - y0
+            p1, a1 = get_position(body), get_angle(body)   # the next step starts here
+            dx, dy = p1.x - p0.x, p1.y - p0.y
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          math.degrees(body.angle - a0), row)
+                                          degrees(a1 - a0), row)
             self._odometry = compose(self._odometry, *measured)
+            p0, a0 = p1, a1
 
     # -- sensing -------------------------------------------------------------------------
     def sonar(self) -> np.ndarray:
@@ -601,40 +667,86 @@ class World:
         fraction of a mm of overlap) still sees it at range ≈ 0.
         """
         spec = self.robot
-        origins, dirs = sonar_rays(spec, self.pose)
+        x, y, theta = self.pose
+        mx, my, heading, spread, _ = self._ray_layout
+        a = math.radians(theta)
+        c, s = math.cos(a), math.sin(a)
+        ang = np.radians((theta + heading) + spread)                    # (S, R)
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
-        starts = origins[:, None, :] - back * dirs          # (S, R, 2), as one ray at a time
-        ends = starts + reach * dirs
-        alphas = self._first_hits(starts.reshape(-1, 2).tolist(), ends.reshape(-1, 2).tolist())
-        true = np.full(len(origins), spec.sonar_range_mm)
-        rays = dirs.shape[1]
-        for k, alpha in enumerate(alphas):
-            if alpha is not None:
-                i = k // rays
-                true[i] = min(true[i], max(0.0, alpha * reach - back))
+        starts, ends, d, coef = self._ray_arrays(ang.shape)
+        # sonar_rays(spec, pose) and the rays' ends, x and y at once, with the same
+        # operations: origins c·mx − s·my + x (as c·mx + (−s)·my + x, the same bits) and
+        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction
+        coef.ravel()[:] = c, s, -s, c, x, y
+        np.cos(ang, out=d[0])
+        np.sin(ang, out=d[1])
+        np.subtract((coef[0] * mx + coef[1] * my) + coef[2], back * d, out=starts)
+        np.add(starts, reach * d, out=ends)
+        alphas = self._first_hits(starts, ends)
+        # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its
+        # rays (a ray that hits nothing has alpha = inf)
+        true = np.minimum(spec.sonar_range_mm,
+                          np.maximum(0.0, alphas * reach - back).min(axis=1))
         return corrupt_ranges(spec, true, self._rng["sonar"])
 
-    def _first_hits(self, starts, ends) -> list:
-        """``alpha`` of the first hit of each segment query (None: no hit), robot ignored.
-
-        The same chipmunk query as ``Space.segment_query_first``, called directly
-        when pymunk's cffi module is available (a few times quicker per ray: no
-        Python objects for the hit), else through the public method.
-        """
-        space, flt = self.space, self._query_filter
+    def _ray_arrays(self, shape):
+        """Work arrays for rays (S, R) = ``shape``: starts, ends and directions, each
+        (2, S, R) with x then y, and the (3, 2, 1, 1) rotation and shift of the mounts.
+        The starts and ends are _first_hits' query buffer when chipmunk is called
+        directly."""
+        flt = self._query_filter
+        if self._rays is not None and self._rays[0] == shape and self._rays[1] is flt:
+            return self._rays[2]
+        n_s, n_r = shape
+        k = n_s * n_r
+        d, coef = np.empty((2, n_s, n_r)), np.empty((3, 2, 1, 1))
         if _CP is None:
-            out = []
-            for a, b in zip(starts, ends):
-                hit = space.segment_query_first(tuple(a), tuple(b), 0.0, flt)
-                out.append(None if hit is None else hit.alpha)
-            return out
-        ffi, lib = _CP
-        query, cspace, info, null = lib.cpSpaceSegmentQueryFirst, space._space, self._info, ffi.NULL
-        out = []
-        for a, b in zip(starts, ends):
-            shape = query(cspace, a, b, 0.0, flt, info)
-            out.append(None if shape == null else info.alpha)
-        return out
+            self._rays = (shape, flt, (np.empty((2, *shape)), np.empty((2, *shape)), d, coef),
+                          None)
+            return self._rays[2]
+        ffi = _CP[0]
+        ends = ffi.new(f"cpVect[{2 * k}]")                  # k starts, then k ends
+        xy = np.frombuffer(ffi.buffer(ends), dtype=np.float64)
+        # x (0) or y (1) of ray (sonar i, ray j), where chipmunk reads it: 16 bytes a cpVect
+        start, stop = (np.ndarray((2, n_s, n_r), np.float64, xy, at, (8, 16 * n_r, 16))
+                       for at in (0, 16 * k))
+        infos = ffi.new(f"cpSegmentQueryInfo[{k}]")          # one answer per ray
+        raw = np.frombuffer(ffi.buffer(infos), dtype=np.uint8)
+        size = ffi.sizeof("cpSegmentQueryInfo")
+        hit, alpha = (np.ndarray(shape, dtype, raw, ffi.offsetof("cpSegmentQueryInfo", field),
+                                 (size * n_r, size))
+                      for dtype, field in ((np.uintp, "shape"), (np.float64, "alpha")))
+        cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
+        rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
+        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays))
+        return self._rays[2]
+
+    def _first_hits(self, starts, ends) -> np.ndarray:
+        """``alpha`` of the first hit of each ray (S, R) (inf: no hit), robot ignored.
+
+        The rays run from ``starts`` to ``ends``, (2, S, R) arrays of x then y
+        (best the ones :meth:`_ray_arrays` gives). The same chipmunk query as
+        ``Space.segment_query_first``, called directly when pymunk's cffi module is
+        available (a few times quicker per ray: the ray ends go to chipmunk from one
+        buffer and the answers come back in one, no Python objects on the way), else
+        through the public method.
+        """
+        shape = starts.shape[1:]
+        work = self._ray_arrays(shape)
+        if _CP is None:
+            space, flt = self.space, self._query_filter
+            rays = zip(zip(*starts.reshape(2, -1).tolist()), zip(*ends.reshape(2, -1).tolist()))
+            hits = [space.segment_query_first(a, b, 0.0, flt) for a, b in rays]
+            return np.array([np.inf if h is None else h.alpha for h in hits]).reshape(shape)
+        if starts is not work[0]:
+            work[0][...] = starts
+        if ends is not work[1]:
+            work[1][...] = ends
+        _, hit, alpha, cflt, rays = self._rays[3]
+        query, cspace = _CP[1].cpSpaceSegmentQueryFirst, self.space._space
+        for a, b, info in rays:
+            query(cspace, a, b, 0.0, cflt, info)
+        return np.where(hit != 0, alpha, np.inf)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
         """Map-frame points (K, 2) of the echoes shorter than the maximum range.
@@ -642,7 +754,9 @@ class World:
         ``pose`` defaults to the true pose; pass :meth:`odometry` to see the
         echoes where the robot believes they are.
         """
-        return sonar_points(self.robot, ranges, self.pose if pose is None else pose)
+        p = self.pose if pose is None else _checked_pose(pose)
+        return _echo_points(self._ray_layout[4], self.robot.sonar_range_mm,
+                            _checked_ranges(ranges, self.robot.n_sonars), p)
 
     def odometry(self) -> tuple[float, float, float]:
         """The odometry's estimate of the pose: the true motion integrated with drift."""
@@ -655,29 +769,53 @@ class World:
         obstacle outline (moving ones where they are now); 0 when they touch
         or overlap. This is D_obs(k) of §5.5.
         """
-        pose = self.pose
-        corners = body_corners(self.robot, pose)
-        body = outline_segments(corners)
-        moving = [np.asarray(m.shape.points) + [b.position.x, b.position.y]
-                  for b, m in self._moving]
-        segs = self._static_q
-        if moving:
-            segs = segs.join(_Segments(np.concatenate([outline_segments(p) for p in moving])))
-        d = _least_distance(body, segs)
-        # One inside the other (no outlines cross): an obstacle vertex in the body, or
-        # the centre in an obstacle. A polygon can only contain points of its bounding
-        # box (the even-odd test needs an edge straddling the point, and a crossing to
-        # its right), so the others are skipped: the same answer, sooner.
-        centre = np.array(pose[:2])
-        vertices = np.concatenate([self._static_vertices, *moving]) if moving else \
-            self._static_vertices
-        if points_in_polygon(vertices, corners).any():
-            return 0.0
-        lo, hi = self._static_boxes
-        near = np.flatnonzero(((lo <= centre) & (centre <= hi)).all(axis=1)).tolist()
-        candidates = [self._static_outlines[k] for k in near] + [
-            p for p in moving
-            if ((p.min(axis=0) - 1.0 <= centre) & (centre <= p.max(axis=0) + 1.0)).all()]
-        if any(points_in_polygon(centre, p).any() for p in candidates):
-            return 0.0
-        return float(d)
+        return float(self._clearances(np.array([self.pose]), self.moving_positions[None])[0])
+
+    def clearances(self, poses, moving_positions=None) -> np.ndarray:
+        """:meth:`clearance` with the robot at each of ``poses`` (K, 3), all at once.
+
+        ``moving_positions`` (K, n, 2) puts the n moving obstacles' origins
+        where they were at each pose (default: where they are now), so an
+        episode's D_obs can be computed after it from its log. Each value is
+        the same number :meth:`clearance` gives at that pose, to the last digit
+        (the same operations on the same numbers, one pose per row).
+
+        Examples
+        --------
+        >>> w = World(Map(), (4500, 11000, 90), seed=0)
+        >>> w.clearances([(4500, 11000, 90), (1000, 1000, 0)])
+        array([750., 750.])
+        >>> float(w.clearances([w.pose])[0]) == w.clearance()
+        True
+        """
+        p = _checks.array(poses, "poses", (None, 3))
+        n = len(self._moving)
+        if moving_positions is None:
+            mov = np.broadcast_to(self.moving_positions, (len(p), n, 2))
+        else:
+            mov = _checks.array(moving_positions, "moving_positions", (len(p), n, 2))
+        out = np.empty(len(p))
+        for k in range(0, len(p), _CHUNK):
+            out[k:k + _CHUNK] = self._clearances(p[k:k + _CHUNK], mov[k:k + _CHUNK])
+        return out
+
+    def _clearances(self, p, mov) -> np.ndarray:
+        """clearances() of one block of poses (P, 3), moving origins (P, n, 2)."""
+        x, y = p[:, :1], p[:, 1:2]
+        a = np.radians(p[:, 2:])
+        c, s = np.cos(a), np.sin(a)
+        lx, ly = self._body_local                     # body_corners: rotate, then shift
+        cx, cy = c * lx - s * ly + x, s * lx + c * ly + y
+        body = _outline(cx, cy)
+        d = _least_distances(body, self._static_segs)
+        vx, vy = self._static_vertices
+        inside = _inside(vx, vy, cx, cy).any(axis=1)  # an obstacle vertex in the body
+        for ox, oy in self._static_outlines:          # the centre in an obstacle
+            inside |= _inside(x, y, ox, oy)[:, 0]
+        for j, (_, m) in enumerate(self._moving):
+            shape = np.asarray(m.shape.points)
+            mx, my = shape[:, 0] + mov[:, j, :1], shape[:, 1] + mov[:, j, 1:]
+            d = np.minimum(d, _least_distances(body, _outline(mx, my)))
+            inside |= _inside(mx, my, cx, cy).any(axis=1) | _inside(x, y, mx, my)[:, 0]
+        # One inside the other, with no outlines crossing: the distance is 0 as well.
+        return np.where(inside, 0.0, d)
