@@ -237,7 +237,9 @@ class Modulator:
         boolean(self.normalize, "normalize")
         object.__setattr__(self, "behaviors", bs)
         object.__setattr__(self, "delta", _delta(self.delta, len(bs)))
-        object.__setattr__(self, "_stacked", _stack(bs))  # not a field: no repr, no ==
+        stacked = _stack(bs)
+        object.__setattr__(self, "_stacked", stacked)  # not a field: no repr, no ==
+        object.__setattr__(self, "_layout", fastpath.layout(bs, stacked, self.delta))
 
     @property
     def priorities(self) -> np.ndarray:
@@ -568,6 +570,10 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     >>> d.winner, d.beta.round(3).tolist()
     (2, [0.489, 0.489, 0.502])
     """
+    if isinstance(modulator, Modulator):
+        fast = fastpath.decide(modulator, state, readings, angles)
+        if fast is not None:
+            return fast
     floats = _check_inputs(modulator, state, readings)
     angles = _angles(angles, len(modulator.behaviors))
     states = _float_states(modulator, state, readings, floats)
@@ -1000,3 +1006,6 @@ class DecisionTree:
                 return (self.name, *sub[0]), sub[1]
             return (self.name, label), child
         return None
+
+
+from . import fastpath  # noqa: E402  (it builds on the classes above)

@@ -1,0 +1,396 @@
+"""The packed fast path of :func:`~fdes_theory.behavior.decide` (float models, §4.4).
+
+:func:`~fdes_theory.behavior.decide` is defined behaviour by behaviour and
+sensor by sensor (``behavior._decide_general``). For a float modulator this
+module computes the same numbers, to the last bit, in about forty numpy calls
+on one packed layout of all J + M automata of the modulator (J sensor FDESs
+F_ij, M behaviours F_i, N states and E = N events each), with the automaton
+axis *last*: every maximum and sum of the cycle then runs over a leading axis,
+which numpy does as one element-wise pass over contiguous rows (a short inner
+axis costs several times more per call).
+
+The rearrangements are exact for possibilities and states in [0, 1]:
+
+- an event with possibility c and 0/1 pattern P is c·P, so its max-product
+  with a state is ``s ∘ (c·P) = max_n s_n·c·P`` and every product is the one
+  the general formula rounds;
+- rounded multiplication by s ≥ 0 is monotone, so ``s·max(u, v) =
+  max(s·u, s·v)`` exactly: the observability-weighted event of eq. 4.8,
+  ``c·(d·P) ∪ (1 − d)·I ∪ c·((1 − d)·R)``, steps as the maximum of
+  ``s ∘ (c·Q)`` with the constant ``Q = d·P ∪ (1 − d)·R`` and the diagonal
+  term ``s·(1 − d)``, and ``x ∘ 1 ∘ xᵀ`` of eq. 4.9 is (max x)²;
+- sums over at most seven terms are sequential in numpy whatever the axis, so
+  the packed layout adds in the general path's order (this is why the path
+  needs N ≤ 7 and at most seven sensors per behaviour; every model of the
+  thesis has N = 3 or 5).
+
+It applies to float modulators whose behaviours all have the same number of
+sensors (Chapter 5: three each; Chapter 7: six) and whose F_ij all have E = N
+events; :func:`decide` returns None for anything else, and for any input it
+does not recognise at a glance (non-float readings, states out of [0, 1], a
+membership value rounded out of [0, 1]), and the caller then takes the
+general checks and the previous paths, which give the same numbers.
+
+The memory the path returns (``Decision.state``) holds its arrays as views of
+one packed (N, J + M) array, so the next cycle reads it without copying; a
+state built any other way is packed on entry.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .behavior import Decision, ModulatorState, _Stacked
+from .membership import PiecewiseLinear
+
+__all__ = ["Layout", "decide", "layout"]
+
+_TINY = 5e-324  # the least positive double: max(den, _TINY) is den for every den > 0
+_FLOATS = (float, np.float64)
+_max, _add = np.maximum.reduce, np.add.reduce  # the ufuncs themselves: no method wrappers
+_MAX_TERMS = 7  # numpy sums up to 7 numbers in order along any axis (8+: pairwise inner)
+
+
+@dataclass(frozen=True, eq=False)
+class Layout:
+    """A float modulator's constants in the packed layout (automaton axis last).
+
+    Column ``a`` of every array is one automaton: sensor jj of behaviour i is
+    column ``jj·M + i`` (sensor-major, so the sensors of one behaviour are a
+    strided slice and γ sums leading rows), behaviour i is column ``J + i``.
+    Products are formed on rows gathered by precomputed indices (``take``), so
+    every numpy call works on equal shapes and reduces over its leading axis.
+    """
+
+    n: int
+    m: int
+    per: int
+    """J_i, the same for every behaviour."""
+    edges: np.ndarray
+    """(S, E + 1, A): where each segment of f_ij^e starts (−inf first, +inf when unused);
+    row E is the constant 1 (as are the F_i's columns), for the products below."""
+    slopes: np.ndarray
+    """(S·(E + 1)·A,): the slope of every segment, flat; also ``starts``, ``heights``."""
+    starts: np.ndarray
+    heights: np.ndarray
+    base: np.ndarray
+    """(E + 1, A): flat index of segment 0 of each function, minus (E + 1)·A."""
+    step_poss: np.ndarray
+    """Rows of the step products (slot n, event e, state m): the possibility row taken."""
+    step_state: np.ndarray
+    """… the state component taken (n, or m for the diagonal slot n = N)."""
+    step_q: np.ndarray
+    """… the constant factor: Q = d·P ∪ (1 − d)·R of F_ij (P of F_i) at [n, m] of event e,
+    and 1 − d_e in the diagonal slot (0 for the F_i); shape (rows, A)."""
+    slots: int
+    """N + 1 with degrees of observability (the diagonal slot), else N."""
+    obs_left: np.ndarray | None
+    """Rows of eq. 4.9's products (pair n·N + k, event e, L or 1): the x_n taken; None
+    (and the next two) when no automaton has L."""
+    obs_right: np.ndarray | None
+    obs_matrix: np.ndarray | None
+    """(rows, A): L[n, k] or 1."""
+    ctl_left: np.ndarray | None
+    """Rows of eq. 4.10's products (the pairs where some W is non-zero): s_n taken; None (and
+    the next two) when no automaton has W."""
+    ctl_right: np.ndarray | None
+    ctl_matrix: np.ndarray | None
+    has_L: tuple | bool
+    """Per behaviour, which of its sensors have an L; True when all have."""
+    has_W: tuple | bool
+    behaviors_have_L: bool
+    behaviors_have_W: bool
+    priorities: list
+    limits: tuple
+    """limits[w][i]: δ when B_w wins and B_i is compared (Step 4)."""
+    levels: list
+    """The levels (n − 1)/(N − 1) of eq. 4.16."""
+    events: np.ndarray
+    """(E, 1): 0 … E − 1."""
+
+
+def layout(behaviors, stacked: _Stacked | None, delta) -> Layout | None:
+    """The packed constants of a modulator, or None when the packed path does not apply.
+
+    ``stacked`` are the constants of the previous batched path (None for
+    exact models and for F_ij with E ≠ N); ``delta`` the checked δ.
+    """
+    if stacked is None or stacked.memberships is None:
+        return None
+    counts = {len(b.sensors) for b in behaviors}
+    n, m = behaviors[0].n_states, len(behaviors)
+    per = counts.pop()
+    if counts or not (2 <= n <= _MAX_TERMS and per <= _MAX_TERMS):
+        return None
+    from .algebra import unobservable
+
+    j = m * per
+    a = j + m
+    # sensor-major order: column jj·M + i is sensor jj of behaviour i
+    sensors = [stacked.sensors[i * per + jj] for jj in range(per) for i in range(m)]
+    automata = [*sensors, *behaviors]
+    patterns = np.stack([f.structure for f in sensors]).astype(float)          # (J, E, N, N)
+    d = np.stack([np.ones(n) if f.degrees is None else f.degrees for f in sensors])
+    omd = 1 - d                                                                 # (J, E)
+    paths = (unobservable(patterns) > 0).astype(float)
+    q = np.concatenate([np.maximum(d[..., None, None] * patterns, omd[..., None, None] * paths),
+                        np.stack([b.structure for b in behaviors]).astype(float)])
+    slots = n + 1 if any(f.degrees is not None for f in sensors) else n
+    diag = np.concatenate([omd, np.zeros((m, n))])                              # (A, E)
+    rows = [(k, e, t) for k in range(slots) for e in range(n) for t in range(n)]
+    step_q = np.array([q[:, e, k, t] if k < n else diag[:, e] for k, e, t in rows])
+    step_poss = np.array([e if k < n else n for k, e, t in rows])
+    step_state = np.array([k if k < n else t for k, e, t in rows])
+
+    edges, slopes, starts, heights, base = _segment_table([f.mfs for f in sensors], m)
+    obs = [None] * 3
+    if any(g.L is not None for g in automata):
+        L = [np.zeros((n, n)) if g.L is None else g.L for g in automata]
+        rows = [(k, t, e, one) for k in range(n) for t in range(n) for e in range(n)
+                for one in (False, True)]
+        obs = (np.array([e * n + k for k, t, e, _ in rows]),
+               np.array([e * n + t for k, t, e, _ in rows]),
+               np.array([[1.0 if one else x[k, t] for x in L] for k, t, e, one in rows]))
+    ctl = [None] * 3
+    if any(g.W is not None for g in automata):
+        W = np.stack([np.zeros((n, n)) if g.W is None else g.W for g in automata])
+        pairs = [(k, t) for k in range(n) for t in range(n) if W[:, k, t].any()] or [(0, 0)]
+        ctl = (np.array([k for k, _ in pairs]), np.array([t for _, t in pairs]),
+               np.array([W[:, k, t] for k, t in pairs]))
+    def by_behavior(flags):  # True when all are set (the common case, see _per_behavior)
+        return all(flags) or tuple(tuple(flags[jj * m + i] for jj in range(per))
+                                   for i in range(m))
+
+    limits = (tuple(delta[w].tolist() for w in range(m)) if delta.ndim == 2
+              else tuple([float(delta)] * m for _ in range(m)))
+    return Layout(
+        n=n, m=m, per=per, edges=edges, slopes=slopes, starts=starts, heights=heights,
+        base=base, step_poss=step_poss, step_state=step_state, step_q=step_q, slots=slots,
+        obs_left=obs[0], obs_right=obs[1], obs_matrix=obs[2],
+        ctl_left=ctl[0], ctl_right=ctl[1], ctl_matrix=ctl[2],
+        has_L=by_behavior([f.L is not None for f in sensors]),
+        has_W=by_behavior([f.W is not None for f in sensors]),
+        behaviors_have_L=all(b.L is not None for b in behaviors),
+        behaviors_have_W=all(b.W is not None for b in behaviors),
+        priorities=[b.priority for b in behaviors], limits=limits,
+        levels=(np.arange(n) / (n - 1)).tolist(),                                # as defuzzify()
+        events=np.arange(n)[:, None])
+
+
+def _segment_table(mfs, m):
+    """Every f_ij^e (PiecewiseLinear) as segments in the packed layout; a row E and M
+    columns of the constant 1 (see :class:`Layout`).
+
+    The segments are those of ``behavior._piecewise_table`` (np.interp's arithmetic):
+    a function with breakpoints x_0 … x_{k−1} has k + 1 segments, flat before x_0 and
+    after x_{k−1}; in segment s a reading z takes ``slope·(z − start) + height``.
+    """
+    j, e = len(mfs), len(mfs[0])
+    points = [[(np.asarray(f.xs, float), np.asarray(f.ys, float)) for f in row] for row in mfs]
+    s = 1 + max(len(x) for row in points for x, _ in row)
+    a = j + m
+    edges = np.full((s, e + 1, a), np.inf)
+    table = np.zeros((3, s, e + 1, a))                    # slope, start, height
+    edges[0] = -np.inf
+    table[2, 0, :, j:] = table[2, 0, e] = 1.0             # constant 1: 0·(z − 0) + 1
+    with np.errstate(over="ignore"):
+        for col, row in enumerate(points):
+            for ev, (x, y) in enumerate(row):
+                k = len(x)
+                edges[1:k + 1, ev, col] = x
+                table[1, :k + 1, ev, col] = x[0], *x
+                table[2, :k + 1, ev, col] = y[0], *y
+                table[0, 1:k, ev, col] = (y[1:] - y[:-1]) / (x[1:] - x[:-1])
+    # the caller checked (behavior._piecewise_table) that every slope is finite
+    base = np.arange((e + 1) * a).reshape(e + 1, a) - (e + 1) * a
+    return (edges, *(t.ravel() for t in table), base)
+
+
+def _possibilities(lay: Layout, z):
+    """(E + 1, A): f_ij^e(z_ij) for every F_ij, and 1 in row E and for every F_i, as
+    np.interp computes it."""
+    at = _add(lay.edges <= z, axis=0) * lay.base.size + lay.base  # flat index of the segment
+    return lay.slopes.take(at) * (z - lay.starts.take(at)) + lay.heights.take(at)
+
+
+def _crisp(p, lay: Layout):
+    """membership.crisp along axis 0: 1 at the first largest entry of each column where
+    the column is not all zero, else 0."""
+    return ((lay.events == p.argmax(axis=0)) & (_max(p, axis=0) > 0)).astype(float)
+
+
+def _floats(values, k):
+    """``values`` as a list of ``k`` finite Python floats, or None."""
+    if type(values) is np.ndarray:
+        if values.dtype != np.float64 or values.shape != (k,):
+            return None
+        values = values.tolist()
+    elif type(values) not in (list, tuple) or len(values) != k:
+        return None
+    # the sum of finite floats is finite unless it overflows (then: None, the slow checks)
+    if all(type(v) is float for v in values):
+        return list(values) if math.isfinite(sum(values)) else None
+    if all(type(v) in _FLOATS for v in values):
+        values = [float(v) for v in values]  # numpy floats, as Python floats
+        return values if math.isfinite(sum(values)) else None
+    return None
+
+
+def _packed_state(state, lay: Layout):
+    """The (N, A) packed states of ``state``, or None if they are not float states in [0, 1]
+    of this modulator's shapes."""
+    if type(state) is not ModulatorState:
+        return None
+    n, m, per = lay.n, lay.m, lay.per
+    packed = state.__dict__.get("_packed")
+    sensors, behaviors = state.sensors, state.behaviors
+    if (packed is not None and packed[1] == (n, m, per) and behaviors.base is packed[0]
+            and type(sensors) is tuple and len(sensors) == m
+            and all(s.base is packed[0] for s in sensors)):
+        s = packed[0]  # the views are ours: their shapes and dtype are too
+    else:
+        if (type(sensors) is not tuple or len(sensors) != m
+                or not all(type(x) is np.ndarray and x.dtype == np.float64
+                           and x.shape == (per, n) for x in sensors)
+                or type(behaviors) is not np.ndarray or behaviors.dtype != np.float64
+                or behaviors.shape != (m, n)):
+            return None
+        j = m * per
+        s = np.empty((n, j + m))
+        s[:, :j].reshape(n, per, m)[...] = np.stack(sensors).transpose(2, 1, 0)
+        s[:, j:] = behaviors.T
+    return s if 0 <= s.min() and s.max() <= 1 else None  # NaN fails too
+
+
+def decide(modulator, state, readings, angles) -> Decision | None:
+    """:func:`~fdes_theory.behavior.decide` on the packed layout, or None if it does not apply.
+
+    None means: not a float modulator of the packed kind, or input that is not
+    plainly valid (the caller then checks it in full and takes the other paths).
+    """
+    lay: Layout | None = modulator.__dict__.get("_layout")
+    if lay is None:
+        return None
+    n, m, per = lay.n, lay.m, lay.per
+    j = m * per
+    if type(readings) not in (list, tuple) or len(readings) != m:
+        return None
+    for zi in readings:
+        if type(zi) not in (list, tuple) or len(zi) != per:
+            return None
+    flat = [v for zs in zip(*readings) for v in zs]       # sensor-major, as the columns
+    if _floats(flat, j) is None:
+        return None
+    angles = _floats(angles, m)
+    if angles is None:
+        return None
+    s = _packed_state(state, lay)
+    if s is None:
+        return None
+
+    # 1. Prediction: every F_ij and F_i steps at once (eq. 4.11, 4.8, 4.4). F_i takes its
+    # patterns P with possibility 1: s ∘ (c·P) = c·(s ∘ P) exactly, so these serve its
+    # prediction and its execution. Each row of the products is s_n·(c_e·Q[n, m]).
+    z = np.array(flat + [0.0] * m)
+    poss = _possibilities(lay, z)                          # (E + 1, A)
+    if not (0 <= poss.min() and poss.max() <= 1):        # NaN fails, as may rounding by a hair
+        return None
+    if modulator.crisp:
+        poss[:n] = _crisp(poss[:n], lay)
+        poss[:, j:] = 1.0
+    prod = poss.take(lay.step_poss, axis=0)
+    prod *= lay.step_q
+    prod *= s.take(lay.step_state, axis=0)
+    step = _max(prod.reshape(lay.slots, n * n, j + m), axis=0)   # (E·N, A): ṡ^e of each
+    events = step.reshape(n, n, j + m)                      # (E, N, A)
+    nxt = _max(events, axis=0)                              # (N, A), eq. 4.5
+    outputs = nxt[:, :j]
+    if modulator.normalize:
+        outputs = outputs / np.maximum(_max(outputs, axis=0), _TINY)
+    else:
+        outputs = outputs.copy()
+    # ... their outputs combine into γ_i (eq. 4.13), in the general path's order ...
+    rows = outputs.reshape(n, per, m)
+    if modulator.combine == "mean":
+        gamma = _add(rows, axis=1) / per
+    else:
+        gamma = _max(rows, axis=1)
+    own = _crisp(gamma, lay) if modulator.crisp else gamma  # (E, M), eq. 4.17
+    reach = events[:, :, j:]                                # (E, N, M): s_i ∘ P_i^e
+    chosen = own[:, None, :] * reach
+    predicted = _max(chosen, axis=0)                        # (N, M)
+
+    # 2. Control: the Arbiter (Steps 1–4, as behavior._arbitrate) ...
+    level = predicted.argmax(axis=0).tolist()
+    top = max(level)
+    prio = lay.priorities
+    winner = max((i for i, k in enumerate(level) if k == top), key=prio.__getitem__)
+    if modulator.cooperate:
+        limits, aw = lay.limits[winner], angles[winner]
+        coop = [i == winner or abs((angles[i] - aw + 180.0) % 360.0 - 180.0) <= limits[i] + 1e-9
+                for i in range(m)]
+    else:
+        coop = [i == winner for i in range(m)]
+    # ... and the F_i outside [B̂] get deactivating events (eq. 4.14–4.15): the largest
+    # component of ṡ_i for event 1, the smallest for the others. 3. Action execution.
+    if all(coop):
+        reach[...] = chosen
+        executed = predicted.copy()
+    else:
+        p = predicted.T.tolist()
+        ev = own.T.tolist()
+        chosen = [ev[i] if coop[i] else [max(p[i])] + [min(p[i])] * (n - 1) for i in range(m)]
+        np.multiply(np.array(chosen).T[:, None, :], reach, out=reach)
+        executed = _max(reach, axis=0)
+    kept = executed / np.maximum(_max(executed, axis=0), _TINY) if modulator.normalize else executed
+    beta = []                                               # eq. 4.16, as defuzzify() adds
+    for mu in executed.T.tolist():
+        total, weighted = mu[0], mu[0] * 0.0
+        for v, level_n in zip(mu[1:], lay.levels[1:], strict=True):
+            total, weighted = total + v, weighted + v * level_n
+        beta.append(weighted / total if total != 0 else 0.0)
+    if not modulator.cooperate:
+        beta = [b if i == winner else 0.0 for i, b in enumerate(beta)]
+    beta = np.array(beta)
+
+    # Observability and controllability (eq. 4.9, 4.10) of all J + M automata at once:
+    # every F_ij on its step, every F_i on its executed step.
+    obs = ctl = None
+    sens_obs = sens_ctl = tuple([None] * per for _ in range(m))
+    if lay.obs_left is not None:
+        form = step.take(lay.obs_left, axis=0)
+        form *= lay.obs_matrix
+        form *= step.take(lay.obs_right, axis=0)
+        sums = _add(_max(form.reshape(n * n, n, 2, j + m), axis=0), axis=0)   # (2, A)
+        o = 1 - sums[0] / np.maximum(sums[1], _TINY)        # O = 1 where the sums vanish
+        sens_obs = _per_behavior(list(o[:j]), lay.has_L, m)
+        obs = o[j:] if lay.behaviors_have_L else None
+    if lay.ctl_left is not None:
+        nxt[:, j:] = kept                                   # F_ij: ṡ_ij before normalising
+        form = s.take(lay.ctl_left, axis=0)
+        form *= lay.ctl_matrix
+        form *= nxt.take(lay.ctl_right, axis=0)
+        c = 1 - _max(form, axis=0)
+        sens_ctl = _per_behavior(list(c[:j]), lay.has_W, m)
+        ctl = c[j:] if lay.behaviors_have_W else None
+
+    new = np.empty((n, j + m))                              # the memory, packed
+    new[:, :j] = outputs
+    new[:, j:] = kept
+    sensors = tuple(new[:, i:j:m].T for i in range(m))
+    kept = new[:, j:]
+    memory = ModulatorState(sensors, kept.T)
+    memory.__dict__["_packed"] = (new, (n, m, per))
+    return Decision(memory, sensors, gamma.T, predicted.T, winner, np.array(coop),
+                    executed.T, beta, obs, ctl, sens_obs, sens_ctl)
+
+
+def _per_behavior(values, has, m):
+    """Sensor-major ``values`` per behaviour, None where the automaton has no L (or W)."""
+    if has is True:
+        return tuple(values[i::m] for i in range(m))
+    return tuple([v if h else None for v, h in zip(values[i::m], has[i], strict=True)]
+                 for i in range(m))
