@@ -39,12 +39,12 @@ state built any other way is packed on entry.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
 
 from .behavior import Decision, ModulatorState, _Stacked
-from .membership import PiecewiseLinear
 
 __all__ = ["Layout", "decide", "layout"]
 
@@ -87,20 +87,24 @@ class Layout:
     and 1 − d_e in the diagonal slot (0 for the F_i); shape (rows, A)."""
     slots: int
     """N + 1 with degrees of observability (the diagonal slot), else N."""
-    obs_left: np.ndarray | None
-    """Rows of eq. 4.9's products (pair n·N + k, event e, L or 1): the x_n taken; None
-    (and the next two) when no automaton has L."""
-    obs_right: np.ndarray | None
-    obs_matrix: np.ndarray | None
-    """(rows, A): L[n, k] or 1."""
-    ctl_left: np.ndarray | None
-    """Rows of eq. 4.10's products (the pairs where some W is non-zero): s_n taken; None (and
-    the next two) when no automaton has W."""
-    ctl_right: np.ndarray | None
-    ctl_matrix: np.ndarray | None
+    form_left: np.ndarray | None
+    """The products x_n·M[n, k]·y_k of eq. 4.9 and 4.10, as rows (pair p, term r) of one
+    array; the row of the work array taken as x (None if no automaton has L or W). The
+    work array stacks ṡ^e (rows e·N + n), s (rows E·N + n) and ṡ (rows E·N + N + n); the
+    terms are, for each event e, x∘L∘xᵀ and x∘1∘xᵀ (r = 2e, 2e + 1) where some L is
+    given, then s∘W∘ṡᵀ (the last r) where some W is."""
+    form_right: np.ndarray | None
+    """… the row taken as y."""
+    form_matrix: np.ndarray | None
+    """(rows, A): M[n, k] (L, 1 or W), 0 where an automaton has none."""
+    form_terms: int
+    """R, the number of terms."""
     has_L: tuple | bool
     """Per behaviour, which of its sensors have an L; True when all have."""
     has_W: tuple | bool
+    any_L: bool
+    """Whether some automaton has an L (else every O is None); also ``any_W``."""
+    any_W: bool
     behaviors_have_L: bool
     behaviors_have_W: bool
     priorities: list
@@ -108,6 +112,10 @@ class Layout:
     """limits[w][i]: δ when B_w wins and B_i is compared (Step 4)."""
     levels: list
     """The levels (n − 1)/(N − 1) of eq. 4.16."""
+    level_array: np.ndarray
+    """… as an array; also ``priority_array`` and ``limit_array`` (M, M), for the kernel."""
+    priority_array: np.ndarray
+    limit_array: np.ndarray
     events: np.ndarray
     """(E, 1): 0 … E − 1."""
 
@@ -127,8 +135,6 @@ def layout(behaviors, stacked: _Stacked | None, delta) -> Layout | None:
         return None
     from .algebra import unobservable
 
-    j = m * per
-    a = j + m
     # sensor-major order: column jj·M + i is sensor jj of behaviour i
     sensors = [stacked.sensors[i * per + jj] for jj in range(per) for i in range(m)]
     automata = [*sensors, *behaviors]
@@ -146,38 +152,58 @@ def layout(behaviors, stacked: _Stacked | None, delta) -> Layout | None:
     step_state = np.array([k if k < n else t for k, e, t in rows])
 
     edges, slopes, starts, heights, base = _segment_table([f.mfs for f in sensors], m)
-    obs = [None] * 3
-    if any(g.L is not None for g in automata):
-        L = [np.zeros((n, n)) if g.L is None else g.L for g in automata]
-        rows = [(k, t, e, one) for k in range(n) for t in range(n) for e in range(n)
-                for one in (False, True)]
-        obs = (np.array([e * n + k for k, t, e, _ in rows]),
-               np.array([e * n + t for k, t, e, _ in rows]),
-               np.array([[1.0 if one else x[k, t] for x in L] for k, t, e, one in rows]))
-    ctl = [None] * 3
-    if any(g.W is not None for g in automata):
-        W = np.stack([np.zeros((n, n)) if g.W is None else g.W for g in automata])
-        pairs = [(k, t) for k in range(n) for t in range(n) if W[:, k, t].any()] or [(0, 0)]
-        ctl = (np.array([k for k, _ in pairs]), np.array([t for _, t in pairs]),
-               np.array([W[:, k, t] for k, t in pairs]))
+    form = _forms(automata, n)
     def by_behavior(flags):  # True when all are set (the common case, see _per_behavior)
         return all(flags) or tuple(tuple(flags[jj * m + i] for jj in range(per))
                                    for i in range(m))
 
     limits = (tuple(delta[w].tolist() for w in range(m)) if delta.ndim == 2
               else tuple([float(delta)] * m for _ in range(m)))
+    if form[0] is None:  # the kernel takes arrays even when there is nothing to compute
+        form = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, m * per + m)), 0
     return Layout(
         n=n, m=m, per=per, edges=edges, slopes=slopes, starts=starts, heights=heights,
         base=base, step_poss=step_poss, step_state=step_state, step_q=step_q, slots=slots,
-        obs_left=obs[0], obs_right=obs[1], obs_matrix=obs[2],
-        ctl_left=ctl[0], ctl_right=ctl[1], ctl_matrix=ctl[2],
+        form_left=form[0], form_right=form[1], form_matrix=form[2], form_terms=form[3],
         has_L=by_behavior([f.L is not None for f in sensors]),
         has_W=by_behavior([f.W is not None for f in sensors]),
+        any_L=any(g.L is not None for g in automata),
+        any_W=any(g.W is not None for g in automata),
         behaviors_have_L=all(b.L is not None for b in behaviors),
         behaviors_have_W=all(b.W is not None for b in behaviors),
         priorities=[b.priority for b in behaviors], limits=limits,
         levels=(np.arange(n) / (n - 1)).tolist(),                                # as defuzzify()
+        level_array=np.arange(n) / (n - 1),
+        priority_array=np.array([b.priority for b in behaviors], dtype=np.int64),
+        limit_array=np.array(limits, dtype=float).reshape(m, m),
         events=np.arange(n)[:, None])
+
+
+def _forms(automata, n):
+    """The rows of :attr:`Layout.form_left` …: (left, right, matrix, R), or Nones and 0."""
+    zero, ones = np.zeros((n, n)), np.ones((n, n))
+    terms = []                            # (first row of x, first row of y, one M per automaton)
+    if any(g.L is not None for g in automata):
+        L = [zero if g.L is None else g.L for g in automata]
+        terms += [t for e in range(n) for t in ((e * n, e * n, L), (e * n, e * n, [ones] * len(L)))]
+    W = None
+    if any(g.W is not None for g in automata):
+        W = [zero if g.W is None else g.W for g in automata]
+        terms.append((n * n, n * n + n, W))
+    if not terms:
+        return None, None, None, 0
+    everywhere = [(a, b) for a in range(n) for b in range(n)]
+    # s∘W∘ṡᵀ needs only the pairs where some W is non-zero (a zero product cannot raise the
+    # maximum of products ≥ 0); x∘1∘xᵀ needs every pair. Repeating a pair changes no maximum.
+    w_pairs = [] if W is None else [(a, b) for a, b in everywhere if any(w[a, b] for w in W)]
+    pairs = everywhere if len(terms) > 1 else w_pairs or [(0, 0)]
+    rows = []
+    for p, pair in enumerate(pairs):
+        for x, y, mats in terms:
+            a, b = (w_pairs or [(0, 0)])[p % max(len(w_pairs), 1)] if mats is W else pair
+            rows.append((x + a, y + b, [mat[a, b] for mat in mats]))
+    left, right, matrix = zip(*rows, strict=True)
+    return np.array(left), np.array(right), np.array(matrix, dtype=float), len(terms)
 
 
 def _segment_table(mfs, m):
@@ -270,19 +296,21 @@ def decide(modulator, state, readings, angles) -> Decision | None:
 
     None means: not a float modulator of the packed kind, or input that is not
     plainly valid (the caller then checks it in full and takes the other paths).
+    With numba installed (the ``fast`` extra) the cycle runs as one compiled kernel
+    (:mod:`fdes_theory._kernel`), else as numpy calls; both give the same numbers.
+    Set the environment variable ``FDES_NUMBA=0`` to use numpy even with numba.
     """
     lay: Layout | None = modulator.__dict__.get("_layout")
     if lay is None:
         return None
-    n, m, per = lay.n, lay.m, lay.per
-    j = m * per
+    m, per = lay.m, lay.per
     if type(readings) not in (list, tuple) or len(readings) != m:
         return None
     for zi in readings:
         if type(zi) not in (list, tuple) or len(zi) != per:
             return None
     flat = [v for zs in zip(*readings) for v in zs]       # sensor-major, as the columns
-    if _floats(flat, j) is None:
+    if _floats(flat, m * per) is None:
         return None
     angles = _floats(angles, m)
     if angles is None:
@@ -290,7 +318,59 @@ def decide(modulator, state, readings, angles) -> Decision | None:
     s = _packed_state(state, lay)
     if s is None:
         return None
+    kernel = _KERNEL[0] if _KERNEL else _load_kernel()
+    if kernel is not None:
+        return _decide_compiled(kernel, lay, modulator, s, flat, angles)
+    return _decide_numpy(lay, modulator, s, flat, angles)
 
+
+_KERNEL = []  # [the compiled kernel, or None] once looked up
+
+
+def _load_kernel():
+    """The compiled kernel, or None without numba (or with ``FDES_NUMBA=0``)."""
+    kernel = None
+    if os.environ.get("FDES_NUMBA", "1") != "0":
+        try:
+            from ._kernel import kernel
+        except ImportError:  # numba is an optional extra
+            kernel = None
+    _KERNEL[:] = [kernel]
+    return kernel
+
+
+def _decide_compiled(kernel, lay: Layout, modulator, s, flat, angles):
+    """The cycle in :mod:`fdes_theory._kernel`'s compiled loops."""
+    ok, new, gamma, predicted, executed, beta, coop, winner, o, c = kernel(
+        np.array(flat + [0.0] * lay.m), s, np.array(angles), lay.edges, lay.slopes,
+        lay.starts, lay.heights, lay.step_poss, lay.step_state, lay.step_q, lay.form_left,
+        lay.form_right, lay.form_matrix, lay.form_terms, lay.any_L, lay.priority_array,
+        lay.limit_array, lay.level_array, lay.n, lay.m, lay.per, modulator.crisp,
+        modulator.normalize, modulator.combine == "mean", modulator.cooperate)
+    if not ok:
+        return None
+    return _decision(lay, new, gamma, predicted, int(winner), coop, executed, beta,
+                     o if lay.any_L else None, c if lay.any_W else None)
+
+
+def _decision(lay: Layout, new, gamma, predicted, winner, coop, executed, beta, o, c):
+    """The Decision of a packed cycle; ``new`` is the packed memory, (N, J + M)."""
+    n, m, per = lay.n, lay.m, lay.per
+    j = m * per
+    sensors = tuple(new[:, i:j:m].T for i in range(m))
+    memory = ModulatorState(sensors, new[:, j:].T)
+    memory.__dict__["_packed"] = (new, (n, m, per))
+    return Decision(memory, sensors, gamma.T, predicted.T, winner, coop, executed.T, beta,
+                    None if o is None or not lay.behaviors_have_L else o[j:],
+                    None if c is None or not lay.behaviors_have_W else c[j:],
+                    _nones(per, m) if o is None else _per_behavior(list(o[:j]), lay.has_L, m),
+                    _nones(per, m) if c is None else _per_behavior(list(c[:j]), lay.has_W, m))
+
+
+def _decide_numpy(lay: Layout, modulator, s, flat, angles):
+    """The cycle in numpy calls on the packed layout."""
+    n, m, per = lay.n, lay.m, lay.per
+    j = m * per
     # 1. Prediction: every F_ij and F_i steps at once (eq. 4.11, 4.8, 4.4). F_i takes its
     # patterns P with possibility 1: s ∘ (c·P) = c·(s ∘ P) exactly, so these serve its
     # prediction and its execution. Each row of the products is s_n·(c_e·Q[n, m]).
@@ -304,9 +384,11 @@ def decide(modulator, state, readings, angles) -> Decision | None:
     prod = poss.take(lay.step_poss, axis=0)
     prod *= lay.step_q
     prod *= s.take(lay.step_state, axis=0)
-    step = _max(prod.reshape(lay.slots, n * n, j + m), axis=0)   # (E·N, A): ṡ^e of each
-    events = step.reshape(n, n, j + m)                      # (E, N, A)
-    nxt = _max(events, axis=0)                              # (N, A), eq. 4.5
+    work = np.empty((n * n + 2 * n, j + m))                # ṡ^e, s, ṡ: see Layout.form_left
+    step = _max(prod.reshape(lay.slots, n * n, j + m), axis=0, out=work[:n * n])
+    events = step.reshape(n, n, j + m)                      # (E, N, A): ṡ^e of each
+    work[n * n:n * n + n] = s
+    nxt = _max(events, axis=0, out=work[n * n + n:])        # (N, A), eq. 4.5
     outputs = nxt[:, :j]
     if modulator.normalize:
         outputs = outputs / np.maximum(_max(outputs, axis=0), _TINY)
@@ -358,34 +440,26 @@ def decide(modulator, state, readings, angles) -> Decision | None:
 
     # Observability and controllability (eq. 4.9, 4.10) of all J + M automata at once:
     # every F_ij on its step, every F_i on its executed step.
-    obs = ctl = None
-    sens_obs = sens_ctl = tuple([None] * per for _ in range(m))
-    if lay.obs_left is not None:
-        form = step.take(lay.obs_left, axis=0)
-        form *= lay.obs_matrix
-        form *= step.take(lay.obs_right, axis=0)
-        sums = _add(_max(form.reshape(n * n, n, 2, j + m), axis=0), axis=0)   # (2, A)
-        o = 1 - sums[0] / np.maximum(sums[1], _TINY)        # O = 1 where the sums vanish
-        sens_obs = _per_behavior(list(o[:j]), lay.has_L, m)
-        obs = o[j:] if lay.behaviors_have_L else None
-    if lay.ctl_left is not None:
+    o = c = None
+    if lay.form_terms:
         nxt[:, j:] = kept                                   # F_ij: ṡ_ij before normalising
-        form = s.take(lay.ctl_left, axis=0)
-        form *= lay.ctl_matrix
-        form *= nxt.take(lay.ctl_right, axis=0)
-        c = 1 - _max(form, axis=0)
-        sens_ctl = _per_behavior(list(c[:j]), lay.has_W, m)
-        ctl = c[j:] if lay.behaviors_have_W else None
-
+        form = work.take(lay.form_left, axis=0)
+        form *= lay.form_matrix
+        form *= work.take(lay.form_right, axis=0)
+        terms = _max(form.reshape(-1, lay.form_terms, j + m), axis=0)     # (R, A)
+        if lay.any_L:
+            sums = _add(terms[:2 * n].reshape(n, 2, j + m), axis=0)    # Σ_e x∘L∘xᵀ, Σ_e x∘1∘xᵀ
+            o = 1 - sums[0] / np.maximum(sums[1], _TINY)    # O = 1 where the sums vanish
+        if lay.any_W:
+            c = 1 - terms[-1]
     new = np.empty((n, j + m))                              # the memory, packed
     new[:, :j] = outputs
     new[:, j:] = kept
-    sensors = tuple(new[:, i:j:m].T for i in range(m))
-    kept = new[:, j:]
-    memory = ModulatorState(sensors, kept.T)
-    memory.__dict__["_packed"] = (new, (n, m, per))
-    return Decision(memory, sensors, gamma.T, predicted.T, winner, np.array(coop),
-                    executed.T, beta, obs, ctl, sens_obs, sens_ctl)
+    return _decision(lay, new, gamma, predicted, winner, np.array(coop), executed, beta, o, c)
+
+
+def _nones(per, m):
+    return tuple([None] * per for _ in range(m))
 
 
 def _per_behavior(values, has, m):

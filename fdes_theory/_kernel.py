@@ -1,0 +1,228 @@
+"""The decision cycle of :mod:`fdes_theory.fastpath` as one compiled kernel (optional numba).
+
+Imported only when numba is installed (the ``fast`` extra) and ``FDES_NUMBA`` is not
+``0``; :data:`kernel` is then :func:`cycle` compiled (``cache=True``: compiled once per
+machine, then loaded from ``__pycache__``). It performs the same float operations in the
+same order as the numpy path of :func:`fdes_theory.fastpath.decide` (plain loops,
+no fast-math, so no fused multiply-adds): the results are the same to the last bit,
+which the tests check against the general path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+_TINY = 5e-324
+
+
+def _pymod(x, y):
+    """Python's float ``x % y`` (CPython's float_rem), for y > 0."""
+    mod = np.fmod(x, y)  # exact (fmod always is)
+    if mod != 0.0:
+        if (y < 0.0) != (mod < 0.0):
+            mod += y
+    else:
+        mod = math.copysign(0.0, y)
+    return mod
+
+
+def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, step_q,
+          form_left, form_right, form_matrix, n_terms, any_l, priorities, limits, levels,
+          n, m, per, crisp, normalize, mean, cooperate):
+    """One decision cycle on the packed layout (see :class:`fdes_theory.fastpath.Layout`).
+
+    Returns ``(ok, memory, gamma, predicted, executed, beta, coop, winner, O, C)``;
+    ``ok`` is False when a membership value falls outside [0, 1] (the caller then
+    takes the other paths, which report it).
+    """
+    a_n = z.shape[0]
+    j = m * per
+    e1 = n + 1
+    en = n * n
+    size = e1 * a_n
+    # eq. 4.11: f_ij^e(z_ij), np.interp's arithmetic (row E and the F_i's columns: 1)
+    poss = np.empty((e1, a_n))
+    for e in range(e1):
+        for a in range(a_n):
+            cnt = 0
+            for k in range(edges.shape[0]):
+                if edges[k, e, a] <= z[a]:
+                    cnt += 1
+            at = (cnt - 1) * size + e * a_n + a
+            v = slopes[at] * (z[a] - starts[at]) + heights[at]
+            if not (v >= 0.0 and v <= 1.0):
+                empty = np.empty((0, 0))
+                return (False, empty, empty, empty, empty, np.empty(0),
+                        np.zeros(0, dtype=np.bool_), 0, np.empty(0), np.empty(0))
+            poss[e, a] = v
+    if crisp:  # Remark 1: 1 at the first largest possibility, if any is > 0
+        for a in range(j):
+            best = 0
+            for e in range(1, n):
+                if poss[e, a] > poss[best, a]:
+                    best = e
+            top = poss[best, a]
+            for e in range(n):
+                poss[e, a] = 1.0 if (e == best and top > 0.0) else 0.0
+    # the work array: ṡ^e (rows e·N + t), s (E·N + t), ṡ (E·N + N + t)
+    work = np.empty((en + 2 * n, a_n))
+    rows = step_poss.shape[0]
+    for q in range(en):
+        for a in range(a_n):
+            best = (poss[step_poss[q], a] * step_q[q, a]) * s[step_state[q], a]
+            for r in range(q + en, rows, en):
+                v = (poss[step_poss[r], a] * step_q[r, a]) * s[step_state[r], a]
+                if v > best:
+                    best = v
+            work[q, a] = best
+    for t in range(n):
+        for a in range(a_n):
+            work[en + t, a] = s[t, a]
+            best = work[t, a]
+            for e in range(1, n):
+                v = work[e * n + t, a]
+                if v > best:
+                    best = v
+            work[en + n + t, a] = best                      # eq. 4.5
+    memory = np.empty((n, a_n))
+    for a in range(j):
+        den = 1.0
+        if normalize:
+            top = work[en + n, a]
+            for t in range(1, n):
+                if work[en + n + t, a] > top:
+                    top = work[en + n + t, a]
+            den = top if top > _TINY else _TINY
+        for t in range(n):
+            memory[t, a] = work[en + n + t, a] / den if normalize else work[en + n + t, a]
+    # eq. 4.13: γ_i over the sensors of B_i (columns jj·M + i), in order
+    gamma = np.empty((n, m))
+    for e in range(n):
+        for i in range(m):
+            g = memory[e, i]
+            for k in range(1, per):
+                v = memory[e, k * m + i]
+                if mean:
+                    g = g + v
+                elif v > g:
+                    g = v
+            gamma[e, i] = g / per if mean else g
+    own = gamma.copy()
+    if crisp:  # eq. 4.17
+        for i in range(m):
+            best = 0
+            for e in range(1, n):
+                if own[e, i] > own[best, i]:
+                    best = e
+            top = own[best, i]
+            for e in range(n):
+                own[e, i] = 1.0 if (e == best and top > 0.0) else 0.0
+    predicted = np.empty((n, m))
+    for i in range(m):
+        for t in range(n):
+            best = own[0, i] * work[t, j + i]
+            for e in range(1, n):
+                v = own[e, i] * work[e * n + t, j + i]
+                if v > best:
+                    best = v
+            predicted[t, i] = best
+    # the Arbiter, Steps 1–4 (as behavior._arbitrate)
+    top_level = 0
+    level = np.empty(m, dtype=np.int64)
+    for i in range(m):
+        best = 0
+        for t in range(1, n):
+            if predicted[t, i] > predicted[best, i]:
+                best = t
+        level[i] = best
+        if best > top_level:
+            top_level = best
+    winner = -1
+    for i in range(m):
+        if level[i] == top_level and (winner < 0 or priorities[i] > priorities[winner]):
+            winner = i
+    coop = np.zeros(m, dtype=np.bool_)
+    for i in range(m):
+        if i == winner:
+            coop[i] = True
+        elif cooperate:
+            d = abs(_pymod(angles[i] - angles[winner] + 180.0, 360.0) - 180.0)
+            coop[i] = d <= limits[winner, i] + 1e-9
+    # Action execution: [B̂] with its own events, the others with deactivating ones
+    executed = np.empty((n, m))
+    ev = np.empty(n)
+    for i in range(m):
+        if coop[i]:
+            for e in range(n):
+                ev[e] = own[e, i]
+        else:
+            hi = predicted[0, i]
+            lo = predicted[0, i]
+            for t in range(1, n):
+                if predicted[t, i] > hi:
+                    hi = predicted[t, i]
+                if predicted[t, i] < lo:
+                    lo = predicted[t, i]
+            ev[0] = hi
+            for e in range(1, n):
+                ev[e] = lo
+        for e in range(n):
+            for t in range(n):
+                work[e * n + t, j + i] = ev[e] * work[e * n + t, j + i]
+        for t in range(n):
+            best = work[t, j + i]
+            for e in range(1, n):
+                if work[e * n + t, j + i] > best:
+                    best = work[e * n + t, j + i]
+            executed[t, i] = best
+    beta = np.empty(m)
+    for i in range(m):
+        den = 1.0
+        if normalize:
+            top = executed[0, i]
+            for t in range(1, n):
+                if executed[t, i] > top:
+                    top = executed[t, i]
+            den = top if top > _TINY else _TINY
+        total = executed[0, i]
+        weighted = executed[0, i] * 0.0
+        for t in range(n):
+            memory[t, j + i] = executed[t, i] / den if normalize else executed[t, i]
+            work[en + n + t, j + i] = memory[t, j + i]
+            if t > 0:
+                total = total + executed[t, i]
+                weighted = weighted + executed[t, i] * levels[t]
+        b = weighted / total if total != 0.0 else 0.0
+        beta[i] = b if (cooperate or i == winner) else 0.0
+    # eq. 4.9 and 4.10 on the rows of Layout.form_left
+    obs = np.ones(a_n)
+    ctl = np.ones(a_n)
+    if n_terms:
+        terms = np.empty((n_terms, a_n))
+        pairs = form_left.shape[0] // n_terms
+        for r in range(n_terms):
+            for a in range(a_n):
+                best = (work[form_left[r], a] * form_matrix[r, a]) * work[form_right[r], a]
+                for p in range(1, pairs):
+                    x = p * n_terms + r
+                    v = (work[form_left[x], a] * form_matrix[x, a]) * work[form_right[x], a]
+                    if v > best:
+                        best = v
+                terms[r, a] = best
+        for a in range(a_n):
+            if any_l:
+                num = terms[0, a]
+                den = terms[1, a]
+                for e in range(1, n):
+                    num = num + terms[2 * e, a]
+                    den = den + terms[2 * e + 1, a]
+                obs[a] = 1 - num / (den if den > _TINY else _TINY)
+            ctl[a] = 1 - terms[n_terms - 1, a]
+    return True, memory, gamma, predicted, executed, beta, coop, winner, obs, ctl
+
+
+_pymod = njit(cache=True)(_pymod)
+kernel = njit(cache=True)(cycle)
