@@ -10,7 +10,7 @@ MATHJAX_NPM ?= mathjax@3.2.2
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
-	$(BIN)/pip install -q -e '.[test,book,lab,dev]'
+	$(BIN)/pip install -q -e '.[test,book,lab,dev,fast]'
 	touch $@
 
 test: $(STAMP)

@@ -7,9 +7,12 @@ Cases (medians of repeated timings; nothing here is asserted by the tests):
 - ``fij_step``: one F_ij step with its unobservable part (eq. 4.6–4.8), N = E = 3:
   the package's general step, the batched engine per automaton, the naive loops;
 - ``decision_cycle``: one Chapter 5 decision cycle (§5.3: M = 3, J = 9, N = 3;
-  prediction, Arbiter, action execution, O and C) by :func:`fdes_theory.behavior.decide`,
-  by the naive baseline (``benchmarks/naive.py``) and by the plain-Python oracle of
-  the tests (``tests/reference.py``);
+  prediction, Arbiter, action execution, O and C) by :func:`fdes_theory.behavior.decide`
+  (the packed path of :mod:`fdes_theory.fastpath`: compiled with numba when installed),
+  by the same packed path in numpy calls, by the previous batched path
+  (``behavior._decide_checked``, decide() before the packed path), by the naive
+  baseline (``benchmarks/naive.py``) and by the plain-Python oracle of the tests
+  (``tests/reference.py``);
 - ``ch7_model``: a Chapter 7-like model built from the core, N = 5 states, six
   feature FDESs per object (Fig. 7.5 structures), several objects;
 - ``batch``: F_ij steps per second of :class:`fdes_theory.batch.BatchFDES`
@@ -40,12 +43,14 @@ for path in (HERE.parent, HERE.parent / "tests", HERE):
 import naive  # noqa: E402  (benchmarks/naive.py)
 import reference  # noqa: E402  (tests/reference.py)
 
+from fdes_theory import fastpath  # noqa: E402
 from fdes_theory.automaton import event_next_states  # noqa: E402
 from fdes_theory.batch import BatchFDES  # noqa: E402
 from fdes_theory.behavior import (  # noqa: E402
     Behavior,
     Modulator,
     SensorFDES,
+    _decide_checked,
     decide,
     initial_state,
     operation_count,
@@ -78,6 +83,42 @@ def _same_decision(d, r) -> None:
     if "observability" in r and d.observability is not None:
         assert np.allclose(d.observability, r["observability"], atol=1e-12)
         assert np.allclose(d.controllability, r["controllability"], atol=1e-12)
+
+
+class _numpy_packed_path:
+    """Within: decide()'s packed path in numpy calls even where numba is installed."""
+
+    def __enter__(self):
+        self.saved = list(fastpath._KERNEL)
+        fastpath._KERNEL[:] = [None]
+
+    def __exit__(self, *exc):
+        fastpath._KERNEL[:] = self.saved
+
+
+def compiled() -> bool:
+    """Whether decide() runs the packed cycle compiled (numba installed, FDES_NUMBA ≠ 0)."""
+    return (fastpath._KERNEL[0] if fastpath._KERNEL else fastpath._load_kernel()) is not None
+
+
+def _numbers(x) -> list:
+    """Every number in a Decision field, flat (None as NaN)."""
+    if x is None:
+        return [np.nan]
+    if hasattr(x, "behaviors"):  # a ModulatorState
+        return _numbers((*x.sensors, x.behaviors))
+    if isinstance(x, tuple | list):
+        return [v for item in x for v in _numbers(item)]
+    return np.ravel(x).astype(float).tolist()
+
+
+def _same_bits(d, other) -> None:
+    """Another path's Decision must be decide()'s to the last bit."""
+    from dataclasses import fields
+
+    for f in fields(d):
+        a, b = (np.array(_numbers(getattr(x, f.name))) for x in (d, other))
+        assert a.tobytes() == b.tobytes(), f.name
 
 
 # --------------------------------------------------------------------------- models
@@ -150,6 +191,14 @@ def bench_decide(mod, readings, angles, *, repeat, number, baselines=("naive",),
     d = decide(mod, state, readings, angles)
     out = {"decide_us": median_us(lambda: decide(mod, state, readings, angles),
                                   repeat=repeat, number=number, stat=stat)}
+    if "previous" in baselines:
+        _same_bits(d, _decide_checked(mod, state, readings, angles))
+        out["previous_us"] = median_us(lambda: _decide_checked(mod, state, readings, angles),
+                                       repeat=repeat, number=number, stat=stat)
+        with _numpy_packed_path():
+            _same_bits(d, decide(mod, state, readings, angles))
+            out["packed_numpy_us"] = median_us(lambda: decide(mod, state, readings, angles),
+                                               repeat=repeat, number=number, stat=stat)
     slow = max(1, number // 20)
     if "naive" in baselines:
         _same_decision(d, naive.decide(mod, state, readings, angles))
@@ -242,7 +291,7 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
     """Every case; the four headline figures first (medians)."""
     rep, num = (3, 20) if quick else (15, 200)
     ch5 = bench_decide(ch5_modulator(), CH5_READINGS, CH5_ANGLES, repeat=rep, number=num,
-                       baselines=("naive", "reference"))
+                       baselines=("naive", "reference", "previous"))
     fij = bench_fij_step(repeat=rep, number=num)
     steps = bench_batch(repeat=3 if quick else 7)
     ch7 = {}
@@ -258,6 +307,10 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
         "batch_fdes_steps_per_s": float(f"{steps:.4g}"),
         "episode_s": None if ep["episode_s"] is None else round(ep["episode_s"], 3),
         "speedup_vs_naive": round(ch5["naive_us"] / ch5["decide_us"], 1),
+        "previous_decision_cycle_us": round(ch5["previous_us"], 2),
+        "speedup_vs_previous": round(ch5["previous_us"] / ch5["decide_us"], 2),
+        "packed_numpy_decision_cycle_us": round(ch5["packed_numpy_us"], 2),
+        "compiled": compiled(),
         "reference_decision_cycle_us": round(ch5["reference_us"], 1),
         "fij_step_general_us": round(fij["general_us"], 2),
         "fij_step_naive_us": round(fij["naive_us"], 1),

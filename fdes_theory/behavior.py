@@ -19,7 +19,10 @@ modulator with ``crisp=True`` and ``cooperate=False``: see :func:`des` and
 (``_decide_general``) follows the figure behaviour by behaviour and sensor by
 sensor, and computes exactly with sympy input. Float input takes a batched
 fast path (``_decide_float``, about ten times quicker): the Modulator stacks
-its constant arrays once, and every F_ij, then every F_i, steps at once.
+its constant arrays once, and every F_ij, then every F_i, steps at once. Float
+modulators whose behaviours have equally many sensors (every model of the
+thesis) take the packed path of :mod:`fdes_theory.fastpath` first, another four
+times quicker with numba installed; all paths give the same numbers.
 """
 
 from __future__ import annotations
@@ -574,6 +577,13 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
         fast = fastpath.decide(modulator, state, readings, angles)
         if fast is not None:
             return fast
+    return _decide_checked(modulator, state, readings, angles)
+
+
+def _decide_checked(modulator, state, readings, angles) -> Decision:
+    """:func:`decide` without the packed path: the full checks, then the batched path
+    (:func:`_decide_float`) or the general one. The benchmarks time it as the previous
+    fast path."""
     floats = _check_inputs(modulator, state, readings)
     angles = _angles(angles, len(modulator.behaviors))
     states = _float_states(modulator, state, readings, floats)
