@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -357,14 +357,26 @@ def _decision(lay: Layout, new, gamma, predicted, winner, coop, executed, beta, 
     """The Decision of a packed cycle; ``new`` is the packed memory, (N, J + M)."""
     n, m, per = lay.n, lay.m, lay.per
     j = m * per
-    sensors = tuple(new[:, i:j:m].T for i in range(m))
-    memory = ModulatorState(sensors, new[:, j:].T)
+    sensors = tuple(new[:, :j].reshape(n, per, m).transpose(2, 1, 0))  # (J_i, N) views
+    memory = _new(ModulatorState, (sensors, new[:, j:].T))
     memory.__dict__["_packed"] = (new, (n, m, per))
-    return Decision(memory, sensors, gamma.T, predicted.T, winner, coop, executed.T, beta,
-                    None if o is None or not lay.behaviors_have_L else o[j:],
-                    None if c is None or not lay.behaviors_have_W else c[j:],
-                    _nones(per, m) if o is None else _per_behavior(list(o[:j]), lay.has_L, m),
-                    _nones(per, m) if c is None else _per_behavior(list(c[:j]), lay.has_W, m))
+    return _new(Decision, (
+        memory, sensors, gamma.T, predicted.T, winner, coop, executed.T, beta,
+        None if o is None or not lay.behaviors_have_L else o[j:],
+        None if c is None or not lay.behaviors_have_W else c[j:],
+        _nones(per, m) if o is None else _per_behavior(list(o), lay.has_L, m, j),
+        _nones(per, m) if c is None else _per_behavior(list(c), lay.has_W, m, j)))
+
+
+_FIELDS = {cls: tuple(f.name for f in fields(cls)) for cls in (Decision, ModulatorState)}
+
+
+def _new(cls, values):
+    """``cls(*values)`` for these frozen dataclasses (no __post_init__), without the
+    per-field ``object.__setattr__`` of a frozen dataclass's __init__."""
+    obj = object.__new__(cls)
+    obj.__dict__.update(zip(_FIELDS[cls], values, strict=True))
+    return obj
 
 
 def _decide_numpy(lay: Layout, modulator, s, flat, angles):
@@ -462,9 +474,10 @@ def _nones(per, m):
     return tuple([None] * per for _ in range(m))
 
 
-def _per_behavior(values, has, m):
-    """Sensor-major ``values`` per behaviour, None where the automaton has no L (or W)."""
+def _per_behavior(values, has, m, j):
+    """The first ``j`` (sensor-major) ``values`` per behaviour, None where the automaton
+    has no L (or W)."""
     if has is True:
-        return tuple(values[i::m] for i in range(m))
-    return tuple([v if h else None for v, h in zip(values[i::m], has[i], strict=True)]
+        return tuple(map(values.__getitem__, [slice(i, j, m) for i in range(m)]))
+    return tuple([v if h else None for v, h in zip(values[i:j:m], has[i], strict=True)]
                  for i in range(m))
