@@ -35,14 +35,21 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
     """One decision cycle on the packed layout (see :class:`fdes_theory.fastpath.Layout`).
 
     Returns ``(ok, memory, gamma, predicted, executed, beta, coop, winner, O, C)``;
-    ``ok`` is False when a membership value falls outside [0, 1] (the caller then
-    takes the other paths, which report it).
+    ``ok`` is False when a state or a membership value falls outside [0, 1] (the
+    caller then takes the other paths, which handle or report it).
     """
     a_n = z.shape[0]
     j = m * per
     e1 = n + 1
     en = n * n
-    size = e1 * a_n
+    segments = edges.shape[0]
+    empty = np.empty((0, 0))
+    fail = (False, empty, empty, empty, empty, np.empty(0), np.zeros(0, dtype=np.bool_), 0,
+            np.empty(0), np.empty(0))
+    for t in range(n):  # states in [0, 1] (NaN fails), else the general path
+        for a in range(a_n):
+            if not (s[t, a] >= 0.0 and s[t, a] <= 1.0):
+                return fail
     # eq. 4.11: f_ij^e(z_ij), np.interp's arithmetic (row E and the F_i's columns: 1)
     poss = np.empty((e1, a_n))
     for e in range(e1):
@@ -51,12 +58,10 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
             for k in range(edges.shape[0]):
                 if edges[k, e, a] <= z[a]:
                     cnt += 1
-            at = (cnt - 1) * size + e * a_n + a
+            at = (e * a_n + a) * segments + cnt - 1
             v = slopes[at] * (z[a] - starts[at]) + heights[at]
             if not (v >= 0.0 and v <= 1.0):
-                empty = np.empty((0, 0))
-                return (False, empty, empty, empty, empty, np.empty(0),
-                        np.zeros(0, dtype=np.bool_), 0, np.empty(0), np.empty(0))
+                return fail
             poss[e, a] = v
     if crisp:  # Remark 1: 1 at the first largest possibility, if any is > 0
         for a in range(j):

@@ -73,11 +73,13 @@ class Layout:
     """(S, E + 1, A): where each segment of f_ij^e starts (−inf first, +inf when unused);
     row E is the constant 1 (as are the F_i's columns), for the products below."""
     slopes: np.ndarray
-    """(S·(E + 1)·A,): the slope of every segment, flat; also ``starts``, ``heights``."""
+    """((E + 1)·A·S,): the slope of every segment, flat (function by function); also
+    ``starts``, ``heights``."""
     starts: np.ndarray
     heights: np.ndarray
     base: np.ndarray
-    """(E + 1, A): flat index of segment 0 of each function, minus (E + 1)·A."""
+    """(E + 1, A): flat index of segment 0 of each function, minus 1 (the count of edges
+    ≤ z is at least 1)."""
     step_poss: np.ndarray
     """Rows of the step products (slot n, event e, state m): the possibility row taken."""
     step_state: np.ndarray
@@ -231,14 +233,14 @@ def _segment_table(mfs, m):
                 table[2, :k + 1, ev, col] = y[0], *y
                 table[0, 1:k, ev, col] = (y[1:] - y[:-1]) / (x[1:] - x[:-1])
     # the caller checked (behavior._piecewise_table) that every slope is finite
-    base = np.arange((e + 1) * a).reshape(e + 1, a) - (e + 1) * a
-    return (edges, *(t.ravel() for t in table), base)
+    base = np.arange((e + 1) * a).reshape(e + 1, a) * s - 1
+    return (edges, *(t.transpose(1, 2, 0).ravel() for t in table), base)
 
 
 def _possibilities(lay: Layout, z):
     """(E + 1, A): f_ij^e(z_ij) for every F_ij, and 1 in row E and for every F_i, as
     np.interp computes it."""
-    at = _add(lay.edges <= z, axis=0) * lay.base.size + lay.base  # flat index of the segment
+    at = _add(lay.edges <= z, axis=0) + lay.base         # flat index of the segment
     return lay.slopes.take(at) * (z - lay.starts.take(at)) + lay.heights.take(at)
 
 
@@ -265,9 +267,9 @@ def _floats(values, k):
     return None
 
 
-def _packed_state(state, lay: Layout):
+def _packed_state(state, lay: Layout, check: bool = True):
     """The (N, A) packed states of ``state``, or None if they are not float states in [0, 1]
-    of this modulator's shapes."""
+    of this modulator's shapes (``check=False``: the range is left to the kernel)."""
     if type(state) is not ModulatorState:
         return None
     n, m, per = lay.n, lay.m, lay.per
@@ -288,7 +290,7 @@ def _packed_state(state, lay: Layout):
         s = np.empty((n, j + m))
         s[:, :j].reshape(n, per, m)[...] = np.stack(sensors).transpose(2, 1, 0)
         s[:, j:] = behaviors.T
-    return s if 0 <= s.min() and s.max() <= 1 else None  # NaN fails too
+    return s if not check or (0 <= s.min() and s.max() <= 1) else None  # NaN fails too
 
 
 def decide(modulator, state, readings, angles) -> Decision | None:
@@ -315,10 +317,10 @@ def decide(modulator, state, readings, angles) -> Decision | None:
     angles = _floats(angles, m)
     if angles is None:
         return None
-    s = _packed_state(state, lay)
+    kernel = _KERNEL[0] if _KERNEL else _load_kernel()
+    s = _packed_state(state, lay, check=kernel is None)
     if s is None:
         return None
-    kernel = _KERNEL[0] if _KERNEL else _load_kernel()
     if kernel is not None:
         return _decide_compiled(kernel, lay, modulator, s, flat, angles)
     return _decide_numpy(lay, modulator, s, flat, angles)
@@ -435,9 +437,11 @@ def _decide_numpy(lay: Layout, modulator, s, flat, angles):
         executed = predicted.copy()
     else:
         p = predicted.T.tolist()
-        ev = own.T.tolist()
-        chosen = [ev[i] if coop[i] else [max(p[i])] + [min(p[i])] * (n - 1) for i in range(m)]
-        np.multiply(np.array(chosen).T[:, None, :], reach, out=reach)
+        chosen = own.copy()
+        for i in range(m):
+            if not coop[i]:
+                chosen[0, i], chosen[1:, i] = max(p[i]), min(p[i])
+        np.multiply(chosen[:, None, :], reach, out=reach)
         executed = _max(reach, axis=0)
     kept = executed / np.maximum(_max(executed, axis=0), _TINY) if modulator.normalize else executed
     beta = []                                               # eq. 4.16, as defuzzify() adds
