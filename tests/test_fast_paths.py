@@ -281,3 +281,14 @@ def test_the_kernel_computes_python_float_modulo(x, y):
 
     r = _pymod(x - y + 180.0, 360.0)
     assert np.float64(r).view(np.int64) == np.float64((x - y + 180.0) % 360.0).view(np.int64)
+
+
+def test_fdes_numba_0_keeps_numpy(monkeypatch):
+    # FDES_NUMBA=0 selects the numpy form even where numba is installed; same numbers.
+    mod = ch5_modulator()
+    z, angles = ((300.0, 600.0, 80.0), (300.0, 600.0, 20.0), (300.0, 80.0, 20.0)), [0.0, 40.0, 90.0]
+    default = decide(mod, initial_state(mod), z, angles)
+    monkeypatch.setattr(fastpath, "_KERNEL", [])
+    monkeypatch.setenv("FDES_NUMBA", "0")
+    assert fastpath._load_kernel() is None
+    assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
