@@ -2,12 +2,15 @@
 
 :func:`~fdes_theory.behavior.decide` is defined behaviour by behaviour and
 sensor by sensor (``behavior._decide_general``). For a float modulator this
-module computes the same numbers, to the last bit, in about forty numpy calls
-on one packed layout of all J + M automata of the modulator (J sensor FDESs
-F_ij, M behaviours F_i, N states and E = N events each), with the automaton
-axis *last*: every maximum and sum of the cycle then runs over a leading axis,
-which numpy does as one element-wise pass over contiguous rows (a short inner
-axis costs several times more per call).
+module computes the same numbers, to the last bit, on one packed layout of all
+J + M automata of the modulator (J sensor FDESs F_ij, M behaviours F_i, N
+states and E = N events each), with the automaton axis *last*: every maximum
+and sum of the cycle then runs over a leading axis, which numpy does as one
+element-wise pass over contiguous rows (a short inner axis costs several times
+more per call), and every product is formed on rows gathered by precomputed
+indices, so that the numpy form takes about forty calls. With numba installed
+(the ``fast`` extra) the same cycle runs as one compiled kernel
+(``fdes_theory._kernel``): the same operations in the same order, in loops.
 
 The rearrangements are exact for possibilities and states in [0, 1]:
 
@@ -155,6 +158,7 @@ def layout(behaviors, stacked: _Stacked | None, delta) -> Layout | None:
 
     edges, slopes, starts, heights, base = _segment_table([f.mfs for f in sensors], m)
     form = _forms(automata, n)
+
     def by_behavior(flags):  # True when all are set (the common case, see _per_behavior)
         return all(flags) or tuple(tuple(flags[jj * m + i] for jj in range(per))
                                    for i in range(m))

@@ -208,7 +208,8 @@ def test_chapter5_cycles_are_bit_identical(path):
     # §5.3's modulator on 60 cycles of readings in the chapter's ranges (obstacle and
     # subgoal-gap distances in mm, angles between behaviours in degrees), all three coordinators.
     rng = np.random.default_rng(5)
-    for mod in (ch5_modulator(), des(ch5_modulator()), arbitration(ch5_modulator())):
+    per_pair = replace(ch5_modulator(), delta=rng.uniform(0, 60, (3, 3)))   # δ as an M×M matrix
+    for mod in (ch5_modulator(), des(ch5_modulator()), arbitration(ch5_modulator()), per_pair):
         state = initial_state(mod)
         for _ in range(60):
             near, gap, a1, a2 = rng.uniform([0, -300, 0, 0], [1500, 1300, 180, 180])
