@@ -229,5 +229,5 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
     return True, memory, gamma, predicted, executed, beta, coop, winner, obs, ctl
 
 
-_pymod = njit(cache=True)(_pymod)
+_pymod = njit(inline="always")(_pymod)  # compiled into the kernel, not loaded apart
 kernel = njit(cache=True)(cycle)
