@@ -293,3 +293,18 @@ def test_fdes_numba_0_keeps_numpy(monkeypatch):
     monkeypatch.setenv("FDES_NUMBA", "0")
     assert fastpath._load_kernel() is None
     assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
+
+
+def test_modulator_and_memory_survive_pickling():
+    # Sweeps send modulators and states to worker processes: a pickled memory is no longer
+    # views of its packed array, so it is packed afresh, with the same numbers.
+    import pickle
+
+    mod = ch5_modulator()
+    z, angles = ((900.0, 50.0, 10.0), (900.0, 50.0, 170.0), (900.0, 10.0, 170.0)), [5.0, 0.0, 3.0]
+    state = decide(mod, initial_state(mod), z, angles).state
+    mod2, state2 = pickle.loads(pickle.dumps((mod, state)))
+    assert mod2._layout is not None
+    assert fastpath._packed_state(state2, mod2._layout) is not None
+    assert state2.behaviors.base is not state2.__dict__["_packed"][0]   # repacked on entry
+    assert bits(decide(mod2, state2, z, angles)) == bits(decide(mod, state, z, angles))
