@@ -144,6 +144,85 @@ def plot_episode(ep, scenario, *, names=None):
     return fig
 
 
+def contact_starts(ep, *, touch_mm: float = 1.0) -> np.ndarray:
+    """Indices of the decision cycles at which the robot comes into contact with something.
+
+    A contact is a cycle whose logged clearance is below ``touch_mm`` after one that was
+    not. The simulator counts collisions at every physics step; the log samples the
+    clearance once a cycle, so a touch that begins and ends within one cycle is missed
+    here (the figure titles give the simulator's count).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> ep = SimpleNamespace(arrays=lambda: {"clearance": np.array([50, 0.0, 0.0, 30, 0.2])})
+    >>> contact_starts(ep).tolist()
+    [1, 4]
+    """
+    c = np.asarray(ep.arrays()["clearance"], dtype=float)
+    touching = c < touch_mm
+    return np.flatnonzero(touching & ~np.concatenate([[False], touching[:-1]]))
+
+
+def plot_methods(episodes, scenario, *, titles=None, weights=None, weight_names=None):
+    """Fig. 3.12–3.16 in one row: each episode's path on the map, then one's weights.
+
+    Parameters
+    ----------
+    episodes
+        Episodes of the same case (one per method), drawn side by side; the cycles at
+        which contact begins (:func:`contact_starts`) are marked with a red cross.
+    scenario
+        Their :class:`~fdes_theory.apps.cases.Case`.
+    titles
+        One title per episode (default: its coordinator's name).
+    weights
+        Index of the episode whose weights β over time fill the last panel (as
+        Fig. 3.16); None: no such panel.
+    weight_names
+        Labels of the weights.
+    """
+    import matplotlib.pyplot as plt
+
+    eps = list(episodes)
+    extra = weights is not None
+    fig, axes = plt.subplots(1, len(eps) + extra, figsize=(3.3 * len(eps) + 4.2 * extra, 4.4),
+                             gridspec_kw={"width_ratios": [1] * len(eps) + [1.6] * extra})
+    axes = np.atleast_1d(axes)
+    for k, (ax, ep) in enumerate(zip(axes, eps, strict=False)):
+        a = ep.arrays()
+        draw_map(scenario.world, ax=ax, known=scenario.known)
+        ax.plot(*ep.route.T, "r.", ms=4)
+        ax.plot(*a["pose"][:, :2].T, "b-", lw=1.0)
+        hits = contact_starts(ep)
+        if hits.size:
+            ax.plot(*a["pose"][hits, :2].T, "x", color="red", ms=7, mew=2, label="contact")
+            ax.legend(fontsize=7, loc="upper left")
+        ax.plot(*scenario.start[:2], "go")
+        ax.plot(*scenario.goal, "r*", ms=10)
+        name = ep.coordinator if titles is None else titles[k]
+        ax.set_title(f"{name}: {'reached' if ep.reached else 'not reached'},\n"
+                     f"{ep.collisions} collisions", fontsize=8)
+        ax.tick_params(labelsize=6)
+        ax.set_xlabel("x (mm)", fontsize=7)
+        ax.set_ylabel("y (mm)" if k == 0 else "", fontsize=7)
+    if extra:
+        ep, b = eps[weights], axes[-1]
+        a = ep.arrays()
+        labels = weight_names or [f"$\\beta_{k + 1}$" for k in range(a["beta"].shape[1])]
+        for k in range(a["beta"].shape[1]):
+            b.plot(a["time_s"], a["beta"][:, k], lw=0.8, label=labels[k])
+        b.set_xlabel("time (s)")
+        b.set_ylabel("weight")
+        b.set_ylim(0, 1)
+        b.set_title(f"weights of {ep.coordinator if titles is None else titles[weights]}",
+                    fontsize=8)
+        b.legend(fontsize=7, loc="upper right", ncol=2)
+    fig.suptitle(f"case {scenario.name}: {scenario.description}", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
 def plot_pull_episode(ep, scenario, *, names=None):
     """Chapter 6: the robot's and the box's paths, and β_1…β_6 over the decision cycles.
 
