@@ -52,7 +52,8 @@ def rows_where(reached, collided, d_tra=None):
     for n, c in enumerate(ch3.CASES, 1):
         for m in ch3.METHOD_NAMES:
             d = (d_tra or {}).get((c, m), 10000.0)
-            runs[(n, m)] = [fake(c, m, reached[(c, m)], collided[(c, m)], d_tra=d)]
+            runs[(n, m)] = [fake(c, m, reached[(c, m)], collided[(c, m)], d_tra=d,
+                                 t_ms=d / 0.15)]   # at 150 mm/s
     return ch3.summary(runs)
 
 
