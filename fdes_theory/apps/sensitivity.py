@@ -25,11 +25,13 @@ from .nav_episode import CH3_CONTROLLERS, Ch3Controller, Ch5Controller, run_epis
 __all__ = ["CH3_VARIATIONS", "VARIATIONS", "ch3_params", "chosen_value", "sensitivity",
            "variant"]
 
-#: One-at-a-time variations of the chosen Chapter 5 values (the middle one is CH5's).
+#: One-at-a-time variations of the chosen Chapter 5 values, CH5's among them; obstacle_mm's
+#: widest is the sonar's whole range (5 m), detect_mm's finite ones a sphere of influence.
 VARIATIONS = {
-    "obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
+    "obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0), (0.0, 5000.0)),
     "subgoal_gap_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
     "overlap": (0.1, 0.2, 0.35),
+    "detect_mm": (1000.0, 2000.0, float("inf")),
 }
 
 #: One-at-a-time variations of the chosen Chapter 3 values (the middle one is CH3_PARAMS's);
@@ -80,7 +82,7 @@ def _check_name(name, variations):
 
 
 def chosen_value(name: str, *, chapter: int = 5):
-    """The value the chapter's parameter set chose for ``name`` (the middle variation).
+    """The value the chapter's parameter set chose for ``name`` (one of its variations).
 
     Examples
     --------
