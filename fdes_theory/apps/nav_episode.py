@@ -55,8 +55,8 @@ class Ch5Controller:
     def _situation(self, est, nearest, second, points, ranges):
         """The schemas and the readings z_ij of one cycle."""
         s = nav.schemas(est, nearest, second, nav.detected(points, est, self.params))
-        d1 = float(np.hypot(*(np.asarray(nearest) - est[:2])))
-        d2 = float(np.hypot(*(np.asarray(second) - est[:2])))
+        d = np.array([nearest, second], dtype=float) - est[:2]
+        d1, d2 = np.hypot(d[:, 0], d[:, 1]).tolist()
         return s, nav.inputs(s, float(ranges.min()), d1, d2)
 
     def decide(self, memory, est, nearest, second, points, ranges):

@@ -76,10 +76,6 @@ def wrap(angle_deg):
     return (np.asarray(angle_deg, dtype=float) + 180.0) % 360.0 - 180.0
 
 
-def _abs_diff(a, b):
-    return float(np.abs(wrap(a - b)))
-
-
 def membership_sets(params: NavParams = CH5):
     """The three base families of Fig. 5.4: f11 (obstacle distance), f12 (D2 − D1), f13 (angle).
 
@@ -142,11 +138,6 @@ class Schemas:
         return np.array([self.go_to_target, self.route_follow, self.avoid_obstacle])
 
 
-def _heading(frm, to):
-    d = np.asarray(to, float) - np.asarray(frm, float)
-    return float(np.degrees(np.arctan2(d[1], d[0])))
-
-
 def schemas(pose, nearest, second, points) -> Schemas:
     """V1, V2, V3 of §5.2 for a robot at ``pose`` = (x, y, θ°) seeing obstacle ``points``.
 
@@ -163,14 +154,16 @@ def schemas(pose, nearest, second, points) -> Schemas:
     (0, 14.0, 89)
     """
     x, y, th = pose
-    v1, v2 = _heading((x, y), second), _heading((x, y), nearest)
+    goals = np.array([second, nearest], dtype=float) - (x, y)
+    v1, v2 = np.degrees(np.arctan2(goals[:, 1], goals[:, 0])).tolist()
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return Schemas(v1, v2, float(wrap(th)))
-    d = np.array([x, y]) - pts
+    d = (x, y) - pts
     r = np.hypot(d[:, 0], d[:, 1])
-    keep = r > 0
-    force = (d[keep] / r[keep, None] ** 3).sum(axis=0)
+    if not r.all():
+        d, r = d[r > 0], r[r > 0]
+    force = (d / r[:, None] ** 3).sum(axis=0)
     away = np.degrees(np.arctan2(force[1], force[0]))
     normals = wrap(np.array([away + 90.0, away - 90.0]))
     v3 = normals[np.argmin(np.abs(wrap(normals - th)))]
@@ -199,8 +192,8 @@ def inputs(s: Schemas, obstacle_mm: float, d1_mm: float, d2_mm: float):
     z11 = z21 = z31 = closest obstacle distance; z12 = z22 = D2 − D1;
     z13 = z32 = |∠V3 − ∠V1|; z23 = z33 = |∠V3 − ∠V2|.
     """
-    z13 = _abs_diff(s.avoid_obstacle, s.go_to_target)
-    z23 = _abs_diff(s.avoid_obstacle, s.route_follow)
+    z13, z23 = np.abs(wrap(np.array([s.avoid_obstacle - s.go_to_target,
+                                     s.avoid_obstacle - s.route_follow]))).tolist()
     gap = float(d2_mm - d1_mm)
     return ((obstacle_mm, gap, z13), (obstacle_mm, gap, z23), (obstacle_mm, z13, z23))
 
