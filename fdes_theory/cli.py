@@ -132,6 +132,18 @@ def _at_least(value, flag: str, least: int) -> None:
         raise FDESError(f"{flag}: expected a whole number >= {least}, got {value}")
 
 
+def _episode_options(args) -> None:
+    """Check an episode command's --plot (never overwritten without --force), --seed and
+    --time-limit."""
+    from pathlib import Path
+
+    if args.plot and Path(args.plot).exists() and not args.force:
+        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
+    _at_least(args.seed, "--seed", 0)
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
+
+
 def _plain(x, exact):
     if x is None:
         return None
@@ -180,14 +192,11 @@ def _summary(doc) -> str:
 
 
 def _nav(args) -> int:
-    from pathlib import Path
 
     from .apps.cases import case
     from .apps.nav_episode import controller, run_episode
 
-    if args.plot and Path(args.plot).exists() and not args.force:
-        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
-    _at_least(args.seed, "--seed", 0)
+    _episode_options(args)
     if args.why is not None and (args.chapter != 5 or args.coordinator == "unmodulated"
                                  or args.why < 0):
         raise FDESError("--why: expected a cycle number >= 0 with a chapter 5 coordinator "
@@ -223,16 +232,11 @@ def _clean(v):
 
 
 def _pull(args) -> int:
-    from pathlib import Path
 
     from .apps.pull_cases import pull_case
     from .apps.pull_episode import run_pull
 
-    if args.plot and Path(args.plot).exists() and not args.force:
-        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
-    _at_least(args.seed, "--seed", 0)
-    if args.time_limit is not None and not args.time_limit > 0:
-        raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
+    _episode_options(args)
     scenario = pull_case(args.case)
     ep = run_pull(scenario, args.method, args.seed, time_limit_s=args.time_limit)
     doc = {k: _clean(v) for k, v in ep.metrics.items()}
@@ -335,15 +339,10 @@ def _bench(args) -> int:
 
 
 def _localize(args) -> int:
-    from pathlib import Path
 
     from .apps import localization as loc
 
-    if args.plot and Path(args.plot).exists() and not args.force:
-        raise FDESError(f"--plot: {args.plot} exists; add --force to overwrite it")
-    _at_least(args.seed, "--seed", 0)
-    if args.time_limit is not None and not args.time_limit > 0:
-        raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
+    _episode_options(args)
     lr = loc.run(args.mode, args.seed, time_limit_s=args.time_limit)
     doc = {k: _clean(v) for k, v in loc.summary(lr).items()}
     doc["fixes_at"] = [[round(f.true[0]), round(f.true[1])] for f in lr.fixes]

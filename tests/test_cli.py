@@ -344,6 +344,8 @@ def test_pull_command_prints_metrics_and_refuses_to_overwrite(tmp_path, capsys):
     (["pull", "--case", 1, "--method", "magic"], "method"),
     (["pull", "--case", 1, "--method", "fdes", "--seed", -1], "seed"),
     (["pull", "--case", 1, "--method", "fdes", "--time-limit", 0], "time-limit"),
+    (["nav", "--chapter", 5, "--case", 1, "--coordinator", "fdes", "--time-limit", -1],
+     "time-limit"),
     (["reproduce", "table-6.2", "--trials", 0, "--json"], "trials"),
 ])
 def test_pull_bad_arguments(argv, pattern, capsys):
