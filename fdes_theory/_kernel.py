@@ -29,6 +29,19 @@ def _pymod(x, y):
     return mod
 
 
+def _crisp(x, n, cols):
+    """In place, each of the first ``cols`` columns of ``x`` (n rows): 1 at its first
+    largest entry if that is > 0, 0 elsewhere (Remark 1, eq. 4.17)."""
+    for a in range(cols):
+        best = 0
+        for e in range(1, n):
+            if x[e, a] > x[best, a]:
+                best = e
+        top = x[best, a]
+        for e in range(n):
+            x[e, a] = 1.0 if (e == best and top > 0.0) else 0.0
+
+
 def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, step_q,
           form_left, form_right, form_matrix, n_terms, any_l, priorities, limits, levels,
           n, m, per, crisp, normalize, mean, cooperate):
@@ -64,14 +77,7 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
                 return fail
             poss[e, a] = v
     if crisp:  # Remark 1: 1 at the first largest possibility, if any is > 0
-        for a in range(j):
-            best = 0
-            for e in range(1, n):
-                if poss[e, a] > poss[best, a]:
-                    best = e
-            top = poss[best, a]
-            for e in range(n):
-                poss[e, a] = 1.0 if (e == best and top > 0.0) else 0.0
+        _crisp(poss, n, j)
     # the work array: ṡ^e (rows e·N + t), s (E·N + t), ṡ (E·N + N + t)
     work = np.empty((en + 2 * n, a_n))
     rows = step_poss.shape[0]
@@ -117,14 +123,7 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
             gamma[e, i] = g / per if mean else g
     own = gamma.copy()
     if crisp:  # eq. 4.17
-        for i in range(m):
-            best = 0
-            for e in range(1, n):
-                if own[e, i] > own[best, i]:
-                    best = e
-            top = own[best, i]
-            for e in range(n):
-                own[e, i] = 1.0 if (e == best and top > 0.0) else 0.0
+        _crisp(own, n, m)
     predicted = np.empty((n, m))
     for i in range(m):
         for t in range(n):
@@ -229,5 +228,6 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
     return True, memory, gamma, predicted, executed, beta, coop, winner, obs, ctl
 
 
-_pymod = njit(inline="always")(_pymod)  # compiled into the kernel, not loaded apart
+_pymod = njit(inline="always")(_pymod)
+_crisp = njit(inline="always")(_crisp)  # compiled into the kernel, not loaded apart
 kernel = njit(cache=True)(cycle)
