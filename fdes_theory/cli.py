@@ -285,7 +285,9 @@ def _degrade(args) -> int:
                                                     scheduler=args.scheduler, label="degrade"))
     rows = summarise(trials)
     if args.json:
-        print(json.dumps({"trials": trials, "rows": rows}))
+        from .sweep import fingerprint  # stored with a study: where its digits hold
+
+        print(json.dumps({"trials": trials, "rows": rows, "fingerprint": fingerprint()}))
     else:
         print("level  coordinator  reached  success_rate  collisions_mean")
         for r in rows:

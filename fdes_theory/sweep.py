@@ -13,6 +13,10 @@ and returns the results in task order, so the result does not depend on
 where or in which order the tasks ran: the same tasks give the same list,
 whatever the number of workers. Progress is shown on stderr.
 
+"The same numbers" holds between machines with the same :func:`fingerprint`:
+numpy runs its transcendental functions in SIMD code chosen by the CPU, and
+those agree with other CPUs' results only to the last bit or so.
+
 Examples
 --------
 >>> sweep(abs, [-3, 1, -2], workers=1, progress=False)
@@ -21,6 +25,8 @@ Examples
 
 from __future__ import annotations
 
+import hashlib
+import math
 import os
 import sys
 import time
@@ -29,9 +35,35 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from .errors import FDESTypeError, FDESValueError, count
 
-__all__ = ["default_workers", "sweep"]
+__all__ = ["default_workers", "fingerprint", "sweep"]
 
 CONNECT_TIMEOUT = "10s"   # how long to wait for a Dask scheduler
+
+
+def fingerprint() -> str:
+    """A digest of this machine's floating point: numpy's and libm's transcendental
+    functions on a fixed sample of inputs.
+
+    Seeded runs give the same numbers to the last digit on machines with the same
+    fingerprint. numpy picks SIMD code by CPU (AVX-512 or not, for example), and the
+    physics engine calls the C library's functions; both may differ elsewhere in the
+    last bit, and a long trajectory then drifts apart in its last digits.
+
+    Examples
+    --------
+    >>> len(fingerprint()), fingerprint() == fingerprint()
+    (16, True)
+    """
+    import numpy as np
+
+    x, y = np.random.default_rng(20061215).uniform(-1e4, 1e4, (2, 2048))
+    small = x / 1e3                                     # [−10, 10]
+    parts = [np.sin(x), np.cos(x), np.sin(small), np.exp(small), np.log(np.abs(y) + 1.0),
+             np.arctan2(y, x), np.hypot(x, y), np.degrees(x), np.radians(x)]
+    libm = [f(v) for v in x[:256].tolist() for f in (math.sin, math.cos, math.atan)]
+    digest = hashlib.sha256(b"".join(p.tobytes() for p in parts))
+    digest.update(np.array(libm).tobytes())
+    return digest.hexdigest()[:16]
 
 
 def default_workers() -> int:

@@ -111,6 +111,9 @@ def test_degrade_command_prints_trials_and_rows(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert len(doc["trials"]) == 2 * 4 and len(doc["rows"]) == 2 * 4
     assert {r["level"] for r in doc["rows"]} == {0.0, 0.5}
+    from fdes_theory.sweep import fingerprint
+
+    assert doc["fingerprint"] == fingerprint()   # where the study's last digits hold
 
 
 @pytest.mark.parametrize("argv, field", [

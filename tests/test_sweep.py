@@ -115,3 +115,40 @@ def test_reproduce_rejects_bad_workers(capsys):
     assert main(["reproduce", "table-5.1", "--workers", "0"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--workers" in err
+
+
+def test_fingerprint_tells_floating_point_apart():
+    # seeded runs agree to the last digit only where numpy's SIMD code and libm agree;
+    # the fingerprint is stable in a process and changes with the CPU features numpy uses
+    import subprocess
+    import sys
+
+    from fdes_theory.sweep import fingerprint
+
+    here = fingerprint()
+    assert here == fingerprint() and len(here) == 16
+    code = "from fdes_theory.sweep import fingerprint; print(fingerprint())"
+    same = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True).stdout.strip()
+    assert same == here
+
+
+def test_fingerprint_changes_when_numpy_gives_up_its_avx512_code():
+    import os
+    import subprocess
+    import sys
+
+    import pytest
+    from numpy._core._multiarray_umath import __cpu_dispatch__
+
+    from fdes_theory.sweep import fingerprint
+
+    off = [f for f in ("X86_V4", "AVX512_ICL", "AVX512_SPR", "AVX512_SKX") if f in __cpu_dispatch__]
+    if "X86_V4" not in off and "AVX512_SKX" not in off:
+        pytest.skip("numpy dispatches no AVX-512 code on this machine")
+    code = "from fdes_theory.sweep import fingerprint; print(fingerprint())"
+    env = dict(os.environ, NPY_DISABLE_CPU_FEATURES=" ".join(off))
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    if run.returncode != 0:
+        pytest.skip(f"numpy refused NPY_DISABLE_CPU_FEATURES={' '.join(off)}")
+    assert run.stdout.strip() != fingerprint()
