@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..behavior import decide
 from ..errors import FDESValueError
 from ..sim.metrics import episode_metrics
 from ..sim.planner import Subgoals
@@ -28,6 +29,7 @@ __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "cont
            "max_time_s", "run_episode", "table_5_1", "table_rows"]
 
 SUBGOAL_RADIUS_MM = 400.0
+_INF = float("inf")
 CH3_CONTROLLERS = {"schema": 1, "unmodulated": 2, "fuzzy": 3}
 
 
@@ -53,18 +55,22 @@ class Ch5Controller:
         return nav.start(self.coord)
 
     def _situation(self, est, nearest, second, points, ranges):
-        """The schemas and the readings z_ij of one cycle."""
-        s = nav.schemas(est, nearest, second, nav.detected(points, est, self.params))
-        d = np.array([nearest, second], dtype=float) - est[:2]
-        d1, d2 = np.hypot(d[:, 0], d[:, 1]).tolist()
-        return s, nav.inputs(s, float(ranges.min()), d1, d2)
+        """The schemas' headings (∠V1, ∠V2, ∠V3) and the readings z_ij of one cycle."""
+        if self.params.detect_mm != _INF:
+            points = nav.detected(points, est, self.params)
+        angles, d1, d2 = nav._situation(est, nearest, second, points)
+        return angles, nav._readings(angles, float(ranges.min()), d1, d2)
 
     def decide(self, memory, est, nearest, second, points, ranges):
-        s, z = self._situation(est, nearest, second, points, ranges)
-        beta, oc, memory, decision = nav.step(self.coord, memory, s, z)
+        angles, z = self._situation(est, nearest, second, points, ranges)
+        if self.coord is None:     # nav.step of unmodulated summation
+            beta, oc, winner = np.ones(3), 1.0, -1
+        else:
+            d = decide(self.coord, memory, z, angles)
+            beta, oc, memory, winner = d.beta, nav._oc(d), d.state, d.winner
         oc = oc if self.modulate else 1.0
-        heading = nav.heading(beta, s) if np.any(beta) else None
-        return heading, oc, memory, beta, (-1 if decision is None else decision.winner)
+        heading = nav._heading(beta, angles) if beta.any() else None
+        return heading, oc, memory, beta, winner
 
     def explain(self, memory, est, nearest, second, points, ranges):
         """Why this cycle's decision (``decide``'s inputs): a
@@ -73,8 +79,8 @@ class Ch5Controller:
             return None
         from ..explain import explain_decision
 
-        s, z = self._situation(est, nearest, second, points, ranges)
-        return explain_decision(self.coord, memory, z, s.angles)
+        angles, z = self._situation(est, nearest, second, points, ranges)
+        return explain_decision(self.coord, memory, z, np.array(angles))
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ implies through eq. 4.18 (0.5 · (1 − λ) = 0.4).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -153,21 +154,46 @@ def schemas(pose, nearest, second, points) -> Schemas:
     >>> round(s.route_follow), round(s.go_to_target, 1), round(abs(s.avoid_obstacle))
     (0, 14.0, 89)
     """
+    return Schemas(*_situation(pose, nearest, second, points)[0])
+
+
+def _situation(pose, nearest, second, points):
+    """:func:`schemas` and the distances to the subgoals: ``((∠V1, ∠V2, ∠V3), D1, D2)``
+    (D1 to ``nearest``, D2 to ``second``), as Python floats.
+
+    Every number is computed as the straightforward form computes it (numpy's
+    ``hypot`` and ``arctan2`` per element, the force's sum over the points by numpy
+    on a C-ordered (K, 2) array), but in one ``hypot`` and one ``arctan2`` call on
+    one array of rows: second − p, nearest − p, the force, p − points (batching
+    is exact: numpy computes each element alone). What is left is plain float
+    arithmetic (``%``, ``abs``, comparisons; np.degrees is ``x·(180/π)`` as
+    math.degrees), the same IEEE operations in Python.
+    """
     x, y, th = pose
-    goals = np.array([second, nearest], dtype=float) - (x, y)
-    v1, v2 = np.degrees(np.arctan2(goals[:, 1], goals[:, 0])).tolist()
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    if len(pts) == 0:
-        return Schemas(v1, v2, float(wrap(th)))
-    d = (x, y) - pts
+    k = len(pts)
+    d = np.empty((k + 3, 2))
+    d[0], d[1], d[2] = second, nearest, 0.0
+    xy = (x, y)
+    np.subtract(d[:2], xy, out=d[:2])
+    np.subtract(xy, pts, out=d[3:])
     r = np.hypot(d[:, 0], d[:, 1])
-    if not r.all():
-        d, r = d[r > 0], r[r > 0]
-    force = (d / r[:, None] ** 3).sum(axis=0)
-    away = np.degrees(np.arctan2(force[1], force[0]))
-    normals = wrap(np.array([away + 90.0, away - 90.0]))
-    v3 = normals[np.argmin(np.abs(wrap(normals - th)))]
-    return Schemas(v1, v2, float(v3))
+    if k:
+        dp, rp = d[3:], r[3:]
+        if not rp.all():
+            dp, rp = dp[rp > 0], rp[rp > 0]
+        d[2] = (dp / rp[:, None] ** 3).sum(axis=0)     # eq. 3.3, pointing away
+    a1, a2, away = np.arctan2(d[:3, 1], d[:3, 0]).tolist()
+    d2, d1 = r[:2].tolist()
+    degrees = math.degrees
+    if not k:
+        v3 = (th + 180.0) % 360.0 - 180.0                # wrap(th)
+    else:   # the two normals to the force, wrapped; the one nearer the heading
+        away = degrees(away)
+        n0, n1 = (away + 90.0 + 180.0) % 360.0 - 180.0, (away - 90.0 + 180.0) % 360.0 - 180.0
+        e0, e1 = abs((n0 - th + 180.0) % 360.0 - 180.0), abs((n1 - th + 180.0) % 360.0 - 180.0)
+        v3 = n1 if e1 < e0 else n0                       # argmin: the first on a tie
+    return (degrees(a1), degrees(a2), float(v3)), d1, d2
 
 
 def detected(points, pose, params: NavParams = CH5) -> np.ndarray:
@@ -192,8 +218,15 @@ def inputs(s: Schemas, obstacle_mm: float, d1_mm: float, d2_mm: float):
     z11 = z21 = z31 = closest obstacle distance; z12 = z22 = D2 − D1;
     z13 = z32 = |∠V3 − ∠V1|; z23 = z33 = |∠V3 − ∠V2|.
     """
-    z13, z23 = np.abs(wrap(np.array([s.avoid_obstacle - s.go_to_target,
-                                     s.avoid_obstacle - s.route_follow]))).tolist()
+    return _readings((s.go_to_target, s.route_follow, s.avoid_obstacle), obstacle_mm, d1_mm, d2_mm)
+
+
+def _readings(angles, obstacle_mm, d1_mm, d2_mm):
+    """:func:`inputs` from the headings (∠V1, ∠V2, ∠V3), in plain float arithmetic
+    (wrap's ``(a + 180) % 360 − 180`` and abs, as numpy does them)."""
+    v1, v2, v3 = (float(a) for a in angles)
+    z13 = abs((v3 - v1 + 180.0) % 360.0 - 180.0)
+    z23 = abs((v3 - v2 + 180.0) % 360.0 - 180.0)
     gap = float(d2_mm - d1_mm)
     return ((obstacle_mm, gap, z13), (obstacle_mm, gap, z23), (obstacle_mm, z13, z23))
 
@@ -209,7 +242,9 @@ def velocity_command(heading_error_deg, oc: float = 1.0, params: NavParams = CH5
     >>> velocity_command(30.0, 0.5)
     (82.5, 15.0, 0.025)
     """
-    omega = oc * params.kappa * float(wrap(heading_error_deg))
+    e = heading_error_deg
+    e = (e + 180.0) % 360.0 - 180.0 if type(e) is float else float(wrap(e))   # wrap, in math
+    omega = oc * params.kappa * e
     v = oc * max(params.v_max_mm_s - abs(omega), 0.0)
     return v, omega, max(oc * params.t_p_s, params.t_p_min_s)
 
@@ -224,8 +259,19 @@ def step(coord, memory, s: Schemas, readings):
     if coord is None:
         return np.ones(3), 1.0, None, None
     d = decide(coord, memory, readings, s.angles)
-    oc = float(np.mean(d.observability) * np.mean(d.controllability))
-    return d.beta, oc, d.state, d
+    return d.beta, _oc(d), d.state, d
+
+
+def _oc(d) -> float:
+    """O_a·C_a of a Decision: the mean O_i times the mean C_i, as np.mean computes them
+    (for three values, ((0 + a0) + a1) + a2 over 3; numpy's sum of so few numbers runs
+    in order from 0), in plain floats."""
+    o, c = d.observability, d.controllability
+    if type(o) is np.ndarray and type(c) is np.ndarray and o.shape == c.shape == (3,):
+        o0, o1, o2 = o.tolist()
+        c0, c1, c2 = c.tolist()
+        return (((0.0 + o0) + o1) + o2) / 3 * ((((0.0 + c0) + c1) + c2) / 3)
+    return float(np.mean(o) * np.mean(c))
 
 
 def heading(beta, s: Schemas) -> float:
@@ -234,3 +280,16 @@ def heading(beta, s: Schemas) -> float:
     z = (np.asarray(beta, float) * np.exp(1j * th)).sum()
     return float(np.degrees(np.angle(z)))
 
+
+def _heading(beta, angles) -> float:
+    """:func:`heading` for β (an array) and the headings (floats), in plain floats but
+    numpy's arctan2: exp(iθ) is (cos θ, sin θ) of the C library (numpy's complex exp
+    calls them; math does too), β_i·exp(iθ_i) is numpy's complex product
+    (β_i cos θ_i − 0·sin θ_i, β_i sin θ_i + 0·cos θ_i), the sum runs in order from 0."""
+    re = im = 0.0
+    cos, sin, radians = math.cos, math.sin, math.radians
+    for b, a in zip(beta.tolist(), angles, strict=True):
+        t = radians(a)
+        c, s = cos(t), sin(t)
+        re, im = re + (b * c - 0.0 * s), im + (b * s + 0.0 * c)
+    return math.degrees(np.arctan2(im, re))
