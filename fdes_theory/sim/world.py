@@ -357,6 +357,22 @@ class Map:
 _CHUNK = 256                    # poses per block in World.clearances (bounds the memory)
 
 
+def _after_step(space):
+    """What pymunk's Space.step does after chipmunk's step: add and remove the objects
+    queued during it, then run (and forget) the post-step callbacks."""
+    space.add(*space._add_later)
+    space._add_later.clear()
+    removed = set()
+    while space._remove_later:
+        to_remove, _ = space._remove_later.popitem()
+        if to_remove not in removed:
+            removed.add(to_remove)
+            space._remove(to_remove)
+    for key in space._post_step_callbacks:
+        space._post_step_callbacks[key](space)
+    space._post_step_callbacks.clear()
+
+
 def _point_distances(px, py, ax, ay, abx, aby, den):
     """``point_segment_distance`` of points (P, N) to segments a–a+ab (P, K), per row:
     (P, N, K). A leading 1 broadcasts (the static segments, the same for every pose)."""
@@ -471,6 +487,7 @@ class World:
         self._add_static(space)
         self._moving = [self._add_moving(space, m) for m in map.moving]
         self._body, self._control = self._add_robot(space, x, y, theta)
+        self._physics = self._physics_step()      # Space.step(dt), see _physics_step
 
         self._steps = 0
         self._collisions = 0
@@ -617,29 +634,27 @@ class World:
             _checks.real(duration_s, "duration_s", low=0, strict_low=True)   # raises
         n = max(1, round(duration / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
-        dt, space, moving = self.dt, self.space, self._moving
-        if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
-            body, control = self._body, self._control
-
-            def get_position(b):
-                return b.position
-
-            def get_angle(b):
-                return b.angle
-
-            def set_velocity(b, vel):
-                b.velocity = vel
-        else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
-            body, control = self._body._body, self._control._body
-            moving = [(b._body, m) for b, m in moving]
-            lib = _CP[1]
-            get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
-            set_velocity = lib.cpBodySetVelocity
-        # scalars through math (the same IEEE functions numpy applies to one number)
-        cos, sin, degrees = math.cos, math.sin, math.degrees
         self._control.angular_velocity = omega
+        if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
+            self._step_public(v, noise)
+            return
+        dt, space, spec = self.dt, self.space, self.robot
+        body, control = self._body._body, self._control._body
+        moving = [(b._body, m) for b, m in self._moving]
+        lib = _CP[1]
+        # the same chipmunk calls as pymunk's properties, without the Vec2d
+        get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+        set_velocity = lib.cpBodySetVelocity
+        physics = self._physics
+        # scalars through math (the same IEEE functions numpy applies to one number);
+        # odometry_increment and compose written out, the same operations in the same order
+        cos, sin, sqrt, degrees, radians = math.cos, math.sin, math.sqrt, math.degrees, math.radians
+        slip = 1.0 + spec.odo_slip
+        sd_t, sd_r = spec.odo_trans_sd_mm_per_m, spec.odo_rot_sd_deg_per_rev
+        bias = spec.odo_heading_bias_deg_per_m
+        ox, oy, oth = self._odometry
         p0, a0 = get_position(body), get_angle(body)
-        for row in noise.tolist():
+        for n_t, n_r in noise.tolist():
             if moving:
                 t_next = (self._steps + 1) * dt
                 for mbody, m in moving:
@@ -647,14 +662,70 @@ class World:
                     set_velocity(mbody, ((tx - q.x) / dt, (ty - q.y) / dt))
             c, s = cos(a0), sin(a0)
             set_velocity(control, (v * c, v * s))
-            space.step(dt)
+            physics(dt)
             self._steps += 1
             p1, a1 = get_position(body), get_angle(body)   # the next step starts here
             dx, dy = p1.x - p0.x, p1.y - p0.y
+            forward, lateral, turn = c * dx + s * dy, -s * dx + c * dy, degrees(a1 - a0)
+            f = slip * forward + sd_t * sqrt(abs(forward) / 1000.0) * n_t
+            t = (slip * turn + sd_r * sqrt(abs(turn) / 360.0) * n_r
+                 + bias * forward / 1000.0)
+            a = radians(oth)
+            co, so = cos(a), sin(a)
+            ox, oy, oth = (ox + (co * f - so * lateral), oy + (so * f + co * lateral),
+                           180.0 - (180.0 - (oth + t)) % 360.0)
+            self._odometry = (ox, oy, oth)
+            p0, a0 = p1, a1
+
+    def _step_public(self, v, noise):  # pragma: no cover - another pymunk layout
+        """step()'s physics steps through pymunk's public properties."""
+        spec, dt, space = self.robot, self.dt, self.space
+        body, control = self._body, self._control
+        p0, a0 = body.position, body.angle
+        for row in noise.tolist():
+            if self._moving:
+                t_next = (self._steps + 1) * dt
+                for mbody, m in self._moving:
+                    (tx, ty), q = m.position_at(t_next), mbody.position
+                    mbody.velocity = ((tx - q.x) / dt, (ty - q.y) / dt)
+            c, s = math.cos(a0), math.sin(a0)
+            control.velocity = (v * c, v * s)
+            space.step(dt)
+            self._steps += 1
+            p1, a1 = body.position, body.angle
+            dx, dy = p1.x - p0.x, p1.y - p0.y
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          degrees(a1 - a0), row)
+                                          math.degrees(a1 - a0), row)
             self._odometry = compose(self._odometry, *measured)
             p0, a0 = p1, a1
+
+    def _physics_step(self):
+        """``Space.step`` as a function of dt: chipmunk's cpSpaceStep called directly, with
+        what Space.step does around it (the space locked during the step, the objects
+        added, removed or called back meanwhile handled after it), or Space.step itself
+        when the space is threaded, has bodies to check, or is not pymunk's layout."""
+        space = self.space
+        if (_CP is None or space.threaded or not all(
+                hasattr(space, a) for a in ("_bodies_to_check", "_locked", "_removed_shapes",
+                                            "_add_later", "_remove_later",
+                                            "_post_step_callbacks", "_space"))):
+            return space.step
+        cp_step, cspace = _CP[1].cpSpaceStep, space._space
+
+        def physics(dt):
+            if space._bodies_to_check:   # new bodies: Space.step checks their masses
+                space.step(dt)
+                return
+            space._locked = True
+            try:
+                cp_step(cspace, dt)
+                space._removed_shapes.clear()
+            finally:
+                space._locked = False
+            if space._add_later or space._remove_later or space._post_step_callbacks:
+                _after_step(space)
+
+        return physics
 
     # -- sensing -------------------------------------------------------------------------
     def sonar(self) -> np.ndarray:
