@@ -638,7 +638,7 @@ class World:
         if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
             self._step_public(v, noise)
             return
-        dt, space, spec = self.dt, self.space, self.robot
+        dt, spec = self.dt, self.robot
         body, control = self._body._body, self._control._body
         moving = [(b._body, m) for b, m in self._moving]
         lib = _CP[1]
