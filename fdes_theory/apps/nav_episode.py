@@ -19,6 +19,7 @@ from ..behavior import decide
 from ..errors import FDESValueError
 from ..sim.metrics import episode_metrics
 from ..sim.planner import Subgoals
+from ..sim.robot import _checked_pose
 from ..sim.world import World
 from . import fuzzy_schemas as fs
 from . import navigation as nav
@@ -176,8 +177,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         if goals.done:
             ep.reached = True
             break
-        ranges = world.sonar()
-        points = world.sonar_points(ranges, est)
+        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry
+        ranges, points = world._sonar(_checked_pose(est))
         if getattr(ctl, "trace", False):  # "why did this behaviour win at cycle k?"
             ep.trace.append(ctl.explain(memory, est, nearest, second, points, ranges))
         heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,

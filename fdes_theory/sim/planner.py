@@ -299,16 +299,19 @@ class Subgoals:
 
     def update(self, position) -> tuple[np.ndarray, np.ndarray]:
         """Discard the subgoals reached from ``position``; return :meth:`current`."""
-        if type(position) is tuple and len(position) == 2 and all(   # World.odometry()[:2]
-                type(v) is float and math.isfinite(v) for v in position):
+        if (type(position) is tuple and len(position) == 2      # World.odometry()[:2]
+                and type(position[0]) is float and type(position[1]) is float
+                and math.isfinite(position[0]) and math.isfinite(position[1])):
             p = np.array(position)
         else:
             p = np.array(_checks.point(position, "position"))
-        rest = self._route[self._next:]
-        hit = np.flatnonzero(np.hypot(*(rest - p).T) <= self.radius_mm)
-        if len(hit):
-            self._next += int(hit[-1]) + 1
-        return self.current()
+        route, k = self._route, self._next
+        near = np.hypot(*(route[k:] - p).T) <= self.radius_mm
+        if near.any():
+            k = self._next = k + int(np.flatnonzero(near)[-1]) + 1
+        last = len(route) - 1               # current(), without its checks
+        k = min(k, last)
+        return route[k].copy(), route[min(k + 1, last)].copy()
 
 
 def thin(route, spacing_mm: float) -> np.ndarray:

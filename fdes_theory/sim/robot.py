@@ -271,7 +271,13 @@ def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np
         out = np.where(dropped, spec.sonar_range_mm, out)
     if spec.dead_sonars:
         out[..., list(spec.dead_sonars)] = spec.sonar_range_mm
-    return np.clip(out, 0.0, spec.sonar_range_mm)
+    return _clip(out, 0.0, spec.sonar_range_mm)
+
+
+try:   # np.clip(a, lo, hi) of a float array calls this ufunc, after a few Python checks
+    from numpy._core.umath import clip as _clip
+except ImportError:  # pragma: no cover - another numpy layout
+    _clip = np.clip
 
 
 def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
@@ -292,16 +298,19 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     return _echo_points(_ray_layout(spec)[0], spec.sonar_range_mm, r, p)
 
 
-def _echo_points(mounts, max_range, r, p) -> np.ndarray:
-    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given."""
+def _echo_points(mounts, max_range, r, p, *, trig=None) -> np.ndarray:
+    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given; ``trig``
+    (2, S): the cosines and sines of the echoes' angles radians(θ + heading), if known."""
     a = math.radians(p[2])                 # _to_world() of the mounts, one axis at a time
     c, s = math.cos(a), math.sin(a)
     mx, my = mounts[:, 0], mounts[:, 1]
-    ang = np.radians(p[2] + mounts[:, 2])
+    if trig is None:
+        ang = np.radians(p[2] + mounts[:, 2])
+        trig = np.cos(ang), np.sin(ang)
     keep = r < max_range
     out = np.empty((len(r), 2))
-    out[:, 0] = (c * mx - s * my + p[0]) + r * np.cos(ang)
-    out[:, 1] = (s * mx + c * my + p[1]) + r * np.sin(ang)
+    out[:, 0] = (c * mx - s * my + p[0]) + r * trig[0]
+    out[:, 1] = (s * mx + c * my + p[1]) + r * trig[1]
     return out[keep]
 
 

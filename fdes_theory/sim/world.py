@@ -498,7 +498,7 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
-        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers)
+        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers, trig)
         m, spread = _ray_layout(robot)
         self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
         # static geometry for clearances(), rows of length 1 that broadcast over poses
@@ -737,20 +737,32 @@ class World:
         start 20 mm inside the body so a robot pressed against a wall (a
         fraction of a mm of overlap) still sees it at range ≈ 0.
         """
+        return self._sonar()[0]
+
+    def _sonar(self, pose=None):
+        """:meth:`sonar`, and with ``pose`` (checked) also :meth:`sonar_points` of its
+        ranges seen from there: ``(ranges, points or None)``. The rays' and the echoes'
+        angles go through one np.radians, one np.cos and one np.sin (each element is
+        computed alone: batching is exact)."""
         spec = self.robot
         x, y, theta = self.pose
-        mx, my, heading, spread, _ = self._ray_layout
+        mx, my, heading, spread, mounts = self._ray_layout
         a = math.radians(theta)
         c, s = math.cos(a), math.sin(a)
-        ang = np.radians((theta + heading) + spread)                    # (S, R)
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
-        starts, ends, d, coef = self._ray_arrays(ang.shape)
+        starts, ends, d, coef = self._ray_arrays((len(mounts), len(spread)))
+        angles, trig = self._rays[4]
+        k = d.shape[1] * d.shape[2]
+        np.add(theta + heading, spread, out=angles[:k].reshape(d.shape[1:]))   # (S, R)
+        if pose is not None:
+            np.add(pose[2], mounts[:, 2], out=angles[k:])      # the echoes: _echo_points
+        np.radians(angles, out=angles)
+        np.cos(angles, out=trig[0])                           # d: trig's first k columns
+        np.sin(angles, out=trig[1])
         # sonar_rays(spec, pose) and the rays' ends, x and y at once, with the same
         # operations: origins c·mx − s·my + x (as c·mx + (−s)·my + x, the same bits) and
         # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction
         coef.ravel()[:] = c, s, -s, c, x, y
-        np.cos(ang, out=d[0])
-        np.sin(ang, out=d[1])
         np.subtract((coef[0] * mx + coef[1] * my) + coef[2], back * d, out=starts)
         np.add(starts, reach * d, out=ends)
         alphas = self._first_hits(starts, ends)
@@ -758,7 +770,11 @@ class World:
         # rays (a ray that hits nothing has alpha = inf)
         true = np.minimum(spec.sonar_range_mm,
                           np.maximum(0.0, alphas * reach - back).min(axis=1))
-        return corrupt_ranges(spec, true, self._rng["sonar"])
+        ranges = corrupt_ranges(spec, true, self._rng["sonar"])
+        if pose is None:
+            return ranges, None
+        return ranges, _echo_points(mounts, spec.sonar_range_mm, ranges, pose,
+                                    trig=trig[:, k:])
 
     def _ray_arrays(self, shape):
         """Work arrays for rays (S, R) = ``shape``: starts, ends and directions, each
@@ -770,10 +786,12 @@ class World:
             return self._rays[2]
         n_s, n_r = shape
         k = n_s * n_r
-        d, coef = np.empty((2, n_s, n_r)), np.empty((3, 2, 1, 1))
+        # the angles of the k rays and the n_s echoes, their cosines (row 0) and sines
+        angles, trig = np.empty(k + n_s), np.empty((2, k + n_s))
+        d, coef = trig[:, :k].reshape(2, n_s, n_r), np.empty((3, 2, 1, 1))
         if _CP is None:
             self._rays = (shape, flt, (np.empty((2, *shape)), np.empty((2, *shape)), d, coef),
-                          None)
+                          None, (angles, trig))
             return self._rays[2]
         ffi = _CP[0]
         ends = ffi.new(f"cpVect[{2 * k}]")                  # k starts, then k ends
@@ -789,7 +807,8 @@ class World:
                       for dtype, field in ((np.uintp, "shape"), (np.float64, "alpha")))
         cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
         rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
-        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays))
+        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays),
+                      (angles, trig))
         return self._rays[2]
 
     def _first_hits(self, starts, ends) -> np.ndarray:
