@@ -434,6 +434,26 @@ def _least_distances(body, segs):
     return np.where(crossing, 0.0, np.minimum(d1, d2))
 
 
+def _least_distances_near(body, segs, x, y, radius):
+    """``_least_distances(body, segs)`` for segments ``segs`` (1, K) shared by every row,
+    computed on the segments that can hold the least distance only.
+
+    Every point of the body lies within ``radius`` of its centre (x, y) (P, 1), so a
+    segment farther than δ + 2·radius from the centre, δ the centre's distance to the
+    nearest segment, is farther from the body than that nearest segment is (1 mm more
+    covers rounding): it can neither cross the body nor hold the least distance, and its
+    start (another segment's end) is as far. The least distance over the other segments
+    is the same number, from the same operations on the same pairs.
+    """
+    ax, ay, _, _, vx, vy, vden = segs
+    near = _point_distances(x, y, ax, ay, vx, vy, vden)[:, 0, :]      # (P, K)
+    rows, cols = np.nonzero(near <= near.min(axis=1, keepdims=True) + (2 * radius + 1.0))
+    pairs = _least_distances(tuple(v[rows] for v in body),             # one row a pair
+                             tuple(v[0, cols, None] for v in segs))
+    first = np.flatnonzero(np.concatenate(([True], rows[1:] != rows[:-1])))
+    return np.minimum.reduceat(pairs, first)      # rows are in order, each at least once
+
+
 class World:
     """A pymunk simulation of one robot in a :class:`Map`.
 
@@ -510,6 +530,7 @@ class World:
         self._static_vertices = vertices[None, :, 0], vertices[None, :, 1]
         hl, hw = robot.length_mm / 2, robot.width_mm / 2     # body_corners' local corners
         self._body_local = np.array([hl, hl, -hl, -hl]), np.array([-hw, hw, hw, -hw])
+        self._body_radius = math.hypot(hl, hw)               # every body point is this near
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -897,7 +918,7 @@ class World:
         lx, ly = self._body_local                     # body_corners: rotate, then shift
         cx, cy = c * lx - s * ly + x, s * lx + c * ly + y
         body = _outline(cx, cy)
-        d = _least_distances(body, self._static_segs)
+        d = _least_distances_near(body, self._static_segs, x, y, self._body_radius)
         vx, vy = self._static_vertices
         inside = _inside(vx, vy, cx, cy).any(axis=1)  # an obstacle vertex in the body
         for ox, oy in self._static_outlines:          # the centre in an obstacle
