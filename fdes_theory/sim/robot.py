@@ -298,19 +298,16 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     return _echo_points(_ray_layout(spec)[0], spec.sonar_range_mm, r, p)
 
 
-def _echo_points(mounts, max_range, r, p, *, trig=None) -> np.ndarray:
-    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given; ``trig``
-    (2, S): the cosines and sines of the echoes' angles radians(θ + heading), if known."""
+def _echo_points(mounts, max_range, r, p) -> np.ndarray:
+    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given."""
     a = math.radians(p[2])                 # _to_world() of the mounts, one axis at a time
     c, s = math.cos(a), math.sin(a)
     mx, my = mounts[:, 0], mounts[:, 1]
-    if trig is None:
-        ang = np.radians(p[2] + mounts[:, 2])
-        trig = np.cos(ang), np.sin(ang)
+    ang = np.radians(p[2] + mounts[:, 2])
     keep = r < max_range
     out = np.empty((len(r), 2))
-    out[:, 0] = (c * mx - s * my + p[0]) + r * trig[0]
-    out[:, 1] = (s * mx + c * my + p[1]) + r * trig[1]
+    out[:, 0] = (c * mx - s * my + p[0]) + r * np.cos(ang)
+    out[:, 1] = (s * mx + c * my + p[1]) + r * np.sin(ang)
     return out[keep]
 
 

@@ -782,9 +782,16 @@ class World:
         np.sin(angles, out=trig[1])
         # sonar_rays(spec, pose) and the rays' ends, x and y at once, with the same
         # operations: origins c·mx − s·my + x (as c·mx + (−s)·my + x, the same bits) and
-        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction
-        coef.ravel()[:] = c, s, -s, c, x, y
-        np.subtract((coef[0] * mx + coef[1] * my) + coef[2], back * d, out=starts)
+        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction.
+        # Rows 2 and 3: the mounts seen from ``pose``, for the echoes (_echo_points).
+        if pose is None:
+            coef.ravel()[:] = c, s, c, s, -s, c, -s, c, x, y, x, y
+        else:
+            e = math.radians(pose[2])
+            ce, se = math.cos(e), math.sin(e)
+            coef.ravel()[:] = c, s, ce, se, -s, c, -se, ce, x, y, pose[0], pose[1]
+        origins = (coef[0] * mx + coef[1] * my) + coef[2]                 # (4, S, 1)
+        np.subtract(origins[:2], back * d, out=starts)
         np.add(starts, reach * d, out=ends)
         alphas = self._first_hits(starts, ends)
         # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its
@@ -794,12 +801,14 @@ class World:
         ranges = corrupt_ranges(spec, true, self._rng["sonar"])
         if pose is None:
             return ranges, None
-        return ranges, _echo_points(mounts, spec.sonar_range_mm, ranges, pose,
-                                    trig=trig[:, k:])
+        # _echo_points: (c·mx − s·my + x) + r·cos(angle), (s·mx + c·my + y) + r·sin(angle)
+        echoes = origins[2:, :, 0] + ranges * trig[:, k:]
+        return ranges, echoes.T[ranges < spec.sonar_range_mm]
 
     def _ray_arrays(self, shape):
         """Work arrays for rays (S, R) = ``shape``: starts, ends and directions, each
-        (2, S, R) with x then y, and the (3, 2, 1, 1) rotation and shift of the mounts.
+        (2, S, R) with x then y, and the (3, 4, 1, 1) rotation and shift of the mounts
+        (rows 2 and 3: seen from another pose).
         The starts and ends are _first_hits' query buffer when chipmunk is called
         directly."""
         flt = self._query_filter
@@ -809,7 +818,7 @@ class World:
         k = n_s * n_r
         # the angles of the k rays and the n_s echoes, their cosines (row 0) and sines
         angles, trig = np.empty(k + n_s), np.empty((2, k + n_s))
-        d, coef = trig[:, :k].reshape(2, n_s, n_r), np.empty((3, 2, 1, 1))
+        d, coef = trig[:, :k].reshape(2, n_s, n_r), np.empty((3, 4, 1, 1))
         if _CP is None:
             self._rays = (shape, flt, (np.empty((2, *shape)), np.empty((2, *shape)), d, coef),
                           None, (angles, trig))
