@@ -41,7 +41,9 @@ state built any other way is packed on entry.
 
 from __future__ import annotations
 
+import functools
 import math
+import operator
 import os
 from dataclasses import dataclass, fields
 
@@ -123,6 +125,22 @@ class Layout:
     limit_array: np.ndarray
     events: np.ndarray
     """(E, 1): 0 … E − 1."""
+
+    @functools.cached_property
+    def kernel_constants(self) -> tuple:
+        """The kernel's arguments after z, s and the angles, up to ``per`` (see
+        :func:`_decide_compiled`)."""
+        return (self.edges, self.slopes, self.starts, self.heights, self.step_poss,
+                self.step_state, self.step_q, self.form_left, self.form_right,
+                self.form_matrix, self.form_terms, self.any_L, self.priority_array,
+                self.limit_array, self.level_array, self.n, self.m, self.per)
+
+    @functools.cached_property
+    def by_behavior(self):
+        """``_per_behavior(values, True, m, J)`` as one call: the first J (sensor-major)
+        values, a list per behaviour."""
+        return operator.itemgetter(*[slice(i, self.m * self.per, self.m)
+                                     for i in range(self.m)])
 
 
 def layout(behaviors, stacked: _Stacked | None, delta) -> Layout | None:
@@ -348,11 +366,8 @@ def _load_kernel():
 def _decide_compiled(kernel, lay: Layout, modulator, s, flat, angles):
     """The cycle in :mod:`fdes_theory._kernel`'s compiled loops."""
     ok, new, gamma, predicted, executed, beta, coop, winner, o, c = kernel(
-        np.array(flat + [0.0] * lay.m), s, np.array(angles), lay.edges, lay.slopes,
-        lay.starts, lay.heights, lay.step_poss, lay.step_state, lay.step_q, lay.form_left,
-        lay.form_right, lay.form_matrix, lay.form_terms, lay.any_L, lay.priority_array,
-        lay.limit_array, lay.level_array, lay.n, lay.m, lay.per, modulator.crisp,
-        modulator.normalize, modulator.combine == "mean", modulator.cooperate)
+        np.array(flat + [0.0] * lay.m), s, np.array(angles), *lay.kernel_constants,
+        modulator.crisp, modulator.normalize, modulator.combine == "mean", modulator.cooperate)
     if not ok:
         return None
     return _decision(lay, new, gamma, predicted, int(winner), coop, executed, beta,
@@ -370,8 +385,8 @@ def _decision(lay: Layout, new, gamma, predicted, winner, coop, executed, beta, 
         memory, sensors, gamma.T, predicted.T, winner, coop, executed.T, beta,
         None if o is None or not lay.behaviors_have_L else o[j:],
         None if c is None or not lay.behaviors_have_W else c[j:],
-        _nones(per, m) if o is None else _per_behavior(list(o), lay.has_L, m, j),
-        _nones(per, m) if c is None else _per_behavior(list(c), lay.has_W, m, j)))
+        _nones(per, m) if o is None else _per_behavior(list(o), lay.has_L, m, j, lay),
+        _nones(per, m) if c is None else _per_behavior(list(c), lay.has_W, m, j, lay)))
 
 
 _FIELDS = {cls: tuple(f.name for f in fields(cls)) for cls in (Decision, ModulatorState)}
@@ -482,10 +497,12 @@ def _nones(per, m):
     return tuple([None] * per for _ in range(m))
 
 
-def _per_behavior(values, has, m, j):
+def _per_behavior(values, has, m, j, lay: Layout | None = None):
     """The first ``j`` (sensor-major) ``values`` per behaviour, None where the automaton
     has no L (or W)."""
     if has is True:
+        if lay is not None and m > 1:
+            return lay.by_behavior(values)
         return tuple(map(values.__getitem__, [slice(i, j, m) for i in range(m)]))
     return tuple([v if h else None for v, h in zip(values[i:j:m], has[i], strict=True)]
                  for i in range(m))
