@@ -22,7 +22,9 @@ Examples
 
 from __future__ import annotations
 
+import collections
 import functools
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -69,6 +71,7 @@ _WALL_THICKNESS_MM = 200.0      # outer walls are boxes just outside the map
 _RAY_BACKOFF_MM = 20.0          # rays start this far inside the body (see World.sonar)
 _EPISODE_GAP_S = 0.1            # a contact episode ends after this long out of contact
 _STREAMS = {"sonar": 0, "odometry": 1}   # fixed spawn keys: one random stream per purpose
+_consume = collections.deque             # deque(iterator, maxlen=0) runs an iterator through
 
 try:  # pymunk's cffi module: World.sonar calls chipmunk's segment query directly
     from pymunk._chipmunk import ffi as _ffi
@@ -836,7 +839,8 @@ class World:
                                  (size * n_r, size))
                       for dtype, field in ((np.uintp, "shape"), (np.float64, "alpha")))
         cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
-        rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
+        cspace = self.space._space        # the argument tuples of the k queries, made once
+        rays = [(cspace, ends[i], ends[k + i], 0.0, cflt, infos + i) for i in range(k)]
         self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays),
                       (angles, trig))
         return self._rays[2]
@@ -862,10 +866,9 @@ class World:
             work[0][...] = starts
         if ends is not work[1]:
             work[1][...] = ends
-        _, hit, alpha, cflt, rays = self._rays[3]
-        query, cspace = _CP[1].cpSpaceSegmentQueryFirst, self.space._space
-        for a, b, info in rays:
-            query(cspace, a, b, 0.0, cflt, info)
+        _, hit, alpha, _, rays = self._rays[3]
+        # every query, run by C iterators (no Python loop): the answers land in the buffer
+        _consume(itertools.starmap(_CP[1].cpSpaceSegmentQueryFirst, rays), maxlen=0)
         return np.where(hit != 0, alpha, np.inf)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
