@@ -658,10 +658,11 @@ class World:
             _checks.real(duration_s, "duration_s", low=0, strict_low=True)   # raises
         n = max(1, round(duration / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
-        self._control.angular_velocity = omega
         if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
+            self._control.angular_velocity = omega
             self._step_public(v, noise)
             return
+        _CP[1].cpBodySetAngularVelocity(self._control._body, omega)   # the property's call
         dt, spec = self.dt, self.robot
         body, control = self._body._body, self._control._body
         moving = [(b._body, m) for b, m in self._moving]
