@@ -10,6 +10,7 @@ trajectory to the last digit.
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 
@@ -141,6 +142,22 @@ class Episode:
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
+@functools.lru_cache(maxsize=16)
+def _cached_route(known):
+    r = planned_route(known)
+    r.flags.writeable = False
+    return r
+
+
+def _planned(known):
+    """``cases.route(known)``: planned once per map (a Map is frozen, the planner a pure
+    function of it), a fresh copy for every episode."""
+    try:
+        return _cached_route(known).copy()
+    except TypeError:  # pragma: no cover - an unhashable map
+        return planned_route(known)
+
+
 def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
                 robot=None, velocity=nav.CH5, route=None, pose=None) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
@@ -165,7 +182,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
     limit = max_time_s() if time_limit_s is None else time_limit_s
-    route = planned_route(scenario.known) if route is None else route
+    route = _planned(scenario.known) if route is None else route
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     goals = Subgoals(route, SUBGOAL_RADIUS_MM)
     memory = ctl.start()
