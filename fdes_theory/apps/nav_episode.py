@@ -10,14 +10,17 @@ trajectory to the last digit.
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..behavior import decide
 from ..errors import FDESValueError
 from ..sim.metrics import episode_metrics
 from ..sim.planner import Subgoals
+from ..sim.robot import _checked_pose
 from ..sim.world import World
 from . import fuzzy_schemas as fs
 from . import navigation as nav
@@ -28,6 +31,7 @@ __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "cont
            "max_time_s", "run_episode", "table_5_1", "table_rows"]
 
 SUBGOAL_RADIUS_MM = 400.0
+_INF = float("inf")
 CH3_CONTROLLERS = {"schema": 1, "unmodulated": 2, "fuzzy": 3}
 
 
@@ -53,18 +57,22 @@ class Ch5Controller:
         return nav.start(self.coord)
 
     def _situation(self, est, nearest, second, points, ranges):
-        """The schemas and the readings z_ij of one cycle."""
-        s = nav.schemas(est, nearest, second, nav.detected(points, est, self.params))
-        d = np.array([nearest, second], dtype=float) - est[:2]
-        d1, d2 = np.hypot(d[:, 0], d[:, 1]).tolist()
-        return s, nav.inputs(s, float(ranges.min()), d1, d2)
+        """The schemas' headings (∠V1, ∠V2, ∠V3) and the readings z_ij of one cycle."""
+        if self.params.detect_mm != _INF:
+            points = nav.detected(points, est, self.params)
+        angles, d1, d2 = nav._situation(est, nearest, second, points)
+        return angles, nav._readings(angles, float(ranges.min()), d1, d2)
 
     def decide(self, memory, est, nearest, second, points, ranges):
-        s, z = self._situation(est, nearest, second, points, ranges)
-        beta, oc, memory, decision = nav.step(self.coord, memory, s, z)
+        angles, z = self._situation(est, nearest, second, points, ranges)
+        if self.coord is None:     # nav.step of unmodulated summation
+            beta, oc, winner = np.ones(3), 1.0, -1
+        else:
+            d = decide(self.coord, memory, z, angles)
+            beta, oc, memory, winner = d.beta, nav._oc(d), d.state, d.winner
         oc = oc if self.modulate else 1.0
-        heading = nav.heading(beta, s) if np.any(beta) else None
-        return heading, oc, memory, beta, (-1 if decision is None else decision.winner)
+        heading = nav._heading(beta, angles) if beta.any() else None
+        return heading, oc, memory, beta, winner
 
     def explain(self, memory, est, nearest, second, points, ranges):
         """Why this cycle's decision (``decide``'s inputs): a
@@ -73,8 +81,8 @@ class Ch5Controller:
             return None
         from ..explain import explain_decision
 
-        s, z = self._situation(est, nearest, second, points, ranges)
-        return explain_decision(self.coord, memory, z, s.angles)
+        angles, z = self._situation(est, nearest, second, points, ranges)
+        return explain_decision(self.coord, memory, z, np.array(angles))
 
 
 @dataclass(frozen=True)
@@ -134,6 +142,22 @@ class Episode:
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
+@functools.lru_cache(maxsize=16)
+def _cached_route(known):
+    r = planned_route(known)
+    r.flags.writeable = False
+    return r
+
+
+def _planned(known):
+    """``cases.route(known)``: planned once per map (a Map is frozen, the planner a pure
+    function of it), a fresh copy for every episode."""
+    try:
+        return _cached_route(known).copy()
+    except TypeError:  # pragma: no cover - an unhashable map
+        return planned_route(known)
+
+
 def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
                 robot=None, velocity=nav.CH5, route=None, pose=None) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
@@ -158,7 +182,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
     limit = max_time_s() if time_limit_s is None else time_limit_s
-    route = planned_route(scenario.known) if route is None else route
+    route = _planned(scenario.known) if route is None else route
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     goals = Subgoals(route, SUBGOAL_RADIUS_MM)
     memory = ctl.start()
@@ -170,8 +194,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         if goals.done:
             ep.reached = True
             break
-        ranges = world.sonar()
-        points = world.sonar_points(ranges, est)
+        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry
+        ranges, points = world._sonar(_checked_pose(est))
         if getattr(ctl, "trace", False):  # "why did this behaviour win at cycle k?"
             ep.trace.append(ctl.explain(memory, est, nearest, second, points, ranges))
         heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,

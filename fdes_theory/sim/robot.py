@@ -271,7 +271,13 @@ def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np
         out = np.where(dropped, spec.sonar_range_mm, out)
     if spec.dead_sonars:
         out[..., list(spec.dead_sonars)] = spec.sonar_range_mm
-    return np.clip(out, 0.0, spec.sonar_range_mm)
+    return _clip(out, 0.0, spec.sonar_range_mm)
+
+
+try:   # np.clip(a, lo, hi) of a float array calls this ufunc, after a few Python checks
+    from numpy._core.umath import clip as _clip
+except ImportError:  # pragma: no cover - another numpy layout
+    _clip = np.clip
 
 
 def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:

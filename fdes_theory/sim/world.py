@@ -22,7 +22,9 @@ Examples
 
 from __future__ import annotations
 
+import collections
 import functools
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -69,6 +71,7 @@ _WALL_THICKNESS_MM = 200.0      # outer walls are boxes just outside the map
 _RAY_BACKOFF_MM = 20.0          # rays start this far inside the body (see World.sonar)
 _EPISODE_GAP_S = 0.1            # a contact episode ends after this long out of contact
 _STREAMS = {"sonar": 0, "odometry": 1}   # fixed spawn keys: one random stream per purpose
+_consume = collections.deque             # deque(iterator, maxlen=0) runs an iterator through
 
 try:  # pymunk's cffi module: World.sonar calls chipmunk's segment query directly
     from pymunk._chipmunk import ffi as _ffi
@@ -357,6 +360,22 @@ class Map:
 _CHUNK = 256                    # poses per block in World.clearances (bounds the memory)
 
 
+def _after_step(space):
+    """What pymunk's Space.step does after chipmunk's step: add and remove the objects
+    queued during it, then run (and forget) the post-step callbacks."""
+    space.add(*space._add_later)
+    space._add_later.clear()
+    removed = set()
+    while space._remove_later:
+        to_remove, _ = space._remove_later.popitem()
+        if to_remove not in removed:
+            removed.add(to_remove)
+            space._remove(to_remove)
+    for key in space._post_step_callbacks:
+        space._post_step_callbacks[key](space)
+    space._post_step_callbacks.clear()
+
+
 def _point_distances(px, py, ax, ay, abx, aby, den):
     """``point_segment_distance`` of points (P, N) to segments a–a+ab (P, K), per row:
     (P, N, K). A leading 1 broadcasts (the static segments, the same for every pose)."""
@@ -418,6 +437,26 @@ def _least_distances(body, segs):
     return np.where(crossing, 0.0, np.minimum(d1, d2))
 
 
+def _least_distances_near(body, segs, x, y, radius):
+    """``_least_distances(body, segs)`` for segments ``segs`` (1, K) shared by every row,
+    computed on the segments that can hold the least distance only.
+
+    Every point of the body lies within ``radius`` of its centre (x, y) (P, 1), so a
+    segment farther than δ + 2·radius from the centre, δ the centre's distance to the
+    nearest segment, is farther from the body than that nearest segment is (1 mm more
+    covers rounding): it can neither cross the body nor hold the least distance, and its
+    start (another segment's end) is as far. The least distance over the other segments
+    is the same number, from the same operations on the same pairs.
+    """
+    ax, ay, _, _, vx, vy, vden = segs
+    near = _point_distances(x, y, ax, ay, vx, vy, vden)[:, 0, :]      # (P, K)
+    rows, cols = np.nonzero(near <= near.min(axis=1, keepdims=True) + (2 * radius + 1.0))
+    pairs = _least_distances(tuple(v[rows] for v in body),             # one row a pair
+                             tuple(v[0, cols, None] for v in segs))
+    first = np.flatnonzero(np.concatenate(([True], rows[1:] != rows[:-1])))
+    return np.minimum.reduceat(pairs, first)      # rows are in order, each at least once
+
+
 class World:
     """A pymunk simulation of one robot in a :class:`Map`.
 
@@ -471,6 +510,7 @@ class World:
         self._add_static(space)
         self._moving = [self._add_moving(space, m) for m in map.moving]
         self._body, self._control = self._add_robot(space, x, y, theta)
+        self._physics = self._physics_step()      # Space.step(dt), see _physics_step
 
         self._steps = 0
         self._collisions = 0
@@ -481,7 +521,7 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
-        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers)
+        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers, trig)
         m, spread = _ray_layout(robot)
         self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
         # static geometry for clearances(), rows of length 1 that broadcast over poses
@@ -493,6 +533,7 @@ class World:
         self._static_vertices = vertices[None, :, 0], vertices[None, :, 1]
         hl, hw = robot.length_mm / 2, robot.width_mm / 2     # body_corners' local corners
         self._body_local = np.array([hl, hl, -hl, -hl]), np.array([-hw, hw, hw, -hw])
+        self._body_radius = math.hypot(hl, hw)               # every body point is this near
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -617,29 +658,28 @@ class World:
             _checks.real(duration_s, "duration_s", low=0, strict_low=True)   # raises
         n = max(1, round(duration / self.dt))
         noise = self._rng["odometry"].standard_normal((n, 2))
-        dt, space, moving = self.dt, self.space, self._moving
         if _CP is None:  # pragma: no cover - another pymunk layout: the public properties
-            body, control = self._body, self._control
-
-            def get_position(b):
-                return b.position
-
-            def get_angle(b):
-                return b.angle
-
-            def set_velocity(b, vel):
-                b.velocity = vel
-        else:            # the same chipmunk calls as pymunk's properties, without the Vec2d
-            body, control = self._body._body, self._control._body
-            moving = [(b._body, m) for b, m in moving]
-            lib = _CP[1]
-            get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
-            set_velocity = lib.cpBodySetVelocity
-        # scalars through math (the same IEEE functions numpy applies to one number)
-        cos, sin, degrees = math.cos, math.sin, math.degrees
-        self._control.angular_velocity = omega
+            self._control.angular_velocity = omega
+            self._step_public(v, noise)
+            return
+        _CP[1].cpBodySetAngularVelocity(self._control._body, omega)   # the property's call
+        dt, spec = self.dt, self.robot
+        body, control = self._body._body, self._control._body
+        moving = [(b._body, m) for b, m in self._moving]
+        lib = _CP[1]
+        # the same chipmunk calls as pymunk's properties, without the Vec2d
+        get_position, get_angle = lib.cpBodyGetPosition, lib.cpBodyGetAngle
+        set_velocity = lib.cpBodySetVelocity
+        physics = self._physics
+        # scalars through math (the same IEEE functions numpy applies to one number);
+        # odometry_increment and compose written out, the same operations in the same order
+        cos, sin, sqrt, degrees, radians = math.cos, math.sin, math.sqrt, math.degrees, math.radians
+        slip = 1.0 + spec.odo_slip
+        sd_t, sd_r = spec.odo_trans_sd_mm_per_m, spec.odo_rot_sd_deg_per_rev
+        bias = spec.odo_heading_bias_deg_per_m
+        ox, oy, oth = self._odometry
         p0, a0 = get_position(body), get_angle(body)
-        for row in noise.tolist():
+        for n_t, n_r in noise.tolist():
             if moving:
                 t_next = (self._steps + 1) * dt
                 for mbody, m in moving:
@@ -647,14 +687,70 @@ class World:
                     set_velocity(mbody, ((tx - q.x) / dt, (ty - q.y) / dt))
             c, s = cos(a0), sin(a0)
             set_velocity(control, (v * c, v * s))
-            space.step(dt)
+            physics(dt)
             self._steps += 1
             p1, a1 = get_position(body), get_angle(body)   # the next step starts here
             dx, dy = p1.x - p0.x, p1.y - p0.y
+            forward, lateral, turn = c * dx + s * dy, -s * dx + c * dy, degrees(a1 - a0)
+            f = slip * forward + sd_t * sqrt(abs(forward) / 1000.0) * n_t
+            t = (slip * turn + sd_r * sqrt(abs(turn) / 360.0) * n_r
+                 + bias * forward / 1000.0)
+            a = radians(oth)
+            co, so = cos(a), sin(a)
+            ox, oy, oth = (ox + (co * f - so * lateral), oy + (so * f + co * lateral),
+                           180.0 - (180.0 - (oth + t)) % 360.0)
+            self._odometry = (ox, oy, oth)
+            p0, a0 = p1, a1
+
+    def _step_public(self, v, noise):  # pragma: no cover - another pymunk layout
+        """step()'s physics steps through pymunk's public properties."""
+        spec, dt, space = self.robot, self.dt, self.space
+        body, control = self._body, self._control
+        p0, a0 = body.position, body.angle
+        for row in noise.tolist():
+            if self._moving:
+                t_next = (self._steps + 1) * dt
+                for mbody, m in self._moving:
+                    (tx, ty), q = m.position_at(t_next), mbody.position
+                    mbody.velocity = ((tx - q.x) / dt, (ty - q.y) / dt)
+            c, s = math.cos(a0), math.sin(a0)
+            control.velocity = (v * c, v * s)
+            space.step(dt)
+            self._steps += 1
+            p1, a1 = body.position, body.angle
+            dx, dy = p1.x - p0.x, p1.y - p0.y
             measured = odometry_increment(spec, c * dx + s * dy, -s * dx + c * dy,
-                                          degrees(a1 - a0), row)
+                                          math.degrees(a1 - a0), row)
             self._odometry = compose(self._odometry, *measured)
             p0, a0 = p1, a1
+
+    def _physics_step(self):
+        """``Space.step`` as a function of dt: chipmunk's cpSpaceStep called directly, with
+        what Space.step does around it (the space locked during the step, the objects
+        added, removed or called back meanwhile handled after it), or Space.step itself
+        when the space is threaded, has bodies to check, or is not pymunk's layout."""
+        space = self.space
+        if (_CP is None or space.threaded or not all(
+                hasattr(space, a) for a in ("_bodies_to_check", "_locked", "_removed_shapes",
+                                            "_add_later", "_remove_later",
+                                            "_post_step_callbacks", "_space"))):
+            return space.step
+        cp_step, cspace = _CP[1].cpSpaceStep, space._space
+
+        def physics(dt):
+            if space._bodies_to_check:   # new bodies: Space.step checks their masses
+                space.step(dt)
+                return
+            space._locked = True
+            try:
+                cp_step(cspace, dt)
+                space._removed_shapes.clear()
+            finally:
+                space._locked = False
+            if space._add_later or space._remove_later or space._post_step_callbacks:
+                _after_step(space)
+
+        return physics
 
     # -- sensing -------------------------------------------------------------------------
     def sonar(self) -> np.ndarray:
@@ -666,32 +762,57 @@ class World:
         start 20 mm inside the body so a robot pressed against a wall (a
         fraction of a mm of overlap) still sees it at range ≈ 0.
         """
+        return self._sonar()[0]
+
+    def _sonar(self, pose=None):
+        """:meth:`sonar`, and with ``pose`` (checked) also :meth:`sonar_points` of its
+        ranges seen from there: ``(ranges, points or None)``. The rays' and the echoes'
+        angles go through one np.radians, one np.cos and one np.sin (each element is
+        computed alone: batching is exact)."""
         spec = self.robot
         x, y, theta = self.pose
-        mx, my, heading, spread, _ = self._ray_layout
+        mx, my, heading, spread, mounts = self._ray_layout
         a = math.radians(theta)
         c, s = math.cos(a), math.sin(a)
-        ang = np.radians((theta + heading) + spread)                    # (S, R)
         back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
-        starts, ends, d, coef = self._ray_arrays(ang.shape)
+        starts, ends, d, coef = self._ray_arrays((len(mounts), len(spread)))
+        angles, trig = self._rays[4]
+        k = d.shape[1] * d.shape[2]
+        np.add(theta + heading, spread, out=angles[:k].reshape(d.shape[1:]))   # (S, R)
+        if pose is not None:
+            np.add(pose[2], mounts[:, 2], out=angles[k:])      # the echoes: _echo_points
+        np.radians(angles, out=angles)
+        np.cos(angles, out=trig[0])                           # d: trig's first k columns
+        np.sin(angles, out=trig[1])
         # sonar_rays(spec, pose) and the rays' ends, x and y at once, with the same
         # operations: origins c·mx − s·my + x (as c·mx + (−s)·my + x, the same bits) and
-        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction
-        coef.ravel()[:] = c, s, -s, c, x, y
-        np.cos(ang, out=d[0])
-        np.sin(ang, out=d[1])
-        np.subtract((coef[0] * mx + coef[1] * my) + coef[2], back * d, out=starts)
+        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction.
+        # Rows 2 and 3: the mounts seen from ``pose``, for the echoes (_echo_points).
+        if pose is None:
+            coef.ravel()[:] = c, s, c, s, -s, c, -s, c, x, y, x, y
+        else:
+            e = math.radians(pose[2])
+            ce, se = math.cos(e), math.sin(e)
+            coef.ravel()[:] = c, s, ce, se, -s, c, -se, ce, x, y, pose[0], pose[1]
+        origins = (coef[0] * mx + coef[1] * my) + coef[2]                 # (4, S, 1)
+        np.subtract(origins[:2], back * d, out=starts)
         np.add(starts, reach * d, out=ends)
         alphas = self._first_hits(starts, ends)
         # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its
         # rays (a ray that hits nothing has alpha = inf)
         true = np.minimum(spec.sonar_range_mm,
                           np.maximum(0.0, alphas * reach - back).min(axis=1))
-        return corrupt_ranges(spec, true, self._rng["sonar"])
+        ranges = corrupt_ranges(spec, true, self._rng["sonar"])
+        if pose is None:
+            return ranges, None
+        # _echo_points: (c·mx − s·my + x) + r·cos(angle), (s·mx + c·my + y) + r·sin(angle)
+        echoes = origins[2:, :, 0] + ranges * trig[:, k:]
+        return ranges, echoes.T[ranges < spec.sonar_range_mm]
 
     def _ray_arrays(self, shape):
         """Work arrays for rays (S, R) = ``shape``: starts, ends and directions, each
-        (2, S, R) with x then y, and the (3, 2, 1, 1) rotation and shift of the mounts.
+        (2, S, R) with x then y, and the (3, 4, 1, 1) rotation and shift of the mounts
+        (rows 2 and 3: seen from another pose).
         The starts and ends are _first_hits' query buffer when chipmunk is called
         directly."""
         flt = self._query_filter
@@ -699,10 +820,12 @@ class World:
             return self._rays[2]
         n_s, n_r = shape
         k = n_s * n_r
-        d, coef = np.empty((2, n_s, n_r)), np.empty((3, 2, 1, 1))
+        # the angles of the k rays and the n_s echoes, their cosines (row 0) and sines
+        angles, trig = np.empty(k + n_s), np.empty((2, k + n_s))
+        d, coef = trig[:, :k].reshape(2, n_s, n_r), np.empty((3, 4, 1, 1))
         if _CP is None:
             self._rays = (shape, flt, (np.empty((2, *shape)), np.empty((2, *shape)), d, coef),
-                          None)
+                          None, (angles, trig))
             return self._rays[2]
         ffi = _CP[0]
         ends = ffi.new(f"cpVect[{2 * k}]")                  # k starts, then k ends
@@ -717,8 +840,10 @@ class World:
                                  (size * n_r, size))
                       for dtype, field in ((np.uintp, "shape"), (np.float64, "alpha")))
         cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
-        rays = [(ends[i], ends[k + i], infos + i) for i in range(k)]
-        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays))
+        cspace = self.space._space        # the argument tuples of the k queries, made once
+        rays = [(cspace, ends[i], ends[k + i], 0.0, cflt, infos + i) for i in range(k)]
+        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays),
+                      (angles, trig))
         return self._rays[2]
 
     def _first_hits(self, starts, ends) -> np.ndarray:
@@ -742,10 +867,9 @@ class World:
             work[0][...] = starts
         if ends is not work[1]:
             work[1][...] = ends
-        _, hit, alpha, cflt, rays = self._rays[3]
-        query, cspace = _CP[1].cpSpaceSegmentQueryFirst, self.space._space
-        for a, b, info in rays:
-            query(cspace, a, b, 0.0, cflt, info)
+        _, hit, alpha, _, rays = self._rays[3]
+        # every query, run by C iterators (no Python loop): the answers land in the buffer
+        _consume(itertools.starmap(_CP[1].cpSpaceSegmentQueryFirst, rays), maxlen=0)
         return np.where(hit != 0, alpha, np.inf)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
@@ -807,7 +931,7 @@ class World:
         lx, ly = self._body_local                     # body_corners: rotate, then shift
         cx, cy = c * lx - s * ly + x, s * lx + c * ly + y
         body = _outline(cx, cy)
-        d = _least_distances(body, self._static_segs)
+        d = _least_distances_near(body, self._static_segs, x, y, self._body_radius)
         vx, vy = self._static_vertices
         inside = _inside(vx, vy, cx, cy).any(axis=1)  # an obstacle vertex in the body
         for ox, oy in self._static_outlines:          # the centre in an obstacle
