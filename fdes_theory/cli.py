@@ -144,6 +144,15 @@ def _episode_options(args) -> None:
         raise FDESError(f"--time-limit: expected a number of seconds > 0, got {args.time_limit}")
 
 
+def _print_doc(doc: dict, as_json: bool, *, width: int) -> int:
+    """Print a command's result: one JSON object, or one aligned ``key value`` line each."""
+    if as_json:
+        print(json.dumps(doc))
+    else:
+        print("\n".join(f"{k:<{width}} {v}" for k, v in doc.items()))
+    return 0
+
+
 def _plain(x, exact):
     if x is None:
         return None
@@ -218,11 +227,7 @@ def _nav(args) -> int:
 
         fig = plot_episode(ep, scenario)
         fig.savefig(args.plot, dpi=100)
-    if args.json:
-        print(json.dumps(doc))
-    else:
-        print("\n".join(f"{k:<12} {v}" for k, v in doc.items()))
-    return 0
+    return _print_doc(doc, args.json, width=12)
 
 
 def _clean(v):
@@ -244,11 +249,7 @@ def _pull(args) -> int:
         from .plotting import plot_pull_episode
 
         plot_pull_episode(ep, scenario).savefig(args.plot, dpi=100)
-    if args.json:
-        print(json.dumps(doc))
-    else:
-        print("\n".join(f"{k:<20} {v}" for k, v in doc.items()))
-    return 0
+    return _print_doc(doc, args.json, width=20)
 
 
 def _reproduce(args) -> int:
@@ -333,15 +334,10 @@ def _benchmarks():
 
 def _bench(args) -> int:
     doc = _benchmarks().run_all(quick=args.quick)
-    if args.json:
-        print(json.dumps(doc))
-    else:
-        print("\n".join(f"{k:<28} {v}" for k, v in doc.items()))
-    return 0
+    return _print_doc(doc, args.json, width=28)
 
 
 def _localize(args) -> int:
-
     from .apps import localization as loc
 
     _episode_options(args)
@@ -352,11 +348,7 @@ def _localize(args) -> int:
         from .plotting import plot_localization
 
         plot_localization(lr, loc.floor_case()).figure.savefig(args.plot, dpi=100)
-    if args.json:
-        print(json.dumps(doc))
-    else:
-        print("\n".join(f"{k:<28} {v}" for k, v in doc.items()))
-    return 0
+    return _print_doc(doc, args.json, width=28)
 
 
 def main(argv=None) -> int:
