@@ -7,7 +7,8 @@ An exercise ``NAME`` is three files under ``exercises/``:
 - ``solutions/NAME.md``: the reference solution, the same notebook answered;
 - ``checks/NAME.py``: a function ``checks(ns)`` that takes the notebook's
   namespace (a dict of its variables) and returns a list of :class:`Result`,
-  built with :func:`expect_close`, :func:`expect_equal` and :func:`expect`.
+  built with :func:`expect_close`, :func:`expect_equal` and :func:`expect`
+  (:func:`expect_instance` first, where an answer must be an object of some type).
 
 The commands (``make check EX=NAME`` and ``make exercises`` call them)::
 
@@ -51,7 +52,8 @@ import numpy as np
 from .errors import FDESValueError
 
 __all__ = ["Result", "execute_in_process", "execute_notebook", "exercise_names", "expect",
-           "expect_close", "expect_equal", "report", "run_checks", "student_edition"]
+           "expect_close", "expect_equal", "expect_instance", "report", "run_checks",
+           "student_edition"]
 
 _MARK = "<<FDES-CHECKS>>"
 
@@ -127,6 +129,22 @@ def expect_equal(ns, name, expected, *, hint="") -> Result:
 def expect(name, ok, *, passed, failed, hint="") -> Result:
     """A check of any condition: ``passed`` or ``failed`` (plus the hint) is the feedback."""
     return Result(name, bool(ok), passed if ok else failed + _hint(hint))
+
+
+def expect_instance(ns, name, kind, what: str) -> Result | None:
+    """A failing Result unless ``ns[name]`` is a ``kind`` (described to the student as
+    ``what``); None when it is, so the checks can go on.
+
+    >>> print(expect_instance({"g": ...}, "g", dict, "a dict").message)
+    `g` must be a dict; it is not answered yet.
+    >>> expect_instance({"g": {}}, "g", dict, "a dict") is None
+    True
+    """
+    value = ns.get(name, ...)
+    if isinstance(value, kind):
+        return None
+    got = "not answered yet" if value is ... else f"a {type(value).__name__}"
+    return expect(name, False, passed="", failed=f"`{name}` must be {what}; it is {got}.")
 
 
 def _root(root) -> Path:

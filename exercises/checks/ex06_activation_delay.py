@@ -2,17 +2,17 @@
 
 import networkx as nx
 
-from fdes_theory.classroom import expect, expect_equal
+from fdes_theory.classroom import expect, expect_equal, expect_instance
 from fdes_theory.errors import FDESError
 from fdes_theory.structure import patterns, response_delays, satisfies_assumption4
 
 
 def checks(ns):
-    g = ns.get("g", ...)
-    if g is ... or not isinstance(g, nx.MultiDiGraph):
-        got = "not answered yet" if g is ... else f"a {type(g).__name__}"
-        return [expect("g", False, passed="", failed=f"`g` must be a structure (a networkx "
-                       f"MultiDiGraph from from_edges or reach_structure); it is {got}.")]
+    wrong = expect_instance(ns, "g", nx.MultiDiGraph, "a structure (a networkx MultiDiGraph "
+                            "from from_edges or reach_structure)")
+    if wrong:
+        return [wrong]
+    g = ns["g"]
     try:
         shape = patterns(g).shape
         delays = response_delays(g)

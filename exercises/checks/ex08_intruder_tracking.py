@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 
 from fdes_theory.behavior import Behavior, Modulator, decide, initial_state
-from fdes_theory.classroom import expect, expect_equal
+from fdes_theory.classroom import expect, expect_equal, expect_instance
 from fdes_theory.structure import from_patterns, reach_structure, response_delays
 
 READINGS = [5000.0] * 6 + [300.0] * 6 + [5000.0] * 6
@@ -27,11 +27,10 @@ def _cycles(beta):
 
 
 def checks(ns):
-    b = ns.get("intruder", ...)
-    if not isinstance(b, Behavior):
-        got = "not answered yet" if b is ... else f"a {type(b).__name__}"
-        return [expect("intruder", False, passed="", failed=f"`intruder` must be a Behavior; "
-                       f"it is {got}.")]
+    wrong = expect_instance(ns, "intruder", Behavior, "a Behavior")
+    if wrong:
+        return [wrong]
+    b = ns["intruder"]
     out = [expect("shape", b.n_states == 5 and len(b.sensors) == 1,
                   passed="5 states, one sensor FDES: correct.",
                   failed=f"expected 5 states and one sensor, got {b.n_states} states and "

@@ -4,7 +4,7 @@ import dataclasses
 import math
 
 from fdes_theory.apps.nav_episode import run
-from fdes_theory.classroom import expect, expect_close, expect_equal
+from fdes_theory.classroom import expect, expect_close, expect_equal, expect_instance
 from fdes_theory.sim.robot import RobotSpec
 
 KEYS = [(c, lv) for c in ("des", "fdes") for lv in ("quiet", "noisy")]
@@ -12,11 +12,10 @@ NOISY = dataclasses.replace(RobotSpec(), range_sd_mm=100.0, spurious_prob=0.05)
 
 
 def checks(ns):
-    res = ns.get("results", ...)
-    if not isinstance(res, dict):
-        got = "not answered yet" if res is ... else f"a {type(res).__name__}"
-        return [expect("results", False, passed="", failed=f"`results` must be a dict; it is "
-                       f"{got}.")]
+    wrong = expect_instance(ns, "results", dict, "a dict")
+    if wrong:
+        return [wrong]
+    res = ns["results"]
     missing = [k for k in KEYS if k not in res]
     out = [expect("keys", not missing, passed="results has the four (coordinator, level) keys.",
                   failed=f"results lacks the keys {missing}.",
