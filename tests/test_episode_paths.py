@@ -57,8 +57,9 @@ def test_heading_and_oc_in_floats():
     for _ in range(2000):
         beta = rng.uniform(0, 1, 3) * (rng.random(3) < 0.8)
         angles = tuple(rng.uniform(-180, 180, 3).tolist())
-        if beta.any():
-            assert nav._heading(beta, angles) == nav.heading(beta, nav.Schemas(*angles))
+        if beta.any():  # eq. 5.1 in numpy's complex numbers
+            z = (beta * np.exp(1j * np.radians(angles))).sum()
+            assert nav.heading(beta, nav.Schemas(*angles)) == float(np.degrees(np.angle(z)))
         o, c = rng.uniform(0, 1, (2, 3))
 
         class D:  # the two fields _oc reads
@@ -66,7 +67,9 @@ def test_heading_and_oc_in_floats():
 
         assert nav._oc(D) == float(np.mean(o) * np.mean(c))
         e = float(rng.uniform(-720, 720))
-        assert nav.velocity_command(e, 0.7) == nav.velocity_command(np.float64(e), 0.7)
+        omega = 0.7 * nav.CH5.kappa * float(nav.wrap(np.float64(e)))   # wrap() in numpy
+        assert nav.velocity_command(e, 0.7)[1] == omega
+        assert nav.velocity_command(np.float64(e), 0.7)[1] == omega
 
 
 def test_sonar_with_points_is_sonar_then_sonar_points():

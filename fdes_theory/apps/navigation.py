@@ -242,8 +242,7 @@ def velocity_command(heading_error_deg, oc: float = 1.0, params: NavParams = CH5
     >>> velocity_command(30.0, 0.5)
     (82.5, 15.0, 0.025)
     """
-    e = heading_error_deg
-    e = (e + 180.0) % 360.0 - 180.0 if type(e) is float else float(wrap(e))   # wrap, in math
+    e = (float(heading_error_deg) + 180.0) % 360.0 - 180.0   # wrap(), in Python's float %
     omega = oc * params.kappa * e
     v = oc * max(params.v_max_mm_s - abs(omega), 0.0)
     return v, omega, max(oc * params.t_p_s, params.t_p_min_s)
@@ -275,17 +274,22 @@ def _oc(d) -> float:
 
 
 def heading(beta, s: Schemas) -> float:
-    """∠V of eq. 5.1, V = Σ β_i V_i with unit vectors V_i, in degrees."""
-    th = np.radians(s.angles)
-    z = (np.asarray(beta, float) * np.exp(1j * th)).sum()
-    return float(np.degrees(np.angle(z)))
+    """∠V of eq. 5.1, V = Σ β_i V_i with unit vectors V_i, in degrees.
+
+    Examples
+    --------
+    >>> heading([1.0, 1.0, 0.0], Schemas(0.0, 90.0, 180.0))
+    45.0
+    """
+    return _heading(np.asarray(beta, dtype=float), s.angles.tolist())
 
 
 def _heading(beta, angles) -> float:
     """:func:`heading` for β (an array) and the headings (floats), in plain floats but
-    numpy's arctan2: exp(iθ) is (cos θ, sin θ) of the C library (numpy's complex exp
-    calls them; math does too), β_i·exp(iθ_i) is numpy's complex product
-    (β_i cos θ_i − 0·sin θ_i, β_i sin θ_i + 0·cos θ_i), the sum runs in order from 0."""
+    numpy's arctan2. It gives numpy's complex form's numbers, ∠Σ β_i·exp(iθ_i):
+    exp(iθ) is (cos θ, sin θ) of the C library (numpy's complex exp calls them; math
+    does too), β_i·exp(iθ_i) is numpy's complex product (β_i cos θ_i − 0·sin θ_i,
+    β_i sin θ_i + 0·cos θ_i), and the sum runs in order from 0."""
     re = im = 0.0
     cos, sin, radians = math.cos, math.sin, math.radians
     for b, a in zip(beta.tolist(), angles, strict=True):
