@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..behavior import decide
 from ..errors import FDESValueError
 from ..sim.metrics import episode_metrics
 from ..sim.planner import Subgoals
@@ -65,11 +64,8 @@ class Ch5Controller:
 
     def decide(self, memory, est, nearest, second, points, ranges):
         angles, z = self._situation(est, nearest, second, points, ranges)
-        if self.coord is None:     # nav.step of unmodulated summation
-            beta, oc, winner = np.ones(3), 1.0, -1
-        else:
-            d = decide(self.coord, memory, z, angles)
-            beta, oc, memory, winner = d.beta, nav._oc(d), d.state, d.winner
+        beta, oc, memory, d = nav.step(self.coord, memory, angles, z)
+        winner = -1 if d is None else d.winner
         oc = oc if self.modulate else 1.0
         heading = nav._heading(beta, angles) if beta.any() else None
         return heading, oc, memory, beta, winner

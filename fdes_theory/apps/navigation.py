@@ -253,11 +253,12 @@ def start(coord):
     return None if coord is None else initial_state(coord)
 
 
-def step(coord, memory, s: Schemas, readings):
-    """One decision: (β, O_a·C_a, new memory, Decision or None)."""
+def step(coord, memory, angles, readings):
+    """One decision on the schemas' headings ``angles`` (∠V1, ∠V2, ∠V3) and the readings
+    z_ij: (β, O_a·C_a, new memory, Decision or None)."""
     if coord is None:
         return np.ones(3), 1.0, None, None
-    d = decide(coord, memory, readings, s.angles)
+    d = decide(coord, memory, readings, angles)
     return d.beta, _oc(d), d.state, d
 
 
