@@ -20,7 +20,7 @@ from ..membership import partition
 from . import fuzzy_schemas as fs
 from . import navigation as nav
 from .cases import case
-from .nav_episode import CH3_CONTROLLERS, Ch3Controller, Ch5Controller, run_episode
+from .nav_episode import Ch3Controller, Ch5Controller, controller, run_episode
 
 __all__ = ["CH3_VARIATIONS", "VARIATIONS", "ch3_params", "chosen_value", "sensitivity",
            "variant"]
@@ -159,11 +159,8 @@ def sensitivity(*, chapter: int = 5, cases=None, seeds=(0,), coordinator: str | 
     (9, True, ['D_tra_mm', 'case', 'chosen'])
     """
     variations = _chapter(chapter)
-    names = CH3_CONTROLLERS if chapter == 3 else nav.COORDINATORS
     coordinator = ("fuzzy" if chapter == 3 else "fdes") if coordinator is None else coordinator
-    if coordinator not in names:
-        raise FDESValueError(f"coordinator: chapter {chapter} has {', '.join(names)}; "
-                             f"got {coordinator!r}")
+    controller(chapter, coordinator)  # validates the name before anything runs
     cases = ((1, 2, 3, 4) if chapter == 3 else (1, 2, 3)) if cases is None else tuple(cases)
     for n in cases:
         case(chapter, n)  # validates the case number before anything runs
