@@ -51,7 +51,7 @@ from ..errors import FDESTypeError, FDESValueError
 from ..sim import _checks
 from ..sim.geometry import points_in_polygon, wrap_deg
 from ..sim.planner import Subgoals, plan, thin
-from ..sim.robot import RobotSpec
+from ..sim.robot import RobotSpec, _ray_layout
 from ..sim.world import Map, World, box
 from .cases import Case
 from .nav_episode import Ch5Controller, Episode, run_episode
@@ -344,13 +344,6 @@ def distance_field(map: Map, *, pixel_mm: float = 20.0) -> DistanceField:
     return DistanceField(np.maximum(d - px / 2, 0.0), px)
 
 
-def _ray_table(spec: RobotSpec):
-    m = np.asarray(spec.sonar_mounts, dtype=float)
-    spread = (np.linspace(-1, 1, spec.rays_per_beam) if spec.rays_per_beam > 1
-              else np.zeros(1)) * spec.beam_half_width_deg
-    return m, spread
-
-
 def predicted_ranges(field: DistanceField, spec: RobotSpec, poses, *, steps: int = 48):
     """The sonar ranges (P, S) the known map predicts at each of ``poses`` (P, 3).
 
@@ -372,7 +365,7 @@ def predicted_ranges(field: DistanceField, spec: RobotSpec, poses, *, steps: int
     ((1, 16), True)
     """
     p = _checks.array(poses, "poses", (None, 3))
-    m, spread = _ray_table(spec)
+    m, spread = _ray_layout(spec)  # the simulated sonar's mounts and ray offsets
     th = np.radians(p[:, 2])[:, None]
     c, s = np.cos(th), np.sin(th)
     ox = p[:, 0, None] + c * m[None, :, 0] - s * m[None, :, 1]        # (P, S)
