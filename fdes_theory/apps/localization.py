@@ -460,6 +460,20 @@ class Fix:
     travelled_mm: float           # odometry path length since the start
 
 
+class _PathLength:
+    """The odometry's path length so far, summed over the poses it is given."""
+
+    def __init__(self):
+        self.mm, self._prev = 0.0, None
+
+    def to(self, odo) -> float:
+        """The length after moving to ``odo`` (x, y, θ)."""
+        if self._prev is not None:
+            self.mm += float(np.hypot(odo[0] - self._prev[0], odo[1] - self._prev[1]))
+        self._prev = odo
+        return self.mm
+
+
 class Localizer:
     """The pose hook of §5.8 for :func:`~fdes_theory.apps.nav_episode.run_episode`.
 
@@ -479,14 +493,12 @@ class Localizer:
         self.log: list[tuple] = []            # (time, odometry pose, error) every cycle
         self._remaining = None
         self._last = None                     # odometry position at the last fix
-        self._travelled, self._prev = 0.0, None
+        self._path = _PathLength()
 
     def __call__(self, world: World, goals: Subgoals) -> tuple:
         odo = world.odometry()
         goals.radius_mm = self.radius_mm
-        if self._prev is not None:
-            self._travelled += float(np.hypot(odo[0] - self._prev[0], odo[1] - self._prev[1]))
-        self._prev = odo
+        travelled = self._path.to(odo)
         if self._last is None:
             self._last, self._remaining = odo[:2], len(goals.remaining)
         changed = len(goals.remaining) != self._remaining
@@ -499,7 +511,7 @@ class Localizer:
                              params=self.params)
             self.error = update_error(self.error, odo, loc, gain=self.params.gain)
             self.fixes.append(Fix(world.time_s, "subgoal" if changed else "distance",
-                                  world.pose, odo, loc, self.error, self._travelled))
+                                  world.pose, odo, loc, self.error, travelled))
             self._last, self._remaining = odo[:2], len(goals.remaining)
         self.log.append((world.time_s, odo, self.error))
         return correct(odo, self.error)
@@ -535,14 +547,12 @@ class GrowingRadius:
         self.coef = np.asarray(coef, dtype=float)
         self.base_mm = float(base_mm)
         self.log: list[tuple] = []            # (time, odometry pose, radius)
-        self._travelled, self._prev = 0.0, None
+        self._path = _PathLength()
 
     def __call__(self, world: World, goals: Subgoals) -> tuple:
         odo = world.odometry()
-        if self._prev is not None:
-            self._travelled += float(np.hypot(odo[0] - self._prev[0], odo[1] - self._prev[1]))
-        self._prev = odo
-        goals.radius_mm = self.base_mm + max(0.0, float(np.polyval(self.coef, self._travelled)))
+        travelled = self._path.to(odo)
+        goals.radius_mm = self.base_mm + max(0.0, float(np.polyval(self.coef, travelled)))
         self.log.append((world.time_s, odo, goals.radius_mm))
         return odo
 
