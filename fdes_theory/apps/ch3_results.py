@@ -95,9 +95,9 @@ def summary(runs: dict) -> list[dict]:
         row = {"case": eps[0].case, "method": eps[0].coordinator, "trials": len(eps),
                "reached": len(ok), "collided": sum(x["COL"] > 0 for x in m),
                "collisions_mean": col_mean, "collisions_sd": col_sd}
-        for key, out, scale in (("D_tra_mm", "D_tra", 1.0), ("t_nav_ms", "t_nav", 1e-3),
-                                ("dv_deg_s2", "dv", 1.0)):
-            unit = {"D_tra": "mm", "t_nav": "s", "dv": "deg_s2"}[out]
+        for key, out, unit, scale in (("D_tra_mm", "D_tra", "mm", 1.0),
+                                      ("t_nav_ms", "t_nav", "s", 1e-3),
+                                      ("dv_deg_s2", "dv", "deg_s2", 1.0)):
             mean, sd = _mean_sd([x[key] * scale for x in ok])
             row[f"{out}_{unit}"], row[f"{out}_sd_{unit}"] = mean, sd
         thesis = THESIS.get((row["case"], row["method"]), {"reached": None, "collided": None})
