@@ -27,16 +27,39 @@ from .cases import Case, case
 from .cases import route as planned_route
 
 __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller", "episodes",
-           "max_time_s", "run_episode", "table_5_1", "table_rows"]
+           "case_time_limit_s", "max_time_s", "run_episode", "table_5_1", "table_rows"]
 
-SUBGOAL_RADIUS_MM = 400.0
+SUBGOAL_RADIUS_MM = 400.0      # Chapter 3's subgoal radius (Chapter 5: NavParams)
+CH3_SUBGOAL_PICK = "nearest"    # §3.2: "the nearest subgoal ... with respect to current robot's position"
+CH3_TIME_LIMIT_S = 120.0        # Chapter 3 prints no times: a fixed limit for every case
+MOVING_TIME_LIMIT_S = 120.0     # the moving obstacle of §5.7 (no row in Table 5.1)
+QUICK_TIME_LIMIT_S = 20.0       # FDES_QUICK=1: every episode this short
 _INF = float("inf")
 CH3_CONTROLLERS = {"schema": 1, "unmodulated": 2, "fuzzy": 3}
+
+#: Table 5.1's longest successful t_nav per case, s (Case I: FDES 81.930; Case II: DES
+#: 153.441; Case III: FDES 86.598): the time limit is a multiple of it (NavParams).
+LONGEST_SUCCESS_S = {"I": 81.930, "II": 153.441, "III": 86.598}
 
 
 def max_time_s(default: float = 300.0) -> float:
     """Robot-time limit of an episode; ``FDES_QUICK=1`` (set by the tests) shortens it."""
-    return 20.0 if os.environ.get("FDES_QUICK") else default
+    return QUICK_TIME_LIMIT_S if os.environ.get("FDES_QUICK") else default
+
+
+def case_time_limit_s(scenario: Case, params: nav.NavParams = nav.CH5) -> float:
+    """The time limit of a Chapter 5 case: ``time_limit_factor`` × the case's longest
+    successful t_nav in Table 5.1 (:data:`LONGEST_SUCCESS_S`); the moving obstacle of
+    §5.7, which has no row, gets :data:`MOVING_TIME_LIMIT_S`. ``FDES_QUICK`` shortens it.
+
+    Examples
+    --------
+    >>> from fdes_theory.apps.cases import ch5_case
+    >>> round(case_time_limit_s(ch5_case(2)) if not os.environ.get("FDES_QUICK") else 306.882, 3)
+    306.882
+    """
+    base = LONGEST_SUCCESS_S.get(scenario.name)
+    return max_time_s(MOVING_TIME_LIMIT_S if base is None else params.time_limit_factor * base)
 
 
 @dataclass(frozen=True)
@@ -55,29 +78,35 @@ class Ch5Controller:
     def start(self):
         return nav.start(self.coord)
 
-    def _situation(self, est, nearest, second, points, ranges):
-        """The schemas' headings (∠V1, ∠V2, ∠V3) and the readings z_ij of one cycle."""
+    def _situation(self, est, nearest, second, points, sensed):
+        """The schemas' headings (∠V1, ∠V2, ∠V3) and the readings z_ij of one cycle.
+
+        ``sensed`` is ``(ranges, distances)``: the raw sonar ranges and the distances
+        from the robot's position to where each reading ends (:func:`nav.reading_distances`);
+        z₁₁ is the least of one or the other (``params.obstacle_origin``)."""
         if self.params.detect_mm != _INF:
             points = nav.detected(points, est, self.params)
         angles, d1, d2 = nav._situation(est, nearest, second, points)
-        return angles, nav._readings(angles, float(ranges.min()), d1, d2)
+        ranges, dist = sensed
+        z11 = float((dist if self.params.obstacle_origin == "robot" else ranges).min())
+        return angles, nav._readings(angles, z11, d1, d2)
 
-    def decide(self, memory, est, nearest, second, points, ranges):
-        angles, z = self._situation(est, nearest, second, points, ranges)
+    def decide(self, memory, est, nearest, second, points, sensed):
+        angles, z = self._situation(est, nearest, second, points, sensed)
         beta, oc, memory, d = nav.step(self.coord, memory, angles, z)
         winner = -1 if d is None else d.winner
         oc = oc if self.modulate else 1.0
         heading = nav._heading(beta, angles) if beta.any() else None
         return heading, oc, memory, beta, winner
 
-    def explain(self, memory, est, nearest, second, points, ranges):
+    def explain(self, memory, est, nearest, second, points, sensed):
         """Why this cycle's decision (``decide``'s inputs): a
         :class:`~fdes_theory.explain.DecisionExplanation`, None when unmodulated."""
         if self.coord is None:
             return None
         from ..explain import explain_decision
 
-        angles, z = self._situation(est, nearest, second, points, ranges)
+        angles, z = self._situation(est, nearest, second, points, sensed)
         return explain_decision(self.coord, memory, z, np.array(angles))
 
 
@@ -91,7 +120,7 @@ class Ch3Controller:
     def start(self):
         return None
 
-    def decide(self, memory, est, nearest, second, points, ranges):
+    def decide(self, memory, est, nearest, second, points, sensed):
         args = (est[:2], est[2], nearest, second, points)
         weights = fs.METHODS[CH3_CONTROLLERS[self.name]](*args, params=self.params)
         v = (weights[:, None] * fs.motor_schemas(*args)).sum(axis=0)
@@ -124,7 +153,9 @@ class Episode:
     omega: list = field(default_factory=list)
     v: list = field(default_factory=list)
     t_p: list = field(default_factory=list)
-    clearance: list = field(default_factory=list)
+    clearance: list = field(default_factory=list)     # true body clearance, mm
+    d_obs: list = field(default_factory=list)         # nearest reading from the centre, mm
+    radius: list = field(default_factory=list)        # the subgoals' radius, mm
     winner: list = field(default_factory=list)
     collisions: int = 0
     reached: bool = False
@@ -134,7 +165,7 @@ class Episode:
     def arrays(self) -> dict:
         """The log as numpy arrays."""
         names = ("time_s", "pose", "estimate", "beta", "oc", "omega", "v", "t_p", "clearance",
-                 "winner")
+                 "d_obs", "radius", "winner")
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
@@ -154,8 +185,17 @@ def _planned(known):
         return planned_route(known)
 
 
+def _subgoal_settings(ctl):
+    """(pick, radius mode, radius at the start, growth per mm) of a controller's chapter."""
+    p = getattr(ctl, "params", None)
+    if isinstance(p, nav.NavParams):
+        slope = p.radius_slope if p.subgoal_radius == "growing" else 0.0
+        return p.subgoal_pick, p.subgoal_radius_mm, slope
+    return CH3_SUBGOAL_PICK, SUBGOAL_RADIUS_MM, 0.0
+
+
 def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
-                robot=None, velocity=nav.CH5, route=None, pose=None) -> Episode:
+                robot=None, velocity=None, route=None, pose=None) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
 
     Parameters
@@ -166,6 +206,11 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         A controller from :func:`controller`.
     seed
         Seeds the sensor and odometry noise.
+    time_limit_s
+        Robot time after which the episode fails; default: Chapter 5's
+        :func:`case_time_limit_s`, Chapter 3's :data:`CH3_TIME_LIMIT_S`.
+    velocity
+        The velocity law's parameters (default: the controller's NavParams, else CH5).
     route
         The subgoals (K, 2); default :func:`~fdes_theory.apps.cases.route` of
         ``scenario.known`` (the lab's start and goal).
@@ -174,28 +219,54 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         ``(x, y, θ)``, called once per decision cycle before the subgoals are updated
         (it may also change ``goals.radius_mm``); default ``world.odometry()``. See
         :mod:`fdes_theory.apps.localization` (§5.8).
+
+    Notes
+    -----
+    The subgoals are the remaining route vertices; V₂ heads for the nearest, V₁ for the
+    second nearest (§3.2, §5.2; ``NavParams.subgoal_pick``). With
+    ``NavParams.subgoal_radius = "growing"`` the radius grows with the odometry's path
+    length (§5.8, Fig. 5.17). ``D_obs_mm`` is the mean of the nearest sonar reading
+    measured from the robot's position (what the robot senses, eq. 3.3's origin);
+    ``D_obs_body_mm`` the mean true clearance of the body, which only the simulator knows.
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
-    limit = max_time_s() if time_limit_s is None else time_limit_s
+    params = getattr(ctl, "params", None)
+    params = params if isinstance(params, nav.NavParams) else nav.CH5
+    velocity = params if velocity is None else velocity
+    if time_limit_s is not None:
+        limit = time_limit_s
+    elif isinstance(ctl, Ch3Controller):
+        limit = max_time_s(CH3_TIME_LIMIT_S)
+    else:
+        limit = case_time_limit_s(scenario, params)
     route = _planned(scenario.known) if route is None else route
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
-    goals = Subgoals(route, SUBGOAL_RADIUS_MM)
+    pick, radius0, slope = _subgoal_settings(ctl)
+    goals = Subgoals(route, radius0, pick=pick)
     memory = ctl.start()
     ep = Episode(scenario.name, ctl.name, int(seed), route)
     moving = []         # where the moving obstacles were at each cycle, for the clearances
+    travelled, last = 0.0, None
     while world.time_s < limit:
         est = world.odometry() if pose is None else pose(world, goals)
+        if slope:       # §5.8: the radius of uncertainty grows with the distance travelled
+            if last is not None:
+                travelled += float(np.hypot(est[0] - last[0], est[1] - last[1]))
+            last = est
+            goals.radius_mm = radius0 + slope * travelled
         nearest, second = goals.update(est[:2])
         if goals.done:
             ep.reached = True
             break
         # world.sonar() and world.sonar_points(ranges, est), with one trigonometry
         ranges, points = world._sonar(_checked_pose(est))
+        dist = nav.reading_distances(world.robot, ranges)
+        sensed = (ranges, dist)
         if getattr(ctl, "trace", False):  # "why did this behaviour win at cycle k?"
-            ep.trace.append(ctl.explain(memory, est, nearest, second, points, ranges))
+            ep.trace.append(ctl.explain(memory, est, nearest, second, points, sensed))
         heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,
-                                                       ranges)
+                                                       sensed)
         err = 0.0 if heading is None else heading - est[2]
         v, omega, t_p = nav.velocity_command(err, oc, velocity)
         ep.time_s.append(world.time_s)
@@ -206,17 +277,22 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         ep.omega.append(omega)
         ep.v.append(v)
         ep.t_p.append(t_p)
+        ep.d_obs.append(float(dist.min()))
+        ep.radius.append(goals.radius_mm)
         if world.map.moving:
             moving.append(world.moving_positions)
         ep.winner.append(winner)
         world.step(v, omega, t_p)
-    # D_obs(k) of every cycle at once: world.clearance() at each logged pose, the same numbers
+    # the body's clearance of every cycle at once: world.clearance() at each logged pose
     if ep.pose:
         ep.clearance = world.clearances(ep.pose, moving if moving else None).tolist()
     ep.collisions = world.collisions
     a = ep.arrays()
-    ep.metrics = episode_metrics(a["pose"][:, :2], a["omega"], a["t_p"], a["clearance"],
+    if not ep.pose:
+        raise FDESValueError("scenario: the robot starts at the goal; nothing to run")
+    ep.metrics = episode_metrics(a["pose"][:, :2], a["omega"], a["t_p"], a["d_obs"],
                                  ep.collisions, ep.reached, world.time_s)
+    ep.metrics["D_obs_body_mm"] = float(np.mean(a["clearance"]))
     return ep
 
 
@@ -226,25 +302,31 @@ def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
 
 
 def _episode_task(task) -> Episode:
-    """One episode of a sweep: ``(chapter, case, coordinator, seed, time_limit_s)``."""
-    chapter, n, name, seed, limit = task
-    return run(chapter, n, name, seed, time_limit_s=limit)
+    """One episode of a sweep: ``(chapter, case, coordinator, seed, time_limit_s[, params])``;
+    ``params`` (a NavParams, Chapter 5) replaces the coordinator's parameter set."""
+    chapter, n, name, seed, limit, *rest = task
+    params = rest[0] if rest else None
+    if params is None:
+        return run(chapter, n, name, seed, time_limit_s=limit)
+    return run_episode(case(chapter, n), Ch5Controller(name, params), seed, time_limit_s=limit)
 
 
 def episodes(chapter: int, keys, seeds, *, time_limit_s: float | None = None,
-             workers: int | None = None, scheduler: str | None = None,
-             progress: bool = False, label: str = "episodes") -> dict:
+             params: nav.NavParams | None = None, workers: int | None = None,
+             scheduler: str | None = None, progress: bool = False,
+             label: str = "episodes") -> dict:
     """``{(case, coordinator): [Episode per seed]}`` for every key, run in parallel.
 
     The episodes run through :func:`fdes_theory.sweep.sweep` on ``workers`` local
     processes (default: every core) or the Dask cluster at ``scheduler``; each
     carries its own seed, so the result does not depend on where it ran.
+    ``time_limit_s`` None gives every case its own limit (:func:`run_episode`);
+    ``params`` (Chapter 5) a parameter set other than CH5.
     """
     from ..sweep import sweep
 
     keys, seeds = list(keys), list(seeds)
-    limit = max_time_s() if time_limit_s is None else time_limit_s
-    tasks = [(chapter, n, name, s, limit) for n, name in keys for s in seeds]
+    tasks = [(chapter, n, name, s, time_limit_s, params) for n, name in keys for s in seeds]
     eps = sweep(_episode_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
                 label=label)
     k = len(seeds)
@@ -259,7 +341,8 @@ def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
     The episodes run through :func:`fdes_theory.sweep.sweep`: ``workers``
     local processes (default 1: this process; None: every core) or the Dask
     cluster at ``scheduler``. Every episode carries its own seed, so the
-    table is the same whatever runs it.
+    table is the same whatever runs it. ``time_limit_s`` None: each case's own
+    limit (:func:`case_time_limit_s`).
     """
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
@@ -269,20 +352,45 @@ def table_5_1(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
                                label="table-5.1"))
 
 
+#: The metrics of a row: means over the episodes that reached the goal.
+ROW_METRICS = ("D_obs_mm", "D_obs_body_mm", "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm")
+
+
 def table_rows(episodes: dict) -> list[dict]:
     """One row per (case, coordinator) key of ``episodes`` (lists of :class:`Episode`).
 
-    Success rate, mean collisions, and the means of the other metrics over the
-    episodes that reached the goal (NaN when none did).
+    Returns
+    -------
+    list of dict
+        ``case, coordinator, trials``; ``success_rate`` with its 95 % Wilson interval
+        ``success_ci``; ``collisions_mean`` (contact episodes per trial, over all trials)
+        with ``collisions_ci``; ``trials_with_collision`` (trials with at least one
+        contact: the thesis counts collision events at points p₁, p₂); and for each of
+        :data:`ROW_METRICS` the mean over the trials that reached the goal (NaN when none
+        did) with its 95 % Student-t interval ``<metric>_ci``.
+
+    Examples
+    --------
+    >>> ep = Episode("I", "fdes", 0, np.zeros((1, 2)), collisions=1, metrics={
+    ...     "reached": True, "COL": 1, **{k: 1.0 for k in ROW_METRICS}})
+    >>> row = table_rows({(1, "fdes"): [ep, ep]})[0]
+    >>> row["trials_with_collision"], row["success_rate"], row["D_tra_mm"]
+    (2, 1.0, 1.0)
     """
+    from ..stats import count_ci, mean_ci, wilson
+
     rows = []
     for eps in episodes.values():
         m = [e.metrics for e in eps]
         ok = [x for x in m if x["reached"]]
+        cols = [x["COL"] for x in m]
         row = {"case": eps[0].case, "coordinator": eps[0].coordinator, "trials": len(eps),
-               "success_rate": len(ok) / len(eps),
-               "collisions_mean": float(np.mean([x["COL"] for x in m]))}
-        for key in ("D_obs_mm", "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm"):
-            row[key] = float(np.mean([x[key] for x in ok])) if ok else float("nan")
+               "success_rate": len(ok) / len(eps), "success_ci": wilson(len(ok), len(eps)),
+               "collisions_mean": float(np.mean(cols)), "collisions_ci": count_ci(cols),
+               "trials_with_collision": int(sum(c > 0 for c in cols))}
+        for key in ROW_METRICS:
+            vals = [x[key] for x in ok]
+            row[key] = float(np.mean(vals)) if ok else float("nan")
+            row[f"{key}_ci"] = mean_ci(vals)
         rows.append(row)
     return rows

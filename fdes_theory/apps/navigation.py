@@ -16,6 +16,7 @@ implies through eq. 4.18 (0.5 · (1 − λ) = 0.4).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -33,8 +34,11 @@ __all__ = [
     "Schemas",
     "coordinator",
     "detected",
+    "engine_options",
     "inputs",
     "modulator",
+    "nearest_reading",
+    "reading_distances",
     "schemas",
     "velocity_command",
     "wrap",
@@ -43,9 +47,51 @@ __all__ = [
 COORDINATORS = ("unmodulated", "des", "arbitration", "fdes")
 
 
+#: What the engine did before it took the options of §4.4's open readings: a parameter
+#: set asking for anything else needs an engine that has the option.
+_ENGINE_BEFORE_OPTIONS = {"carry": "executed", "rescale": "per_sensor", "step1_ties": "lower"}
+SUBGOAL_PICKS = ("nearest", "route")
+OBSTACLE_ORIGINS = ("robot", "transducer")
+SUBGOAL_RADII = ("growing", "fixed")
+
+
 @dataclass(frozen=True)
 class NavParams:
-    """Chapter 5's parameters: the printed ones (§5.3, §5.5) and the chosen ones."""
+    """Chapter 5's parameters: the printed ones (§5.3, §5.5), the readings and the choices.
+
+    Every field is registered with its alternatives, the thesis text on each side and the
+    reasons in :mod:`fdes_theory.choices` (section "Chapter 5"); this class only holds the
+    defaults. Fields, by kind:
+
+    printed
+        ``initial_state``, ``degrees`` (d_e), ``delta_deg`` (δ), ``L``, ``W`` (§5.3);
+        ``kappa``, ``v_max_mm_s``, ``t_p_s`` (§5.5).
+    readings the text fixes (the alternative is the earlier misreading, kept to compare)
+        ``subgoal_pick``: "nearest" — V₂ to the geometrically nearest remaining subgoal,
+        V₁ to the second nearest (§5.2); "route" — the next two in route order.
+        ``obstacle_origin``: "robot" — z₁₁ measured from the robot's position (x_r, y_r) as
+        eq. 3.3 does; "transducer" — the raw range from the sonar on the body's edge.
+    open readings (engine options of :class:`~fdes_theory.behavior.Modulator`)
+        ``carry``: which F_i vector the next cycle starts from, "executed" or "predicted";
+        ``rescale``: "per_sensor", "per_behavior" or "none"; ``step1_ties``: "lower" or
+        "higher". Passed to the engine when it has the option (:func:`engine_options`).
+    Fig. 5.4 (lost), chosen from the text's constraints (never from the FDES row)
+        ``obstacle_mm``: the peaks of f₁₁'s low and high sets, divided equally (§4.5.5):
+        600 mm (§6.4's 30 px obstacle threshold) and 2400 mm (Table 5.1's unmodulated
+        D_obs in the open Case I, the distance the robot cruises at); ``subgoal_gap_mm``:
+        0 to the subgoal spacing (D₂ − D₁ never exceeds the distance between the two
+        subgoals); ``angle_deg``: 0–180° equally divided (90° in the middle, as eq. 3.8
+        asks of Chapter 3's angle sets); ``overlap`` λ = 0.2, which the printed
+        l₁₂ = 0.4 gives through eq. 4.18.
+    the episode
+        ``subgoal_radius``: "growing" (§5.8: the Table 5.1 runs grew the radius of
+        uncertainty with the distance travelled, Fig. 5.17) or "fixed";
+        ``subgoal_radius_mm`` the radius at the start; ``radius_slope`` the growth per mm
+        travelled (fitted to the lab robot's odometry error, see
+        :mod:`fdes_theory.apps.calibration`); ``time_limit_factor``: an episode fails
+        after this many times the case's longest successful t_nav in Table 5.1;
+        ``detect_mm`` (eq. 3.3's detected set) and ``t_p_min_s``.
+    """
 
     # printed in §5.3
     initial_state: tuple = (0.1, 0.9, 0.1)
@@ -57,16 +103,69 @@ class NavParams:
     kappa: float = 1.0                       # Ω = κ θ
     v_max_mm_s: float = 180.0                # v = 180 − |Ω|
     t_p_s: float = 0.05                      # decision cycle
-    # chosen (Fig. 5.4 is lost): input ranges divided equally, adjacent overlap λ
-    obstacle_mm: tuple = (0.0, 1000.0)       # z11: closest obstacle (sonar range 5 m)
-    subgoal_gap_mm: tuple = (0.0, 1000.0)    # z12: D2 − D1 (subgoals ~1 m apart)
-    angle_deg: tuple = (0.0, 180.0)          # z13, z23: angle between behaviours
+    # readings the text fixes (§5.2, eq. 3.3)
+    subgoal_pick: str = "nearest"
+    obstacle_origin: str = "robot"
+    # open readings of §4.4: the engine's options
+    carry: str = "executed"
+    rescale: str = "per_sensor"
+    step1_ties: str = "lower"
+    # Fig. 5.4 (lost): the low and high peaks of each input, divided equally; overlap λ
+    obstacle_mm: tuple = (600.0, 2400.0)     # z11 from the robot's position
+    subgoal_gap_mm: tuple = (0.0, 1000.0)    # z12 = D2 − D1 ≤ the subgoal spacing
+    angle_deg: tuple = (0.0, 180.0)          # z13, z23
     overlap: float = 0.2
+    # the episode (§5.8, Table 5.1)
+    subgoal_radius: str = "growing"
+    subgoal_radius_mm: float = 400.0
+    radius_slope: float = 0.0
+    time_limit_factor: float = 2.0
     # chosen: eq. 3.3 sums over the obstacle points "detected" in a cycle; an echo
     # farther than this is not one (inf: every echo shorter than the sonar's range)
     detect_mm: float = float("inf")
     # chosen: a decision cycle is never shorter than one physics step
     t_p_min_s: float = 0.01
+
+    def __post_init__(self):
+        for name, allowed in (("subgoal_pick", SUBGOAL_PICKS),
+                              ("obstacle_origin", OBSTACLE_ORIGINS),
+                              ("subgoal_radius", SUBGOAL_RADII)):
+            if getattr(self, name) not in allowed:
+                raise FDESValueError(f"{name}: expected one of {', '.join(allowed)}, "
+                                     f"got {getattr(self, name)!r}")
+        for name in ("subgoal_radius_mm", "time_limit_factor"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v < math.inf:
+                raise FDESValueError(f"{name}: expected a positive number, got {v!r}")
+        if isinstance(self.radius_slope, bool) or not 0 <= self.radius_slope < math.inf:
+            raise FDESValueError(f"radius_slope: expected a number ≥ 0, got "
+                                 f"{self.radius_slope!r}")
+
+
+def engine_options(params: NavParams) -> dict:
+    """The Modulator keywords for ``params``' open readings of §4.4.
+
+    An option the engine has is passed on; one it does not have yet must ask for what
+    the engine did before it had it (:data:`_ENGINE_BEFORE_OPTIONS`), otherwise this
+    raises an FDESValueError naming the field.
+
+    Examples
+    --------
+    >>> sorted(engine_options(CH5)) <= ["carry", "rescale", "step1_ties"]
+    True
+    """
+    import dataclasses
+
+    have = {f.name for f in dataclasses.fields(Modulator)}
+    out = {}
+    for name, before in _ENGINE_BEFORE_OPTIONS.items():
+        value = getattr(params, name)
+        if name in have:
+            out[name] = value
+        elif value != before:
+            raise FDESValueError(f"{name}: {value!r} needs the Modulator option {name!r}, "
+                                 f"which this engine does not have (it does {before!r})")
+    return out
 
 
 CH5 = NavParams()
@@ -112,7 +211,7 @@ def modulator(params: NavParams = CH5) -> Modulator:
     behaviors = tuple(Behavior(name, prio, tuple(fdes(m) for m in mfs), g, s0,
                                L=params.L, W=params.W)
                       for name, (prio, mfs) in spec.items())
-    return Modulator(behaviors, delta=params.delta_deg)
+    return Modulator(behaviors, delta=params.delta_deg, **engine_options(params))
 
 
 def coordinator(name: str, params: NavParams = CH5):
@@ -194,6 +293,41 @@ def _situation(pose, nearest, second, points):
         e0, e1 = abs((n0 - th + 180.0) % 360.0 - 180.0), abs((n1 - th + 180.0) % 360.0 - 180.0)
         v3 = n1 if e1 < e0 else n0                       # argmin: the first on a tie
     return (degrees(a1), degrees(a2), float(v3)), d1, d2
+
+
+def reading_distances(robot, ranges) -> np.ndarray:
+    """Distance (S,) from the robot's position (x_r, y_r) to where each sonar reading ends.
+
+    Eq. 3.3 and z₁₁ of §5.3 measure D(x_o, y_o) from the robot's position, not
+    from the transducer on the body's edge: a reading r of the sonar mounted at
+    (m_x, m_y) with axis h (robot frame) ends at (m_x + r cos h, m_y + r sin h),
+    whose distance from the centre is what the robot knows of that obstacle
+    point. A reading of the sonar's full range (no echo) ends at that range.
+
+    Examples
+    --------
+    >>> from fdes_theory.sim.robot import RobotSpec
+    >>> r = np.full(16, 5000.0); r[4] = 1000.0      # the front sonar at +10°
+    >>> round(float(reading_distances(RobotSpec(), r).min()), 1)
+    1251.2
+    """
+    mx, my, ux, uy = _mount_geometry(robot)
+    r = np.asarray(ranges, dtype=float)
+    return np.hypot(mx + r * ux, my + r * uy)
+
+
+@functools.lru_cache(maxsize=8)
+def _mount_geometry(robot):
+    from ..sim.robot import _ray_layout
+
+    m = _ray_layout(robot)[0]
+    h = np.radians(m[:, 2])
+    return m[:, 0], m[:, 1], np.cos(h), np.sin(h)
+
+
+def nearest_reading(robot, ranges) -> float:
+    """z₁₁ = D_obs(k): the least of :func:`reading_distances`, in mm (§5.3, §5.5)."""
+    return float(reading_distances(robot, ranges).min())
 
 
 def detected(points, pose, params: NavParams = CH5) -> np.ndarray:

@@ -251,6 +251,14 @@ class Subgoals:
         A subgoal is reached, and discarded with every earlier one, once the
         robot comes within this distance. It may be changed between updates
         (the radius of uncertainty of §5.8 grows with the distance travelled).
+    pick
+        Which remaining subgoals :meth:`update` returns. ``"nearest"``: the
+        geometrically nearest and second nearest to the robot's position, as
+        §3.2 and §5.2 define them ("a unit vector directed to the nearest
+        subgoal ... with respect to the current robot's position"; "the
+        available closest Voronoi vertex is redefined as the next subgoal").
+        ``"route"``: the next two in route order, whatever their distances
+        (the reading the navigation code used before; box pulling still does).
 
     Examples
     --------
@@ -264,13 +272,24 @@ class Subgoals:
     >>> _ = sg.update((1000, 1950))
     >>> sg.done
     True
+
+    With ``pick="nearest"`` the order of the two returned is by distance:
+
+    >>> sg = Subgoals([[0, 1000], [0, 300], [0, 2000]], radius_mm=100, pick="nearest")
+    >>> [p.tolist() for p in sg.update((0, 0))]
+    [[0.0, 300.0], [0.0, 1000.0]]
     """
 
-    def __init__(self, route, radius_mm: float):
+    PICKS = ("nearest", "route")
+
+    def __init__(self, route, radius_mm: float, *, pick: str = "route"):
         self._route = _checks.array(route, "route", (None, 2))
         if len(self._route) == 0:
             raise FDESValueError("route: expected at least one subgoal (the goal)")
         self.radius_mm = _checks.real(radius_mm, "radius_mm", low=0, strict_low=True)
+        if pick not in self.PICKS:
+            raise FDESValueError(f"pick: expected one of {', '.join(self.PICKS)}, got {pick!r}")
+        self.pick = pick
         self._next = 0
 
     @property
@@ -297,6 +316,15 @@ class Subgoals:
         k = min(self._next, len(self._route) - 1)
         return self._route[k].copy(), self._route[min(k + 1, len(self._route) - 1)].copy()
 
+    def _nearest_two(self, p, k):
+        """The nearest and second nearest of the subgoals from index ``k`` on, seen from
+        ``p`` (§3.2, §5.2); the goal stands in for a missing second one."""
+        rest = self._route[k:]
+        if len(rest) == 1:
+            return rest[0].copy(), rest[0].copy()
+        order = np.argsort(np.hypot(*(rest - p).T), kind="stable")
+        return rest[order[0]].copy(), rest[order[1]].copy()
+
     def update(self, position) -> tuple[np.ndarray, np.ndarray]:
         """Discard the subgoals reached from ``position``; return :meth:`current`."""
         if (type(position) is tuple and len(position) == 2      # World.odometry()[:2]
@@ -311,6 +339,8 @@ class Subgoals:
             k = self._next = k + int(np.flatnonzero(near)[-1]) + 1
         last = len(route) - 1               # current(), without its checks
         k = min(k, last)
+        if self.pick == "nearest":
+            return self._nearest_two(p, k)
         return route[k].copy(), route[min(k + 1, last)].copy()
 
 
