@@ -67,7 +67,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="chapter 3: schema, unmodulated, fuzzy; "
                         "chapter 5: unmodulated, des, arbitration, fdes")
     n.add_argument("--seed", type=int, default=0)
-    n.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
+    n.add_argument("--time-limit", type=float, default=None,
+                   help="robot seconds (default: the case's own limit)")
     n.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
     n.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
     n.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
@@ -77,8 +78,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("table", choices=("table-5.1", "table-6.2"))
     r.add_argument("--trials", type=int, default=3)
     r.add_argument("--seed", type=int, default=0)
-    r.add_argument("--time-limit", type=float, default=None, help="robot seconds (default 300)")
-    r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
+    r.add_argument("--time-limit", type=float, default=None,
+                   help="robot seconds (default: table 5.1, twice the case's longest success "
+                        "in the thesis; table 6.2, 300)")
+    r.add_argument("--json", action="store_true",
+                   help="print {\"rows\": [...]} as JSON (table 5.1: and \"calibration\")")
     r.add_argument("--workers", type=int, default=None,
                    help="local worker processes (default: every core; 1: no subprocesses)")
     r.add_argument("--scheduler", metavar="ADDRESS", default=None,
@@ -233,7 +237,9 @@ def _nav(args) -> int:
 def _clean(v):
     if isinstance(v, float) and v != v:
         return None
-    return list(v) if isinstance(v, tuple) else v
+    if isinstance(v, dict):
+        return {k: _clean(x) for k, x in v.items()}
+    return [_clean(x) for x in v] if isinstance(v, tuple | list) else v
 
 
 def _pull(args) -> int:
@@ -263,7 +269,12 @@ def _reproduce(args) -> int:
                  workers=args.workers, scheduler=args.scheduler, progress=True)
     clean = [{k: _clean(v) for k, v in row.items()} for row in rows]
     if args.json:
-        print(json.dumps({"rows": clean}))
+        doc = {"rows": clean}
+        if args.table == "table-5.1":   # the control arm against the row the lab was fitted to
+            from .apps.calibration import from_rows
+
+            doc["calibration"] = _clean(from_rows(rows))
+        print(json.dumps(doc))
     else:
         keys = list(clean[0])
         print("  ".join(keys))

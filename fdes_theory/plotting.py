@@ -7,7 +7,8 @@ import numpy as np
 
 from .errors import fuzzy_array
 
-__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_localization",
+__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_claims_map", "plot_episode",
+           "plot_localization",
            "plot_memberships", "plot_pull_episode"]
 
 
@@ -349,3 +350,80 @@ def plot_localization(lr, scenario, *, ax=None, title=None):
                  fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
     return ax
+
+
+def plot_claims_map(verdicts, settings, *, factors=None, title=""):
+    """The claims map: claims × settings, green where a claim holds, red where it fails,
+    grey where it cannot be decided; the default setting's column is framed; the right
+    panel gives each claim's share of the decided settings where it holds.
+
+    ``verdicts`` are the rows of ``nav_study.verdicts`` (or ``ch3_study.verdicts``): each
+    with ``text``, ``per_setting`` and ``share_of_settings``. With ``factors`` (names of
+    numeric options in ``settings[i]["options"]``) a third panel shows, per claim and
+    factor, the share where it holds in the upper half of the factor's range minus the
+    share in the lower half: what the claim depends on.
+
+    Examples
+    --------
+    >>> v = [{"text": "a", "per_setting": [True, False, None], "share_of_settings": 0.5}]
+    >>> s = [{"options": {"x": 1.0}, "default": True}, {"options": {"x": 2.0}},
+    ...      {"options": {"x": 3.0}}]
+    >>> fig = plot_claims_map(v, s, factors=["x"])
+    >>> len(fig.axes)
+    3
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Rectangle
+
+    m, n = len(verdicts), len(settings)
+    grid = np.array([[np.nan if v is None else float(v) for v in c["per_setting"]]
+                     for c in verdicts]).reshape(m, n)
+    panels = [max(4.0, 0.28 * n), 1.6] + ([0.5 * len(factors) + 1.0] if factors else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(sum(panels) + 4.0, 0.5 * m + 1.6),
+                             gridspec_kw={"width_ratios": panels}, squeeze=False)
+    axes = axes[0]
+    ax = axes[0]
+    show = np.where(np.isnan(grid), 0.5, grid)
+    ax.imshow(show, cmap=ListedColormap(["#d62728", "#bbbbbb", "#2ca02c"]), vmin=0, vmax=1,
+              aspect="auto")
+    ax.set_yticks(range(m), [c["text"] for c in verdicts], fontsize=8)
+    ax.set_xticks(range(n), ["default" if s.get("default") else str(i)
+                             for i, s in enumerate(settings)], fontsize=7, rotation=90)
+    ax.set_xlabel("setting (default, then the design's points)")
+    for j, s in enumerate(settings):
+        if s.get("default"):
+            ax.add_patch(Rectangle((j - 0.5, -0.5), 1, m, fill=False, lw=2.5, ec="black"))
+    ax.set_title(title or "holds (green) / fails (red) / undecided (grey)", fontsize=9)
+    share = [np.nan if c["share_of_settings"] is None else c["share_of_settings"]
+             for c in verdicts]
+    ax = axes[1]
+    ax.barh(range(m), share, color="#2ca02c")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(m - 0.5, -0.5)
+    ax.set_yticks([])
+    ax.set_xlabel("share of settings")
+    for i, v in enumerate(share):
+        ax.text(0.02 if v != v else min(v, 0.8) + 0.02, i,
+                "–" if v != v else f"{v:.0%}", va="center", fontsize=8)
+    if factors:
+        ax = axes[2]
+        eff = np.full((m, len(factors)), np.nan)
+        for k, name in enumerate(factors):
+            x = np.array([float(s["options"][name]) for s in settings])
+            upper = x > np.median(x)
+            for i in range(m):
+                g = grid[i]
+                hi, lo = g[upper & ~np.isnan(g)], g[~upper & ~np.isnan(g)]
+                if len(hi) and len(lo):
+                    eff[i, k] = hi.mean() - lo.mean()
+        ax.imshow(np.nan_to_num(eff), cmap="coolwarm_r", vmin=-1, vmax=1, aspect="auto")
+        for i in range(m):
+            for k in range(len(factors)):
+                if eff[i, k] == eff[i, k]:
+                    ax.text(k, i, f"{eff[i, k]:+.1f}", ha="center", va="center", fontsize=7)
+        ax.set_xticks(range(len(factors)), factors, fontsize=7, rotation=90)
+        ax.set_yticks([])
+        ax.set_title("upper − lower half", fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -1,5 +1,6 @@
 """Chapters 3 and 5 in the simulator: the coordinators' laws, determinism and the command."""
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -134,10 +135,19 @@ def test_reproduce_command_json():
     r = subprocess.run([sys.executable, "-m", "fdes_theory", "reproduce", "table-5.1",
                         "--trials", "1", "--time-limit", "0.5", "--json"],
                        capture_output=True, text=True, check=True)
-    rows = json.loads(r.stdout)["rows"]
-    assert len(rows) == 12 and set(rows[0]) == {
+    doc = json.loads(r.stdout)
+    rows = doc["rows"]
+    assert len(rows) == 12 and set(rows[0]) >= {
         "case", "coordinator", "trials", "success_rate", "collisions_mean", "D_obs_mm",
-        "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm"}
+        "D_tra_mm", "t_nav_ms", "dv_deg_s2", "R_cur_mm", "trials_with_collision",
+        "D_obs_body_mm", "success_ci", "collisions_ci"}
+    assert all(0 <= r["trials_with_collision"] <= r["trials"] for r in rows)
+    # issue 14: the control arm's targets and achieved values, per case
+    cal = doc["calibration"]
+    assert set(cal) == {"I", "II", "III"}
+    assert cal["I"]["target"] == {"D_obs_mm": 2388.0, "D_tra_mm": 8204.0, "t_nav_s": 43.953,
+                                  "COL": 1.0}
+    assert set(cal["II"]["achieved"]) == {"D_obs_mm", "D_tra_mm", "t_nav_s", "COL"}
 
 
 def test_switching_modulation_off_drives_at_full_speed():
@@ -148,3 +158,78 @@ def test_switching_modulation_off_drives_at_full_speed():
                     time_limit_s=SHORT).arrays()
     assert (a["oc"] == 1).all() and np.allclose(a["t_p"], 0.05)
     assert np.allclose(a["v"], 180 - np.abs(a["omega"]))
+
+
+# --- the two readings of §5.2 and eq. 3.3 that the code had wrong (issue 14) -----------------
+
+def test_subgoals_are_the_geometrically_nearest_and_second_nearest():
+    # §5.2 (thesis text, lines 1783-1784): V1 is "directed to the second nearest subgoal with
+    # respect to the current robot's position", V2 "to the nearest subgoal with respect to the
+    # current robot's position"; line 1781: "Once the robot reaches closer to a subgoal point,
+    # the subgoal is discarded and the available closest Voronoi vertex is redefined as the
+    # next subgoal". §3.2 (line 923) and the notation list (lines 388-392) say the same.
+    from fdes_theory.sim.planner import Subgoals
+
+    route_ = [[0, 3000], [0, 1000], [0, 2000], [0, 4000]]   # not in order of distance
+    sg = Subgoals(route_, radius_mm=100, pick="nearest")
+    nearest, second = sg.update((0, 0))
+    assert nearest.tolist() == [0, 1000] and second.tolist() == [0, 2000]
+    old = Subgoals(route_, radius_mm=100, pick="route")    # the earlier misreading
+    assert old.update((0, 0))[0].tolist() == [0, 3000]
+    # D2 − D1 (z12 of §5.3) is never negative with the nearest-first reading
+    rng = np.random.default_rng(0)
+    sg = Subgoals(route(), radius_mm=400, pick="nearest")
+    for p in rng.uniform((0, 0), (9000, 12000), (200, 2)):
+        n, s = sg._nearest_two(p, 0)
+        assert np.hypot(*(s - p)) >= np.hypot(*(n - p))
+    with pytest.raises(Exception, match="pick"):
+        Subgoals(route_, radius_mm=100, pick="closest")
+
+
+def test_chapter_5_episodes_use_the_nearest_subgoals():
+    # NavParams.subgoal_pick defaults to §5.2's reading; Chapter 3 reads §3.2 the same way.
+    from fdes_theory.apps.nav_episode import CH3_SUBGOAL_PICK, Ch5Controller, _subgoal_settings
+
+    assert nav.CH5.subgoal_pick == "nearest" and CH3_SUBGOAL_PICK == "nearest"
+    assert _subgoal_settings(Ch5Controller("fdes"))[0] == "nearest"
+
+
+def test_obstacle_distance_is_measured_from_the_robots_position():
+    # Eq. 3.3 (line 955) measures D(x_o, y_o) between the obstacle point and the robot's
+    # position (x_r, y_r); §5.3 (line 1822): "z11 = distance to the closest obstacle with
+    # respect to current robot's position". A sonar on the body's edge reads ≈ 250 mm less.
+    from fdes_theory.apps.nav_episode import Ch5Controller
+    from fdes_theory.sim.robot import RobotSpec, sonar_points
+
+    spec = RobotSpec()
+    ranges = np.full(16, spec.sonar_range_mm)
+    ranges[4] = 1000.0                                  # the front sonar at +10°
+    pose = (3000.0, 4000.0, 30.0)
+    pts = sonar_points(spec, ranges, pose)
+    from_centre = float(np.hypot(*(pts[0] - pose[:2])))
+    assert nav.nearest_reading(spec, ranges) == pytest.approx(from_centre, abs=1e-6)
+    assert from_centre > 1000.0 + 240                   # the mount sits on the front face
+    sensed = (ranges, nav.reading_distances(spec, ranges))
+    _, z = Ch5Controller("fdes")._situation(pose, (3000, 6000), (3000, 7000), pts, sensed)
+    assert z[0][0] == z[1][0] == z[2][0] == pytest.approx(from_centre)
+    raw = Ch5Controller("fdes", params=dataclasses.replace(nav.CH5, obstacle_origin="transducer"))
+    assert raw._situation(pose, (3000, 6000), (3000, 7000), pts, sensed)[1][0][0] == 1000.0
+
+
+def test_d_obs_is_the_nearest_reading_and_the_body_clearance_is_kept():
+    # §5.5: D_obs(k) "is the distance to the nearest obstacle in the k-th decision cycle",
+    # here as the robot senses it (nearest reading from its position); the true clearance of
+    # the body is a second column.
+    ep = run(5, 1, "unmodulated", 0, time_limit_s=3.0)
+    a = ep.arrays()
+    assert ep.metrics["D_obs_mm"] == pytest.approx(float(np.mean(a["d_obs"])))
+    assert ep.metrics["D_obs_body_mm"] == pytest.approx(float(np.mean(a["clearance"])))
+    assert (a["d_obs"] > a["clearance"]).all()         # the centre is farther than the body
+
+
+def test_nav_params_reject_unknown_readings():
+    for field_, bad in (("subgoal_pick", "closest"), ("obstacle_origin", "edge"),
+                        ("subgoal_radius", "huge"), ("time_limit_factor", 0.0),
+                        ("radius_slope", -1.0)):
+        with pytest.raises(Exception, match=field_):
+            dataclasses.replace(nav.CH5, **{field_: bad})

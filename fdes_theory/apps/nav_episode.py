@@ -27,7 +27,7 @@ from .cases import Case, case
 from .cases import route as planned_route
 
 __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller", "episodes",
-           "case_time_limit_s", "max_time_s", "run_episode", "table_5_1", "table_rows"]
+           "case_time_limit_s", "max_time_s", "run_episode", "summarise", "table_5_1", "table_rows"]
 
 SUBGOAL_RADIUS_MM = 400.0      # Chapter 3's subgoal radius (Chapter 5: NavParams)
 CH3_SUBGOAL_PICK = "nearest"    # §3.2: "the nearest subgoal ... with respect to current robot's position"
@@ -243,6 +243,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     route = _planned(scenario.known) if route is None else route
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     pick, radius0, slope = _subgoal_settings(ctl)
+    if pose is not None:
+        slope = 0.0     # a pose hook sets the radius itself (§5.8's modes)
     goals = Subgoals(route, radius0, pick=pick)
     memory = ctl.start()
     ep = Episode(scenario.name, ctl.name, int(seed), route)
@@ -377,20 +379,26 @@ def table_rows(episodes: dict) -> list[dict]:
     >>> row["trials_with_collision"], row["success_rate"], row["D_tra_mm"]
     (2, 1.0, 1.0)
     """
+    return [summarise([{"case": e.case, "coordinator": e.coordinator, **e.metrics}
+                       for e in eps]) for eps in episodes.values()]
+
+
+def summarise(metrics: list[dict]) -> dict:
+    """:func:`table_rows`' row of one cell from its trials' metrics (dicts with ``case``,
+    ``coordinator``, ``reached``, ``COL`` and :data:`ROW_METRICS`), e.g. stored rows."""
     from ..stats import count_ci, mean_ci, wilson
 
-    rows = []
-    for eps in episodes.values():
-        m = [e.metrics for e in eps]
-        ok = [x for x in m if x["reached"]]
-        cols = [x["COL"] for x in m]
-        row = {"case": eps[0].case, "coordinator": eps[0].coordinator, "trials": len(eps),
-               "success_rate": len(ok) / len(eps), "success_ci": wilson(len(ok), len(eps)),
-               "collisions_mean": float(np.mean(cols)), "collisions_ci": count_ci(cols),
-               "trials_with_collision": int(sum(c > 0 for c in cols))}
-        for key in ROW_METRICS:
-            vals = [x[key] for x in ok]
-            row[key] = float(np.mean(vals)) if ok else float("nan")
-            row[f"{key}_ci"] = mean_ci(vals)
-        rows.append(row)
-    return rows
+    m = list(metrics)
+    if not m:
+        raise FDESValueError("metrics: expected at least one trial, got none")
+    ok = [x for x in m if x["reached"]]
+    cols = [x["COL"] for x in m]
+    row = {"case": m[0]["case"], "coordinator": m[0]["coordinator"], "trials": len(m),
+           "success_rate": len(ok) / len(m), "success_ci": wilson(len(ok), len(m)),
+           "collisions_mean": float(np.mean(cols)), "collisions_ci": count_ci(cols),
+           "trials_with_collision": int(sum(c > 0 for c in cols))}
+    for key in ROW_METRICS:
+        vals = [x[key] for x in ok]
+        row[key] = float(np.mean(vals)) if ok else float("nan")
+        row[f"{key}_ci"] = mean_ci(vals)
+    return row

@@ -26,11 +26,12 @@ __all__ = ["CH3_VARIATIONS", "VARIATIONS", "ch3_params", "chosen_value", "sensit
            "variant"]
 
 #: One-at-a-time variations of the chosen Chapter 5 values, CH5's among them; obstacle_mm's
-#: widest is the sonar's whole range (5 m), detect_mm's finite ones a sphere of influence.
+#: widest reaches the sonar's whole range (5 m), detect_mm's finite ones a sphere of
+#: influence. (The claims study of :mod:`~fdes_theory.apps.nav_study` varies them jointly.)
 VARIATIONS = {
-    "obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0), (0.0, 5000.0)),
+    "obstacle_mm": ((300.0, 1500.0), (600.0, 2400.0), (600.0, 5000.0)),
     "subgoal_gap_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
-    "overlap": (0.1, 0.2, 0.35),
+    "overlap": (0.2, 0.3, 0.45),
     "detect_mm": (1000.0, 2000.0, float("inf")),
 }
 

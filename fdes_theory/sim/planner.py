@@ -134,7 +134,7 @@ def roadmap(map: Map, clearance_mm: float, *, spacing_mm: float = 100.0) -> nx.G
 
 
 def plan(map: Map, start_xy, goal_xy, clearance_mm: float, *, spacing_mm: float = 100.0,
-         graph: nx.Graph | None = None) -> np.ndarray:
+         graph: nx.Graph | None = None, direct: bool = True) -> np.ndarray:
     """Subgoals (K, 2) to ``goal_xy``: the route's Voronoi vertices, then the goal.
 
     Start and goal join the roadmap at their nearest visible vertices (up to
@@ -155,6 +155,10 @@ def plan(map: Map, start_xy, goal_xy, clearance_mm: float, *, spacing_mm: float 
         Points in free space, mm.
     graph
         A roadmap already built for this map and clearance (it is not modified).
+    direct
+        Whether start and goal may be joined directly when they see each other
+        (False: the route runs on the Voronoi roadmap all the way, so its subgoals
+        are Voronoi vertices, as §3.2 has them).
 
     Raises
     ------
@@ -188,7 +192,8 @@ def plan(map: Map, start_xy, goal_xy, clearance_mm: float, *, spacing_mm: float 
             g.add_edge(name, ids[k], weight=float(dist[k]))
         linked[name] = bool(chosen)
     s, t = ends["start_xy"], ends["goal_xy"]
-    if segment_clearance(map, s, t)[0] >= min(clearance, own["start_xy"], own["goal_xy"]) - 1e-9:
+    if direct and segment_clearance(map, s, t)[0] >= min(clearance, own["start_xy"],
+                                                          own["goal_xy"]) - 1e-9:
         g.add_edge("start_xy", "goal_xy", weight=float(np.hypot(*(t - s))))
 
     def euclid(u, w):

@@ -92,7 +92,7 @@ def test_the_episode_log_has_clearance_of_every_cycle(n, monkeypatch):
     ep = nav_episode.run(5, n, "fdes", 3, time_limit_s=4.0)
     assert len(ep.clearance) == len(ep.pose) > 10
     assert ep.clearance == asked
-    assert ep.metrics["D_obs_mm"] == float(np.mean(asked))
+    assert ep.metrics["D_obs_body_mm"] == float(np.mean(asked))   # D_obs_mm: the sonar's
 
 
 def test_sonar_points_take_any_valid_input_with_the_same_result():

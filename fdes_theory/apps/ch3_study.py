@@ -1,0 +1,134 @@
+"""What Chapter 3's statements (§3.4.3) depend on: a Latin-hypercube study over its lost choices.
+
+Chapter 3 prints no table; :mod:`fdes_theory.apps.ch3_results` turns §3.4.3's
+statements into checks on seeded episodes. This study runs them on the calibrated lab
+of Chapter 5 (the same lab, §3.4.2), for the default parameter set
+(:data:`~fdes_theory.apps.fuzzy_schemas.CH3_PARAMS`) and an ``n``-point Latin hypercube
+(:func:`scipy.stats.qmc.LatinHypercube`, seeded) over the choices Fig. 3.10–3.11 left
+open (:data:`FACTORS`, through :func:`~fdes_theory.apps.sensitivity.ch3_params`).
+Methods 1 and 2 do not read the membership functions, so they run once per seed and
+serve every setting.
+"""
+
+from __future__ import annotations
+
+import re
+
+from . import ch3_results as ch3
+from .cases import ch3_case
+from .nav_episode import CH3_CONTROLLERS, Ch3Controller, run_episode
+from .sensitivity import ch3_params
+
+__all__ = ["FACTORS", "design", "one", "study", "verdicts"]
+
+#: The choices varied and their plausible ranges (see :class:`~fdes_theory.apps.fuzzy_schemas.Ch3Params`).
+FACTORS = {
+    "obstacle_range_mm": (1500.0, 3000.0),   # z1^O's range: 3 … 6 robot widths
+    "subgoal_range_mm": (2000.0, 4000.0),    # z1^R's range: 2 … 4 subgoal spacings
+    "overlap": (0.25, 0.75),                 # λ of every input
+}
+DEFAULT = {"obstacle_range_mm": 2000.0, "subgoal_range_mm": 3000.0, "overlap": 0.5}
+CASES = (1, 2, 3, 4)
+
+
+def design(n: int, *, seed: int = 20062) -> list[dict]:
+    """The default first, then an ``n``-point Latin hypercube over :data:`FACTORS`.
+
+    Examples
+    --------
+    >>> [s["default"] for s in design(2)]
+    [True, False, False]
+    """
+    from scipy.stats import qmc
+
+    out = [{"options": dict(DEFAULT), "default": True}]
+    if n >= 1:
+        for row in qmc.LatinHypercube(d=len(FACTORS), seed=seed).random(n):
+            out.append({"options": {k: round(float(lo + x * (hi - lo)), 3)
+                                    for x, (k, (lo, hi)) in zip(row, FACTORS.items(),
+                                                                strict=True)},
+                        "default": False})
+    return out
+
+
+def _task(task):
+    options, n, method, seed = task
+    ctl = Ch3Controller(method, params=ch3_params(**options)) if method == "fuzzy" \
+        else Ch3Controller(method)
+    ep = run_episode(ch3_case(n), ctl, seed)
+    m = ep.metrics
+    return {"n": n, "case": ep.case, "coordinator": method, "seed": seed,
+            **{k: float(v) for k, v in m.items() if k not in ("reached", "COL")},
+            "reached": bool(m["reached"]), "COL": int(m["COL"])}
+
+
+def _rows_by_key(rows):
+    out = {}
+    for r in rows:
+        out.setdefault((r["n"], r["coordinator"]), []).append(r)
+    return out
+
+
+class _Ep:   # what ch3_results.summary reads of an Episode
+    def __init__(self, row):
+        self.case, self.coordinator, self.metrics = row["case"], row["coordinator"], row
+
+
+def summary(rows) -> list[dict]:
+    """:func:`ch3_results.summary` of stored episode rows."""
+    return ch3.summary({k: [_Ep(r) for r in v] for k, v in _rows_by_key(rows).items()})
+
+
+def one(setting: dict, *, seeds=(0, 1), mapper=map, shared=None) -> dict:
+    """One setting's episode rows: every case × method × seed (``shared``: the rows of
+    Methods 1 and 2, which do not depend on the setting, if already run)."""
+    o = setting["options"]
+    methods = ["fuzzy"] if shared is not None else list(CH3_CONTROLLERS)
+    tasks = [(o, n, m, s) for n in CASES for m in methods for s in seeds]
+    rows = list(mapper(_task, tasks)) + list(shared or [])
+    return {"rows": rows}
+
+
+def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
+    """The stored-study form ``{"design", "settings", "results"}``."""
+    from ..sweep import sweep
+
+    def mapper(f, tasks):
+        return sweep(f, list(tasks), workers=workers, label="ch3-claims")
+
+    settings = design(n)
+    seeds = list(seeds)
+    fixed = list(mapper(_task, [(DEFAULT, c, m, s) for c in CASES for m in ("schema", "unmodulated")
+                                for s in seeds]))
+    tasks = [(s["options"], c, "fuzzy", sd) for s in settings for c in CASES for sd in seeds]
+    fuzzy = list(mapper(_task, tasks))
+    k = len(CASES) * len(seeds)
+    results = [{"rows": fuzzy[i * k:(i + 1) * k] + fixed} for i in range(len(settings))]
+    text = (f"the default set and a {n}-point Latin hypercube (scipy.stats.qmc, seed 20062) "
+            f"over {', '.join(FACTORS)}; Cases I–IV × Methods 1–3 × seeds {seeds} "
+            f"(Methods 1 and 2 read no membership function: run once, shared)")
+    return {"design": text, "settings": settings, "results": results}
+
+
+def _slug(text):
+    return "ch3-" + re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
+
+
+def verdicts(stored: dict) -> list[dict]:
+    """Each §3.4.3 statement (:func:`ch3_results.claims`): ``id, section, text, verdict``
+    on the default setting, ``share_of_settings``, ``per_setting`` and ``evidence``."""
+    per_setting = [ch3.claims(summary(r["rows"])) for r in stored["results"]]
+    d = next(i for i, s in enumerate(stored["settings"]) if s.get("default"))
+    out = []
+    for j, c in enumerate(per_setting[d]):
+        per = [claims[j]["holds"] if j < len(claims) else None for claims in per_setting]
+        decided = [v for v in per if v is not None]
+        v = per[d]
+        out.append({"id": _slug(c["claim"]), "section": "§3.4.3", "text": c["claim"],
+                    "verdict": "undecided" if v is None else "holds" if v else "fails",
+                    "share_of_settings": (sum(decided) / len(decided)) if decided else None,
+                    "per_setting": per,
+                    "evidence": f"default: {c['ours']}; holds in "
+                                f"{sum(bool(x) for x in decided)} of {len(decided)} decided "
+                                f"settings ({len(per)} in all)"})
+    return out

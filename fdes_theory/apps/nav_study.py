@@ -1,0 +1,438 @@
+"""What Chapter 5's claims depend on: a Latin-hypercube study over the lost choices.
+
+The thesis's claims about its navigation results (Table 5.1, §5.6–5.7) are judged
+here on the calibrated lab (:data:`~fdes_theory.apps.cases.LAB`, frozen before any
+coordinator but the unmodulated one ran on it), for the default reconstruction
+(:data:`~fdes_theory.apps.navigation.CH5`) and for settings spread over the plausible
+space of what the thesis leaves open (:data:`FACTORS`): the engine's open readings
+(``carry``, ``rescale``, ``step1_ties``, when the engine has them), the subgoal radius,
+the ranges of Fig. 5.4 and the overlap λ. The settings are a Latin hypercube
+(:func:`scipy.stats.qmc.LatinHypercube`, seeded) of ``n`` points, plus the default.
+
+Each setting runs Cases I–III with every coordinator, and the moving obstacle of §5.7
+with the FDES coordinator, over a few seeds (:func:`one`); its result is a list of
+episode rows. :data:`CLAIMS` lists each claim with its criterion, a function of one
+setting's rows that returns True, False or None (cannot be decided). :func:`verdicts`
+gives each claim's verdict on the default setting and the share of settings where it
+holds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..errors import FDESValueError
+from . import navigation as nav
+from .cases import ch5_case
+from .nav_episode import Ch5Controller, run_episode
+
+__all__ = ["CLAIMS", "ENGINE_FACTORS", "FACTORS", "THESIS_TABLE", "calibration_markdown",
+           "calibration_study", "cells", "design", "factors", "full_limit_s", "one", "params_of",
+           "rerun", "study", "table_markdown", "table_study", "verdicts"]
+
+#: The open choices the study varies and their plausible ranges. Continuous: (low, high);
+#: categorical: a tuple of values. Each range is what the text allows (see
+#: :mod:`fdes_theory.choices`, section "Chapter 5").
+FACTORS = {
+    "obstacle_low_mm": (300.0, 900.0),     # f11's low peak: the body's edge … 1.5 × §6.4's 600 mm
+    "obstacle_high_mm": (1500.0, 5000.0),  # f11's high peak: … the sonar's range
+    "subgoal_gap_mm": (500.0, 1500.0),     # f12's top: ½ … 1½ × the subgoal spacing
+    "angle_low_deg": (0.0, 30.0),          # f13's low peak: 0 … 2δ (δ = 15°, §5.3, §6.4)
+    "overlap": (0.2, 0.45),                # λ: l12 = 0.4 … l13 = 0.8 through eq. 4.18–4.19
+    "subgoal_radius": ("growing", "fixed"),
+}
+
+#: The engine's open readings (§4.4): varied only when the engine has the option.
+ENGINE_FACTORS = {
+    "carry": ("executed", "predicted"),
+    "rescale": ("per_sensor", "per_behavior", "none"),
+    "step1_ties": ("lower", "higher"),
+}
+
+CASES = (1, 2, 3)
+COORDINATORS = nav.COORDINATORS
+MOVING = 4                      # the case of §5.7
+
+
+def _engine_has(name):
+    from ..behavior import Modulator
+
+    return name in {f.name for f in dataclasses.fields(Modulator)}
+
+
+def factors() -> dict:
+    """:data:`FACTORS` and the engine factors the engine has now."""
+    return {**FACTORS, **{k: v for k, v in ENGINE_FACTORS.items() if _engine_has(k)}}
+
+
+def default_options(base: nav.NavParams = nav.CH5) -> dict:
+    """The default reconstruction's values of :func:`factors`."""
+    out = {"obstacle_low_mm": base.obstacle_mm[0], "obstacle_high_mm": base.obstacle_mm[1],
+           "subgoal_gap_mm": base.subgoal_gap_mm[1], "angle_low_deg": base.angle_deg[0],
+           "overlap": base.overlap, "subgoal_radius": base.subgoal_radius}
+    for k in ENGINE_FACTORS:
+        if k in factors():
+            out[k] = getattr(base, k)
+    return out
+
+
+def params_of(options: dict, base: nav.NavParams = nav.CH5) -> nav.NavParams:
+    """The NavParams of one setting's ``options`` (keys of :func:`factors`).
+
+    Examples
+    --------
+    >>> p = params_of({"obstacle_low_mm": 500.0, "overlap": 0.3})
+    >>> p.obstacle_mm, p.overlap
+    ((500.0, 2400.0), 0.3)
+    """
+    o = dict(options)
+    unknown = set(o) - set(FACTORS) - set(ENGINE_FACTORS)
+    if unknown:
+        raise FDESValueError(f"options: unknown choices {sorted(unknown)}")
+    lo = o.pop("obstacle_low_mm", base.obstacle_mm[0])
+    hi = o.pop("obstacle_high_mm", base.obstacle_mm[1])
+    gap = o.pop("subgoal_gap_mm", base.subgoal_gap_mm[1])
+    a = o.pop("angle_low_deg", base.angle_deg[0])
+    return dataclasses.replace(base, obstacle_mm=(float(lo), float(hi)),
+                               subgoal_gap_mm=(0.0, float(gap)),
+                               angle_deg=(float(a), 180.0), **o)
+
+
+def design(n: int, *, seed: int = 20061) -> list[dict]:
+    """The settings: the default reconstruction first, then an ``n``-point Latin hypercube.
+
+    Each categorical factor takes the stratum its coordinate falls in (the hypercube
+    spreads every factor evenly, so each value appears about equally often).
+
+    Examples
+    --------
+    >>> s = design(4)
+    >>> len(s), s[0]["default"], sum(x["default"] for x in s)
+    (5, True, 1)
+    """
+    from scipy.stats import qmc
+
+    fs = factors()
+    out = [{"options": default_options(), "default": True}]
+    if n < 1:
+        return out
+    u = qmc.LatinHypercube(d=len(fs), seed=seed).random(n)
+    for row in u:
+        opts = {}
+        for x, (name, space) in zip(row, fs.items(), strict=True):
+            if isinstance(space[0], str):
+                opts[name] = space[min(int(x * len(space)), len(space) - 1)]
+            else:
+                opts[name] = round(float(space[0] + x * (space[1] - space[0])), 3)
+        out.append({"options": opts, "default": False})
+    return out
+
+
+def _row(ep, n, seed):
+    m = ep.metrics
+    a = ep.arrays()
+    row = {"case": ep.case, "coordinator": ep.coordinator, "seed": seed,
+           **{k: float(v) for k, v in m.items() if k not in ("reached", "COL")},
+           "reached": bool(m["reached"]), "COL": int(m["COL"]),
+           "b3_wins": float(np.mean(a["winner"] == 2)) if len(a["winner"]) else math.nan}
+    if n == MOVING:
+        row.update(_moving_speeds(ep))
+    return row
+
+
+def _moving_speeds(ep) -> dict:
+    """Mean O_a·C_a and v with the moving obstacle near (< 1.5 m) and far (> 2.5 m)."""
+    a = ep.arrays()
+    scenario = ch5_case(MOVING)
+    mover = scenario.world.moving[0]
+    where = np.array([mover.position_at(t) for t in a["time_s"]])
+    d = np.hypot(*(a["pose"][:, :2] - where).T)
+    near, far = d < 1500.0, d > 2500.0
+    mean = lambda x, m: float(np.mean(x[m])) if m.any() else math.nan  # noqa: E731
+    return {"oc_near": mean(a["oc"], near), "oc_far": mean(a["oc"], far),
+            "v_near": mean(a["v"], near), "v_far": mean(a["v"], far)}
+
+
+def full_limit_s(n: int, params: nav.NavParams = nav.CH5) -> float:
+    """Case ``n``'s time limit, never shortened by ``FDES_QUICK`` (a stored study's rows
+    must not depend on it): ``time_limit_factor`` × Table 5.1's longest success."""
+    from .nav_episode import LONGEST_SUCCESS_S, MOVING_TIME_LIMIT_S
+
+    name = {1: "I", 2: "II", 3: "III"}.get(n)
+    return MOVING_TIME_LIMIT_S if name is None else params.time_limit_factor * \
+        LONGEST_SUCCESS_S[name]
+
+
+def _task(task):
+    options, n, name, seed = task
+    params = params_of(options)
+    ep = run_episode(ch5_case(n), Ch5Controller(name, params), seed,
+                     time_limit_s=full_limit_s(n, params))
+    return _row(ep, n, seed)
+
+
+def rerun(options: dict, n: int, coordinator: str, seed: int) -> dict:
+    """One stored row computed again (the page re-runs a sample of each stored study)."""
+    return _task((options, n, coordinator, seed))
+
+
+def tasks(setting: dict, seeds) -> list:
+    """The episodes of one setting: Cases I–III × every coordinator, and §5.7 with FDES."""
+    o = setting["options"]
+    out = [(o, n, name, s) for n in CASES for name in COORDINATORS for s in seeds]
+    return out + [(o, MOVING, "fdes", s) for s in seeds]
+
+
+def one(setting: dict, *, seeds=(0, 1, 2), mapper=map) -> dict:
+    """The result of one setting: ``{"rows": [one row per episode]}``."""
+    return {"rows": list(mapper(_task, tasks(setting, list(seeds))))}
+
+
+def study(n: int = 16, *, seeds=(0, 1, 2), workers: int | None = 2) -> dict:
+    """The whole study, in the stored-study form ``{"design", "settings", "results"}``."""
+    from ..sweep import sweep
+
+    settings = design(n)
+    seeds = list(seeds)
+    all_tasks = [t for s in settings for t in tasks(s, seeds)]
+    rows = sweep(_task, all_tasks, workers=workers, label="ch5-claims")
+    k = len(tasks(settings[0], seeds))
+    results = [{"rows": rows[i * k:(i + 1) * k]} for i in range(len(settings))]
+    names = ", ".join(factors())
+    text = (f"the default reconstruction and a {n}-point Latin hypercube (scipy.stats.qmc, "
+            f"seed 20061) over {names}; each setting runs Cases I–III × "
+            f"{len(COORDINATORS)} coordinators and §5.7's moving obstacle (FDES) over seeds "
+            f"{seeds}")
+    missing = [k for k in ENGINE_FACTORS if k not in factors()]
+    if missing:
+        text += (f"; {', '.join(missing)} held at the engine's only behaviour (the engine "
+                 "has no such option yet)")
+    return {"design": text, "settings": settings, "results": results}
+
+
+# --- the claims and their criteria ----------------------------------------------------------
+
+def _by(rows, case, coordinator):
+    return [r for r in rows if r["case"] == case and r["coordinator"] == coordinator]
+
+
+def fdes_reaches_without_collision(result) -> bool | None:
+    """Table 5.1, §5.7: FDES reaches the goal in every trial of Cases I–III, never touching."""
+    rows = [r for c in ("I", "II", "III") for r in _by(result["rows"], c, "fdes")]
+    if not rows:
+        return None
+    return all(r["reached"] and r["COL"] == 0 for r in rows)
+
+
+def des_fails_case_iii(result) -> bool | None:
+    """§5.6.2: the DES coordinator fails Case III (reaches in fewer than half the trials)."""
+    rows = _by(result["rows"], "III", "des")
+    if not rows:
+        return None
+    return sum(r["reached"] for r in rows) < len(rows) / 2
+
+
+def arbitration_fails_every_case(result) -> bool | None:
+    """§5.6.3: arbitration fails every case (reaches in fewer than half the trials of each)."""
+    out = []
+    for c in ("I", "II", "III"):
+        rows = _by(result["rows"], c, "arbitration")
+        if not rows:
+            return None
+        out.append(sum(r["reached"] for r in rows) < len(rows) / 2)
+    return all(out)
+
+
+def fdes_travels_about_as_far(result) -> bool | None:
+    """Table 5.1: FDES's D_tra is at most 25 % above the unmodulated one in every case
+    (the thesis: +3 %, +24 %, +7 %). Undecided when either never reached a case."""
+    out = []
+    for c in ("I", "II", "III"):
+        f = [r["D_tra_mm"] for r in _by(result["rows"], c, "fdes") if r["reached"]]
+        u = [r["D_tra_mm"] for r in _by(result["rows"], c, "unmodulated") if r["reached"]]
+        if not f or not u:
+            return None
+        out.append(np.mean(f) <= 1.25 * np.mean(u))
+    return bool(all(out))
+
+
+def modulation_slows_near_the_mover(result) -> bool | None:
+    """§5.6.4, §5.7: O_a·C_a is lower with the moving obstacle near than far (mean over
+    the FDES runs of §5.7's case)."""
+    rows = [r for r in result["rows"] if r["case"] == "moving"]
+    near = [r["oc_near"] for r in rows if r.get("oc_near") == r.get("oc_near")]
+    far = [r["oc_far"] for r in rows if r.get("oc_far") == r.get("oc_far")]
+    if not near or not far:
+        return None
+    return bool(np.mean(near) < np.mean(far))
+
+
+#: id → (section, text in our words, criterion).
+CLAIMS = {
+    "ch5-fdes-reaches-all": ("Table 5.1, §5.7", "The FDES coordinator reaches the goal in "
+                             "every case, without a collision.", fdes_reaches_without_collision),
+    "ch5-des-fails-iii": ("§5.6.2", "The DES coordinator fails Case III (the narrow "
+                          "passage).", des_fails_case_iii),
+    "ch5-arbitration-fails": ("§5.6.3", "Behaviour arbitration fails every case.",
+                              arbitration_fails_every_case),
+    "ch5-fdes-distance": ("Table 5.1", "The FDES coordinator travels about as far as the "
+                          "unmodulated one (at most 25 % more).", fdes_travels_about_as_far),
+    "ch5-oc-slows": ("§5.6.4, §5.7", "O_a·C_a drops, slowing the robot, when the moving "
+                     "obstacle is near.", modulation_slows_near_the_mover),
+}
+
+
+def verdicts(stored: dict) -> list[dict]:
+    """Each claim of :data:`CLAIMS` on a stored study: ``id, section, text, verdict``
+    ("holds", "fails", "undecided" on the default setting), ``share_of_settings`` (the
+    share of the decided settings where it holds; None if none is decided),
+    ``per_setting`` (True/False/None per setting) and ``evidence``."""
+    settings, results = stored["settings"], stored["results"]
+    d = next(i for i, s in enumerate(settings) if s.get("default"))
+    out = []
+    for cid, (section, text, crit) in CLAIMS.items():
+        per = [crit(r) for r in results]
+        decided = [v for v in per if v is not None]
+        v = per[d]
+        out.append({"id": cid, "section": section, "text": text,
+                    "verdict": "undecided" if v is None else "holds" if v else "fails",
+                    "share_of_settings": (sum(decided) / len(decided)) if decided else None,
+                    "per_setting": per,
+                    "evidence": f"default: {v}; holds in {sum(bool(x) for x in decided)} of "
+                                f"{len(decided)} decided settings ({len(per)} in all)"})
+    return out
+
+
+# --- the stored studies of the Chapter 5 page -----------------------------------------------
+
+def _table_task(task):
+    n, name, seed = task
+    return _task((default_options(), n, name, seed))
+
+
+def table_study(trials: int = 20, *, seed: int = 0, workers: int | None = 2) -> dict:
+    """Table 5.1 on the default reconstruction over ``trials`` seeds per cell: one row per
+    episode (summarise a cell with :func:`~fdes_theory.apps.nav_episode.summarise`)."""
+    from ..sweep import sweep
+
+    seeds = list(range(seed, seed + trials))
+    tasks = [(n, name, s) for n in CASES for name in COORDINATORS for s in seeds]
+    rows = sweep(_table_task, tasks, workers=workers, label="table-5.1")
+    return {"design": f"Cases I–III × {len(COORDINATORS)} coordinators × seeds "
+                      f"{seeds[0]}…{seeds[-1]} on the default reconstruction; each case's time "
+                      "limit twice its longest successful t_nav in Table 5.1",
+            "settings": [{"options": default_options(), "default": True}],
+            "results": [{"rows": rows}]}
+
+
+def calibration_study(seeds=range(10), *, search_seeds=(0, 1), workers: int | None = 2,
+                      search: dict | None = None) -> dict:
+    """The calibration of :mod:`~fdes_theory.apps.calibration` and its check: the search
+    (``search``: one already run, else it runs on ``search_seeds``) and the unmodulated
+    row of the frozen lab on ``seeds``."""
+    from ..sweep import sweep
+    from . import calibration as cal
+
+    def mapper(f, tasks):
+        return sweep(f, list(tasks), workers=workers, label="calibration")
+
+    found = cal.search(search_seeds, mapper=mapper) if search is None else search
+    got = cal.achieved(list(seeds), mapper=mapper)
+    return {"design": "three staged grids (calibration.GRIDS) of the unmodulated coordinator "
+                      f"on seeds {list(search_seeds)}, scored by calibration.loss; the frozen "
+                      f"lab re-measured on seeds {list(seeds)}",
+            "settings": [{"options": found["values"], "default": True}],
+            "results": [{"search": found, "achieved": got}]}
+
+
+# --- presenting the stored studies (the Chapter 5 page) -------------------------------------
+
+#: Table 5.1 as printed: (D_obs mm, D_tra mm, t_nav ms, COL, Δv deg/s²); None = "Fail".
+THESIS_TABLE = {
+    ("I", "unmodulated"): (2388, 8204, 43953, 1, 34), ("I", "des"): (2599, 9320, 52865, 0, 78),
+    ("I", "arbitration"): None, ("I", "fdes"): (2017, 8437, 81930, 0, 45),
+    ("II", "unmodulated"): (878, 8519, 68530, 2, 122),
+    ("II", "des"): (1277, 26347, 153441, 0, 167),
+    ("II", "arbitration"): None, ("II", "fdes"): (1554, 10591, 124601, 0, 97),
+    ("III", "unmodulated"): (2671, 8730, 49617, 2, 119), ("III", "des"): None,
+    ("III", "arbitration"): None, ("III", "fdes"): (2948, 9382, 86598, 0, 77),
+}
+
+
+def cells(rows) -> list[dict]:
+    """The Table 5.1 rows (:func:`~fdes_theory.apps.nav_episode.summarise`) of stored
+    episode rows, in the thesis's order."""
+    from .nav_episode import summarise
+
+    out = []
+    for c in ("I", "II", "III"):
+        for name in COORDINATORS:
+            mine = [r for r in rows if r["case"] == c and r["coordinator"] == name]
+            if mine:
+                out.append(summarise(mine))
+    return out
+
+
+def table_markdown(rows) -> str:
+    """Table 5.1 as a Markdown table, each cell *ours (95 % interval) / thesis*.
+
+    Examples
+    --------
+    >>> r = {"case": "I", "coordinator": "fdes", "reached": True, "COL": 0,
+    ...      **{k: 1.0 for k in ("D_obs_mm", "D_obs_body_mm", "D_tra_mm", "t_nav_ms",
+    ...                          "dv_deg_s2", "R_cur_mm")}}
+    >>> "| I | fdes | 2/2" in table_markdown([r, r])
+    True
+    """
+    def num(v, ci, scale=1.0, fmt="{:.0f}"):
+        if v != v:
+            return "–"
+        lo, hi = ci
+        band = "" if lo != lo else f" ({fmt.format(lo * scale)}–{fmt.format(hi * scale)})"
+        return fmt.format(v * scale) + band
+
+    lines = ["| case | coordinator | reached / thesis | contact episodes per trial | "
+             "trials with a collision | D_obs (mm) | D_tra (mm) | t_nav (s) | Δv (deg/s²) | "
+             "body clearance (mm) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in cells(rows):
+        t = THESIS_TABLE[(r["case"], r["coordinator"])]
+        th = (lambda k, f=lambda x: f"{x}": "Fail") if t is None else \
+            (lambda k, f=lambda x: f"{x}": f(t[k]))
+        ok = round(r["success_rate"] * r["trials"])
+        lines.append(
+            f"| {r['case']} | {r['coordinator']} | {ok}/{r['trials']} / "
+            f"{'Fail' if t is None else 'reached'} | "
+            f"{num(r['collisions_mean'], r['collisions_ci'], fmt='{:.1f}')} / {th(3)} | "
+            f"{r['trials_with_collision']}/{r['trials']} | "
+            f"{num(r['D_obs_mm'], r['D_obs_mm_ci'])} / {th(0)} | "
+            f"{num(r['D_tra_mm'], r['D_tra_mm_ci'])} / {th(1)} | "
+            f"{num(r['t_nav_ms'], r['t_nav_ms_ci'], 1e-3, '{:.1f}')} / "
+            f"{th(2, lambda x: f'{x / 1000:.1f}')} | "
+            f"{num(r['dv_deg_s2'], r['dv_deg_s2_ci'])} / {th(4)} | "
+            f"{num(r['D_obs_body_mm'], r['D_obs_body_mm_ci'])} |")
+    return "\n".join(lines)
+
+
+def calibration_markdown(achieved: dict) -> str:
+    """The calibrated unmodulated row: target and achieved side by side, per case and
+    metric, with whether each meets :data:`~fdes_theory.apps.calibration.TOLERANCE`."""
+    from . import calibration as cal
+
+    lines = ["| case | metric | Table 5.1 (target) | achieved (mean) | tolerance | met |",
+             "|---|---|---|---|---|---|"]
+    unit = {"D_obs_mm": ("D_obs (mm)", "{:.0f}"), "D_tra_mm": ("D_tra (mm)", "{:.0f}"),
+            "t_nav_s": ("t_nav (s)", "{:.1f}"), "COL": ("COL (contacts per trial)", "{:.2f}")}
+    for c, v in achieved.items():
+        got = v["achieved"]
+        ok = cal.within(c, got)
+        for k, (label, fmt) in unit.items():
+            tol = cal.TOLERANCE[k]
+            tol_s = f"± {tol:.0%}" if k != "COL" else f"± {tol:g}"
+            lines.append(f"| {c} | {label} | {fmt.format(v['target'][k])} | "
+                         f"{fmt.format(got[k])} | {tol_s} | {'yes' if ok[k] else '**no**'} |")
+        lines.append(f"| {c} | reached | every run | {got['reached']:.0%} of trials | – | "
+                     f"{'yes' if got['reached'] == 1 else '**no**'} |")
+    return "\n".join(lines)
