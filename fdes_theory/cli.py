@@ -31,6 +31,11 @@ one box-pulling episode of Chapter 6; ``reproduce table-6.2 --trials T --seed S
 the FDES coordinator once on the large map of §5.8, with perfect odometry, drifting
 odometry, or drifting odometry corrected by the scan-matching localiser.
 
+``claims [--chapter N] [--json] [--recompute]`` judges every registered claim of the
+thesis (:mod:`fdes_theory.claims`) on the stored studies; ``--recompute`` re-runs the
+studies first (minutes). ``choices [--chapter N] [--json]`` lists every value chosen where
+the thesis is silent (:mod:`fdes_theory.choices`).
+
 Bad arguments or a bad model give exit status 2 and one line on stderr.
 """
 
@@ -123,7 +128,48 @@ def _parser() -> argparse.ArgumentParser:
     lo.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     lo.add_argument("--plot", metavar="FILE", help="save the paths and the fixes as an image")
     lo.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    c = sub.add_parser("claims", help="the thesis's claims and whether the toolkit reproduces "
+                                      "them (from the stored studies)")
+    c.add_argument("--chapter", type=int, choices=(3, 4, 5, 6, 7), default=None)
+    c.add_argument("--json", action="store_true", help="print {\"claims\": [...]} as JSON")
+    c.add_argument("--recompute", action="store_true",
+                   help="re-run the chapter's stored studies first (minutes)")
+    ch = sub.add_parser("choices", help="every value chosen where the thesis is silent")
+    ch.add_argument("--chapter", type=int, choices=(3, 4, 5, 6, 7), default=None)
+    ch.add_argument("--json", action="store_true", help="print {\"choices\": [...]} as JSON")
     return p
+
+
+def _claims(args) -> int:
+    from . import claims, studies
+
+    if args.recompute:
+        names = sorted({c.study for c in claims.CLAIMS if isinstance(c, claims.StudyClaim)
+                        and args.chapter in (None, c.chapter)})
+        for name in names:
+            studies.recompute(name)
+    rows = claims.scorecard(args.chapter)
+    keys = ("id", "chapter", "section", "text", "verdict", "share_of_settings", "evidence")
+    if args.json:
+        print(json.dumps({"claims": [{k: r[k] for k in keys} for r in rows]}))
+        return 0
+    for r in rows:
+        share = "" if r["share_of_settings"] is None else f" ({r['share_of_settings']:.0%})"
+        print(f"{r['verdict']:<9}{share:<7} {r['id']}: {r['text']}  [{r['evidence']}]")
+    return 0
+
+
+def _choices(args) -> int:
+    from .choices import table
+
+    rows = table(args.chapter)
+    keys = ("name", "value", "alternatives", "thesis", "why", "used_by")
+    if args.json:
+        print(json.dumps({"choices": [{k: r[k] for k in keys} for r in rows]}))
+        return 0
+    for r in rows:
+        print(f"{r['name']:<34} {r['shown']}")
+    return 0
 
 
 def _at_least(value, flag: str, least: int) -> None:
@@ -368,6 +414,10 @@ def main(argv=None) -> int:
             return _bench(args)
         if args.command == "localize":
             return _localize(args)
+        if args.command == "claims":
+            return _claims(args)
+        if args.command == "choices":
+            return _choices(args)
         doc = step_result(load_model(args.model, exact=args.exact), exact=args.exact,
                           explain=args.explain)
     except FDESError as exc:

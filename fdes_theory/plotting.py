@@ -8,7 +8,7 @@ import numpy as np
 from .errors import fuzzy_array
 
 __all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_localization",
-           "plot_memberships", "plot_pull_episode"]
+           "plot_memberships", "plot_pull_episode", "plot_scorecard"]
 
 
 def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
@@ -348,4 +348,42 @@ def plot_localization(lr, scenario, *, ax=None, title=None):
                  f"{'reached' if m['reached'] else 'not reached'}, {m['COL']} collisions",
                  fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
+    return ax
+
+
+_VERDICT_COLOURS = {"holds": "#2a9d8f", "fails": "#e76f51", "undecided": "#bdbdbd"}
+
+
+def plot_scorecard(rows, *, ax=None):
+    """The claims at a glance: one square per claim, a row per chapter, coloured by verdict.
+
+    A study claim whose study varies the open choices is filled from the bottom in
+    proportion to the share of settings in which it holds (``rows`` from
+    :func:`fdes_theory.claims.scorecard`).
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch, Rectangle
+
+    chapters = sorted({r["chapter"] for r in rows})
+    width = max(sum(r["chapter"] == c for r in rows) for c in chapters)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(min(14, 1.5 + 0.42 * width), 0.6 + 0.55 * len(chapters)))
+    for y, c in enumerate(chapters):
+        mine = [r for r in rows if r["chapter"] == c]
+        for x, r in enumerate(mine):
+            colour = _VERDICT_COLOURS[r["verdict"]]
+            share = r["share_of_settings"]
+            ax.add_patch(Rectangle((x, -y), 0.9, 0.8, facecolor=colour if share is None
+                                   else "white", edgecolor=colour, lw=1.2))
+            if share is not None:
+                ax.add_patch(Rectangle((x, -y), 0.9, 0.8 * share, facecolor=colour, lw=0))
+    ax.set_xlim(-0.2, width + 0.1)
+    ax.set_ylim(-len(chapters) + 0.8, 1.0)
+    ax.set_yticks([0.4 - y for y in range(len(chapters))],
+                  [f"Chapter {c}" for c in chapters])
+    ax.set_xticks([])
+    for side in ("top", "right", "bottom", "left"):
+        ax.spines[side].set_visible(False)
+    ax.legend(handles=[Patch(color=v, label=k) for k, v in _VERDICT_COLOURS.items()],
+              loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False)
     return ax

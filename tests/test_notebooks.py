@@ -13,7 +13,7 @@ from nbclient import NotebookClient
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.md")) + [ROOT / "book" / "errata.md"]
 NOTEBOOKS += [ROOT / "book" / f"{page}.md"
-              for page in ("intro", "taxonomy", "hypothesis", "exercises")]
+              for page in ("scorecard", "intro", "taxonomy", "hypothesis", "exercises")]
 
 
 def execute(path):

@@ -1,0 +1,778 @@
+"""The register of choices: every value the toolkit uses that the thesis does not print.
+
+Huq's thesis lost its figures (membership functions, maps, several transition
+diagrams), and its text leaves some readings open. Every value the applications
+use is therefore either **printed** (a :class:`Printed` entry: the value and
+where the thesis prints it) or **chosen** (a :class:`Choice`: the value, the
+alternatives considered, the thesis text that constrains it, why this value,
+and which chapters use it). This module is that register, as data. The book's
+choices table and each chapter's parameter table are generated from it
+(:func:`table`, :func:`parameters`), and ``tests/test_ledger.py`` checks it
+against the code: every field of every parameter set in :data:`PARAMETER_SETS`
+and every numeric module-level constant of :mod:`fdes_theory.apps` and
+:mod:`fdes_theory.sim` must be registered, with the value the code uses, so a
+silent choice is a failing test.
+
+``where`` names the code that reads a value: ``"module:Class.field"`` (a
+dataclass field's default), ``"module:NAME"`` (a module constant),
+``"module:function(arg)"`` (a parameter's default) or ``"module:function"`` (a
+convention implemented by that function; its value is a description).
+
+Examples
+--------
+>>> choice("core.combine").value
+'mean'
+>>> sorted({c.kind for c in CHOICES.values()})[:3]
+['convention', 'counting', 'learning']
+>>> [r["field"] for r in parameters("fdes_theory.apps.navigation:NavParams")][:3]
+['initial_state', 'degrees', 'delta_deg']
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import inspect
+import math
+from dataclasses import dataclass
+
+from .errors import FDESTypeError, FDESValueError
+from .membership import PiecewiseLinear, partition
+
+__all__ = ["CHOICES", "KINDS", "PARAMETER_SETS", "PRINTED", "Choice", "Printed", "choice",
+           "data", "parameters", "resolve", "table", "value"]
+
+#: What a choice is about.
+KINDS = ("convention", "membership", "map", "scene", "reading", "robot", "noise", "counting",
+         "time limit", "learning", "numerics", "study")
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A value the thesis does not print, and why the toolkit uses it."""
+
+    name: str
+    """A dotted name, chapter first: ``"ch5.obstacle_mm"``; ``"core."`` for Chapter 4."""
+    value: object
+    """The value the code uses (for a convention, a description of it)."""
+    alternatives: tuple
+    """Other values considered (the plausible range a study may sweep)."""
+    thesis: str
+    """The text that constrains it: section, equation, figure, line of the thesis text."""
+    why: str
+    """Why this value, in a sentence or two."""
+    used_by: tuple
+    """The chapters whose results depend on it (4 for the core)."""
+    kind: str
+    """One of :data:`KINDS`."""
+    where: str
+    """The code that reads it (see the module docstring)."""
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise FDESValueError(f"kind: expected one of {KINDS}, got {self.kind!r}")
+        if not self.used_by or not set(self.used_by) <= {3, 4, 5, 6, 7}:
+            raise FDESValueError(f"used_by: expected chapters among 3–7, got {self.used_by!r}")
+
+
+@dataclass(frozen=True)
+class Printed:
+    """A value the code takes from the thesis as printed."""
+
+    where: str
+    value: object
+    section: str
+    """Where the thesis prints it."""
+
+
+def _c(name, value, alternatives, thesis, why, used_by, kind, where):
+    return Choice(name, value, tuple(alternatives), thesis, why, tuple(used_by), kind, where)
+
+
+_NAV = "fdes_theory.apps.navigation:NavParams."
+_CH3 = "fdes_theory.apps.fuzzy_schemas:Ch3Params."
+_ROBOT = "fdes_theory.sim.robot:RobotSpec."
+_PULL = "fdes_theory.apps.pulling:PullParams."
+_BOX = "fdes_theory.sim.pulling:BoxSpec."
+_BCAM = "fdes_theory.sim.pulling:BearingCameraSpec."
+_ATT = "fdes_theory.apps.attention:AttentionParams."
+_ART2 = "fdes_theory.art2:ART2Params."
+_CAM = "fdes_theory.sim.camera:CameraSpec."
+_LOC = "fdes_theory.apps.localization:LocParams."
+
+_ROUTE_TEXT = ("§5.2: subgoals are Voronoi vertices of the known map; 'once the robot comes "
+               "close to a subgoal, the available closest Voronoi vertex is redefined as the "
+               "next subgoal'")
+
+#: Every choice, by chapter.
+_CHOICES = (
+    # ------------------------------------------------------------------ Chapter 4 (the core)
+    _c("core.indices", "0-based in code; drawings label states 1…N", ["1-based"],
+       "§4.3.1 numbers states 1…N", "Python indexing; the drawings keep the thesis's labels.",
+       [4], "convention", "fdes_theory.plotting:draw_structure"),
+    _c("core.observability_0_over_0", "O = 1 when every ṡᵉ is zero",
+       ["O = 0", "undefined (error)"], "eq. 4.9 divides by Σ_e ṡᵉ∘1∘ṡᵉᵀ",
+       "No two states are possible together, so nothing is inconsistent.",
+       [4, 5, 6, 7], "convention", "fdes_theory.automaton:observability"),
+    _c("core.beta_0_over_0", "β = 0 for an all-zero state", ["undefined (error)"],
+       "eq. 4.16 divides by Σ_n μ_n", "An automaton with no possible state has no activity.",
+       [4, 5, 6, 7], "convention", "fdes_theory.behavior:defuzzify"),
+    _c("core.beta_n1", "β = 1 for a non-zero state when N = 1", ["β = 0"],
+       "eq. 4.16's level (n − 1)/(N − 1) is 0/0 for N = 1",
+       "A single state is the only, hence the highest, activity.",
+       [4], "convention", "fdes_theory.behavior:defuzzify"),
+    _c("core.crisp_ties", "the lower event wins a tie in the crisp events of Remark 1",
+       ["the higher event"], "Remark 1, eq. 4.17: 'the most possible event' fires",
+       "The thesis is silent; the lower event is the conservative (less active) one.",
+       [4, 5, 6], "convention", "fdes_theory.membership:crisp"),
+    _c("core.step4_circle", "angles of Step 4 compared on the circle (359° and 1° are 2° apart)",
+       ["plain difference"], "§4.4 Step 4: behaviours whose action angles differ by at most δ",
+       "Headings are angles; a plain difference would split neighbours across ±180°.",
+       [4, 5, 6, 7], "convention", "fdes_theory.behavior:arbitrate"),
+    _c("core.closure_powers", "(I ∪ α)^k with k ≥ N − 1, equal to the union of max-min powers "
+       "up to N", ["the union written out"], "eq. 4.6 (the power is damaged in the text)",
+       "The same matrix in O(log N) products.", [4, 5, 6, 7], "numerics",
+       "fdes_theory.algebra:unobservable"),
+    _c("core.des_initial_state", "crisp: one-hot at the largest component of the configured state",
+       ["the fuzzy state of §5.3"], "Remark 1; §5.6.2: DES gives O_a = C_a = 1",
+       "§5.6.2's statement holds only for crisp states (see the errata).", [5, 6],
+       "convention", "fdes_theory.behavior:initial_state"),
+    _c("core.membership_shape", "piecewise linear, continuous, flat beyond the outer breakpoints",
+       ["Gaussian", "trapezoids with open ends"], "§4.3.2, Fig. 4.7(b) (lost)",
+       "Triangles and shoulders are what Fig. 4.7(b)'s description and §4.5.5 suggest.",
+       [3, 4, 5, 6, 7], "membership", "fdes_theory.membership:PiecewiseLinear"),
+    _c("core.fig47_partition", "three equal triangles on [0, 1] crossing at 0.5",
+       ["other overlaps"], "§4.5.4, Example 8, Fig. 4.7(b) (lost): λ₂₁ = λ₃₂ = 0.5",
+       "Example 8's overlaps fix the crossing height.", [4], "membership",
+       "fdes_theory.membership:partition"),
+    _c("core.example4_states",
+       {"possibilities": ((0.3, 0.5, 0.7), (0.1, 0.9, 0.2)),
+        "sensor_states": ((0.3, 0.3, 0.6), (0.8, 0.5, 0.5)), "behavior_state": (0.3, 0.3, 0.3)},
+       ["any states reproducing the printed outputs"],
+       "Example 4 prints the possibilities; Fig. 4.3, with the current states, is lost",
+       "The chosen current states reproduce the printed F_ij outputs exactly with the reach "
+       "structure.", [4],
+       "convention", "fdes_theory.textbook:EXAMPLE4"),
+    _c("core.exact_input", "a float becomes the decimal it prints as (0.35 → 7/20)",
+       ["the float's binary value"], "the thesis prints decimals",
+       "Exact arithmetic on the numbers as printed.", [4], "numerics", "fdes_theory:exact"),
+    _c("core.combine", "mean", ["max"],
+       "eq. 4.13 prints a max over j; the sentence after it and Example 4 take the mean",
+       "Example 4's numbers (γ = 0.085, 0.51, 0.26) are the mean.", [4, 5, 6, 7], "reading",
+       "fdes_theory.behavior:Modulator.combine"),
+    _c("core.carry", "the executed vector", ["the predicted vector"],
+       "notation list (lines 350–356) indexes ṡ_i(k), ṡ_ij(k) by decision cycle; §7.3 (line "
+       "2391) stores ṡ_i(k−1) for the next frame; §4.4 (line 1520) uses s̃̇_i 'to generate the "
+       "modulating factors'; line 354 calls s̃̇_i 'the modified state vector'",
+       "Which F_i vector the next decision cycle starts from. Under review (issues 14, 15): "
+       "the text leans towards the predicted vector.", [5, 6, 7], "reading",
+       "fdes_theory.behavior:decide"),
+    _c("core.normalize", True, [False],
+       "silent: the max-product shrinks the state vectors every cycle (eq. 4.4)",
+       "Each F_ij output and each kept F_i state is rescaled to a largest possibility of 1, "
+       "so that nothing underflows. This is a reading, not a neutral numerical device: the "
+       "eq. 4.13 mean combines F_ij outputs of different scales, so per-F_ij rescaling "
+       "changes γ and can change the Arbiter's choice; C (eq. 4.10) is computed on the "
+       "rescaled states.", [5, 6, 7], "reading", "fdes_theory.behavior:Modulator.normalize"),
+    _c("core.step1_ties", "the lower state", ["the higher state"],
+       "§4.4 Step 1 (line 1555): each behaviour is put in the state of its highest membership",
+       "The thesis is silent on exact ties; the lower state is the conservative reading.",
+       [5, 6, 7], "reading", "fdes_theory.behavior:arbitrate"),
+    _c("core.measured_step", "O_i and C_i measure F_i's Action-execution step",
+       ["the Prediction step"], "§4.3.1 defines O and C of a step; §5.6 uses O_a, C_a",
+       "The executed step is the one the robot acts on.", [5, 6, 7], "reading",
+       "fdes_theory.behavior:decide"),
+
+    # ------------------------------------------------------------------ Chapter 3
+    _c("ch3.obstacle_distance", partition(0, 2000, 3), ["partition(0, 1500, 3)",
+                                                         "partition(0, 3000, 3)"],
+       "§3.4.1, Fig. 3.10(a) (lost); sonar range 5 m",
+       "Equal division (§4.5.5); 2 m is four robot widths, more than 10 s at 180 mm/s.",
+       [3], "membership", _CH3 + "obstacle_distance"),
+    _c("ch3.obstacle_angle", partition(0, 180, 3), [], "§3.4.1, Fig. 3.10(b) (lost); eq. 3.8",
+       "Eq. 3.8 centres the middle set on 90°.", [3], "membership", _CH3 + "obstacle_angle"),
+    _c("ch3.subgoal_distance", partition(0, 3000, 3), ["partition(0, 2000, 3)",
+                                                        "partition(0, 4000, 3)"],
+       "§3.4.1, Fig. 3.10(c) (lost)", "The spread of Voronoi-vertex spacings in the lab.",
+       [3], "membership", _CH3 + "subgoal_distance"),
+    _c("ch3.target_distance", partition(0, 4000, 3), ["1000 mm shorter or longer"],
+       "§3.4.1, Fig. 3.10(e) (lost)", "One subgoal spacing beyond z₁ᴿ's range.", [3],
+       "membership", _CH3 + "target_distance"),
+    _c("ch3.cooperation_angle", partition(0, 180, 3), [], "§3.4.1, Fig. 3.10(d) (lost)",
+       "Equal division of the angle range (§4.5.5).", [3], "membership",
+       _CH3 + "cooperation_angle"),
+    _c("ch3.beta_reactive", partition(0, 1, 5), [], "§3.4.1, Fig. 3.11(a) (lost); Tables 3.1",
+       "Equal division; the rule tables need five output sets.", [3], "membership",
+       _CH3 + "beta_reactive"),
+    _c("ch3.beta_strategic", partition(0, 1, 7), [], "§3.4.1, Fig. 3.11(b) (lost); Table 3.2",
+       "Equal division; the rule tables need seven output sets.", [3], "membership",
+       _CH3 + "beta_strategic"),
+    _c("ch3.beta_range", (0.0, 1.0), [], "eq. 3.5: β is a modulating factor",
+       "A weight between none and full.", [3], "membership", _CH3 + "beta_range"),
+    _c("ch3.sensitivity", {"obstacle_range_mm": (1500.0, 2000.0, 3000.0),
+                           "subgoal_range_mm": (2000.0, 3000.0, 4000.0),
+                           "overlap": (0.25, 0.5, 0.75)}, [],
+       "Fig. 3.10–3.11 (lost)", "A narrower and a wider value of each chosen range.", [3],
+       "study", "fdes_theory.apps.sensitivity:CH3_VARIATIONS"),
+    _c("ch3.time_limit_s", 120.0, [300.0], "§3.4.3 reports no times beyond the figures",
+       "Long enough for every successful path in the lab.", [3], "time limit",
+       "fdes_theory.apps.reproduction:ch3_one(time_limit_s)"),
+    _c("ch3.claim_rule", "a statement about one case holds when it holds for every seed",
+       ["a majority of seeds"], "§3.4.3 reports single runs",
+       "The strictest reading of a single reported run.", [3], "counting",
+       "fdes_theory.apps.ch3_results:claims"),
+    _c("ledger.trial_rule", 0.5, [0.8, 1.0],
+       "the thesis reports one run per case and coordinator (Tables 5.1, 6.2 count 10 trials)",
+       "A statement about single runs holds for a setting when it holds in more than half of "
+       "its seeded trials.", [5, 7], "counting", "fdes_theory.claims:TRIAL_RULE"),
+
+    # ------------------------------------------------------------------ Chapters 3 and 5: lab
+    _c("lab.map", "a 9 m × 12 m room with five pieces of furniture known to the planner",
+       ["other furniture layouts"], "Fig. 3.2 (lost): the lab map; §3.4.2, §5.5",
+       "Reconstructed; to be calibrated on the unmodulated coordinator (issue 14).", [3, 5],
+       "map", "fdes_theory.apps.cases:lab"),
+    _c("lab.start", (2000.0, 2000.0, 60.0), [], "Fig. 3.2 (lost)",
+       "A corner start with the goal across the room.", [3, 5], "map",
+       "fdes_theory.apps.cases:START"),
+    _c("lab.goal", (6500.0, 9500.0), [], "Fig. 3.2 (lost)",
+       "Across the room from the start.", [3, 5], "map", "fdes_theory.apps.cases:GOAL"),
+    _c("lab.clearance_mm", 450.0, [], "§5.2: a configuration space around the known obstacles",
+       "Half the robot's width (250 mm) plus a 200 mm margin.", [3, 5], "map",
+       "fdes_theory.apps.cases:CLEARANCE_MM"),
+    _c("lab.subgoal_spacing_mm", 1000.0, [], _ROUTE_TEXT,
+       "About two robot lengths between subgoals after thinning the Voronoi route.", [3, 5],
+       "map", "fdes_theory.apps.cases:SUBGOAL_SPACING_MM"),
+    _c("lab.subgoal_radius_mm", 400.0, ["a radius growing with the distance travelled (§5.8)"],
+       "§5.8, Fig. 5.17: a radius around a subgoal within which it counts as reached",
+       "Less than the subgoal spacing; the robot's half-diagonal plus a margin.", [3, 5],
+       "map", "fdes_theory.apps.nav_episode:SUBGOAL_RADIUS_MM"),
+    _c("lab.cases_ch5", "I: a box on the path; II: a U around the start and a second box; "
+       "III: a 1 m passage across the route; moving: an obstacle that approaches (§5.7)",
+       [], "§5.5: the three cases; §5.7: the moving obstacle",
+       "Placed relative to the planned route so they do what the text describes.", [5],
+       "map", "fdes_theory.apps.cases:ch5_case"),
+    _c("lab.cases_ch3", "I: a U on the way; II: two boxes 700 mm apart; III: a wall ending in a "
+       "block; IV: a 900 mm corridor", [], "§3.4.2: the four cases",
+       "Placed relative to the planned route so they do what the text describes.", [3],
+       "map", "fdes_theory.apps.cases:ch3_case"),
+
+    # ------------------------------------------------------------------ Chapter 5
+    _c("ch5.obstacle_mm", (0.0, 1000.0), [(0.0, 600.0), (0.0, 1500.0), (0.0, 5000.0)],
+       "§5.3, Fig. 5.4 (lost); §4.5.5: divide each range equally",
+       "Within 1 m the robot must act; the sonar reaches 5 m.", [5], "membership",
+       _NAV + "obstacle_mm"),
+    _c("ch5.subgoal_gap_mm", (0.0, 1000.0), [(0.0, 600.0), (0.0, 1500.0)],
+       "§5.3, Fig. 5.4 (lost): z₁₂ = D₂ − D₁", "Subgoals are about 1 m apart.", [5],
+       "membership", _NAV + "subgoal_gap_mm"),
+    _c("ch5.angle_deg", (0.0, 180.0), [], "§5.3, Fig. 5.4 (lost): z₁₃, z₂₃ angles",
+       "The whole range of an angle between two headings.", [5], "membership",
+       _NAV + "angle_deg"),
+    _c("ch5.overlap", 0.2, [0.1, 0.35],
+       "§5.3's L (l₁₂ = 0.4) through eq. 4.18: 0.5·(1 − λ) = 0.4",
+       "The overlap the printed L implies.", [5], "membership", _NAV + "overlap"),
+    _c("ch5.detect_mm", math.inf, [1000.0, 2000.0],
+       "eq. 3.3 sums over the obstacle points detected in a cycle",
+       "Every echo shorter than the sonar's range is a detected point.", [5], "reading",
+       _NAV + "detect_mm"),
+    _c("ch5.t_p_min_s", 0.01, [], "§5.5: t_p = 50 ms", "A decision cycle is never shorter "
+       "than one physics step.", [5], "numerics", _NAV + "t_p_min_s"),
+    _c("ch5.time_limit_s", 300.0, ["twice the thesis's longest successful t_nav (153.4 s)"],
+       "Table 5.1: the longest successful t_nav is 153.4 s (DES, Case II)",
+       "Long enough for every successful run; under review (issue 14).", [5],
+       "time limit", "fdes_theory.apps.nav_episode:max_time_s(default)"),
+    _c("ch5.sensitivity", {"obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0),
+                                           (0.0, 5000.0)),
+                           "subgoal_gap_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
+                           "overlap": (0.1, 0.2, 0.35), "detect_mm": (1000.0, 2000.0, math.inf)},
+       [], "Fig. 5.4 (lost)", "A narrower and a wider value of each chosen range.", [5],
+       "study", "fdes_theory.apps.sensitivity:VARIATIONS"),
+
+    # ------------------------------------------------------------------ the robot (3, 5, 6)
+    _c("robot.length_mm", 500.0, [508.0], "§5.5: a Pioneer 3-AT",
+       "A square body close to the P3-AT's 508 × 497 mm.", [3, 5, 6], "robot",
+       _ROBOT + "length_mm"),
+    _c("robot.width_mm", 500.0, [497.0], "§5.5: a Pioneer 3-AT", "See robot.length_mm.",
+       [3, 5, 6], "robot", _ROBOT + "width_mm"),
+    _c("robot.mass_kg", 20.0, [32.0], "§6.5 gives 32 kg for the pulling robot",
+       "The P3-AT's 12 kg plus a payload; Chapter 6 to use §6.5's 32 kg (issue 15).",
+       [3, 5, 6], "robot", _ROBOT + "mass_kg"),
+    _c("robot.max_speed_mm_s", 700.0, [], "P3-AT firmware limit",
+       "Commands are clipped as the firmware does; the thesis's 180 mm/s is below it.",
+       [3, 5, 6], "robot", _ROBOT + "max_speed_mm_s"),
+    _c("robot.max_omega_deg_s", 300.0, [], "ARIA's rotational limit",
+       "Admits the thesis's Ω = θ up to 180°/s.", [3, 5, 6], "robot",
+       _ROBOT + "max_omega_deg_s"),
+    _c("robot.sonar_mounts", None, [], "§5.5: the P3-AT's 16-sonar ring",
+       "None: ARIA's P3-AT mounts, pushed onto the body edge.", [3, 5, 6], "robot",
+       _ROBOT + "sonar_mounts"),
+    _c("robot.sonar_aria", ((147, -136, -90), (193, -119, -50), (227, -79, -30),
+                            (245, -27, -10), (245, 27, 10), (227, 79, 30), (193, 119, 50),
+                            (147, 136, 90), (-144, 136, 90), (-189, 119, 130),
+                            (-223, 79, 150), (-241, 27, 170), (-241, -27, -170),
+                            (-223, -79, -150), (-189, -119, -130), (-144, -136, -90)), [],
+       "§5.5: the P3-AT", "ARIA's parameter file for the P3-AT.", [3, 5, 6], "robot",
+       "fdes_theory.sim.robot:P3AT_SONAR_ARIA"),
+    _c("robot.sonar_range_mm", 5000.0, [], "the Polaroid sonar's 5 m range",
+       "No echo reads the range.", [3, 5, 6], "robot", _ROBOT + "sonar_range_mm"),
+    _c("robot.beam_half_width_deg", 15.0, [], "a Polaroid beam is about 30° wide",
+       "The first echo within ±15°.", [3, 5, 6], "robot", _ROBOT + "beam_half_width_deg"),
+    _c("robot.rays_per_beam", 5, [3], "—", "Five rays resolve a 30° beam at lab distances.",
+       [3, 5], "numerics", _ROBOT + "rays_per_beam"),
+    _c("robot.range_sd_mm", 10.0, [0.0, 50.0], "the thesis gives no sonar noise",
+       "Plausible for a Polaroid sonar.", [3, 5, 6], "noise", _ROBOT + "range_sd_mm"),
+    _c("robot.dropout_prob", 0.02, [0.0, 0.25], "§5.7 names faulty sensing, gives no rates",
+       "A rare lost echo.", [3, 5, 6], "noise", _ROBOT + "dropout_prob"),
+    _c("robot.spurious_prob", 0.01, [0.0, 0.25], "§5.7 names faulty sensing, gives no rates",
+       "A rare short echo.", [3, 5, 6], "noise", _ROBOT + "spurious_prob"),
+    _c("robot.odo_trans_sd_mm_per_m", 10.0, [20.0], "the thesis gives no odometry error",
+       "Plausible for gyro-corrected odometry.", [3, 5, 6], "noise",
+       _ROBOT + "odo_trans_sd_mm_per_m"),
+    _c("robot.odo_rot_sd_deg_per_rev", 2.0, [4.0], "the thesis gives no odometry error",
+       "Plausible for gyro-corrected odometry.", [3, 5, 6], "noise",
+       _ROBOT + "odo_rot_sd_deg_per_rev"),
+    _c("robot.odo_heading_bias_deg_per_m", 0.2, [0.4], "the thesis gives no odometry error",
+       "A small systematic drift (unequal wheels).", [3, 5, 6], "noise",
+       _ROBOT + "odo_heading_bias_deg_per_m"),
+    _c("robot.dead_sonars", (), [], "§5.7", "A fault to inject; none by default.", [5, 6],
+       "noise", _ROBOT + "dead_sonars"),
+    _c("robot.odo_slip", 0.0, [0.1], "§5.7", "A fault to inject; none by default.", [5, 6],
+       "noise", _ROBOT + "odo_slip"),
+    _c("sim.contact_gap_s", 0.1, ["one collision per obstacle and trial"],
+       "Table 5.1, Table 6.2 count collisions (COL); §5.5, §6.5 describe them at points p₁, p₂",
+       "A new contact counts after 0.1 s of separation; under review (issues 14, 15).",
+       [3, 5, 6], "counting", "fdes_theory.sim.world:_EPISODE_GAP_S"),
+    _c("sim.wall_thickness_mm", 200.0, [], "—", "The room's walls are solid 200 mm slabs.",
+       [3, 5, 6], "map", "fdes_theory.sim.world:_WALL_THICKNESS_MM"),
+    _c("sim.ray_backoff_mm", 20.0, [], "—",
+       "Rays start 20 mm inside the transducer so a touching wall still echoes.", [3, 5, 6],
+       "numerics", "fdes_theory.sim.world:_RAY_BACKOFF_MM"),
+    _c("sim.straight_rad", 1e-9, [], "§5.5, R_cur: a straight step has no finite radius",
+       "Steps turning less than this count as straight (infinite radius).", [3, 5],
+       "numerics", "fdes_theory.sim.metrics:STRAIGHT_RAD"),
+    _c("sim.planner_links", 6, [], "§5.2: a Voronoi graph of the known map",
+       "Each Voronoi vertex is also joined to its six nearest visible neighbours.", [3, 5, 6],
+       "numerics", "fdes_theory.sim.planner:_LINKS"),
+
+    # ------------------------------------------------------------------ §5.8 localisation
+    _c("loc.wall_mm", 150.0, [], "§5.8, Fig. 5.14 (lost): an office floor",
+       "Office partition walls.", [5], "map", _LOC + "wall_mm"),
+    _c("loc.door_mm", 1400.0, [], "Fig. 5.14 (lost)", "A double door.", [5], "map",
+       _LOC + "door_mm"),
+    _c("loc.doors_open", False, [True], "Fig. 5.14 (lost)",
+       "Open rooms let the coordinator's wandering, not the localiser, decide the runs.", [5],
+       "map", _LOC + "doors_open"),
+    _c("loc.start", (11000.0, 8200.0, 0.0), [], "Fig. 5.14 (lost)", "In corridor A.", [5],
+       "map", _LOC + "start"),
+    _c("loc.goal", (21000.0, 16200.0), [], "Fig. 5.14 (lost)", "In corridor B.", [5], "map",
+       _LOC + "goal"),
+    _c("loc.clearance_mm", 450.0, [], "§5.2", "As the lab's.", [5], "map",
+       _LOC + "clearance_mm"),
+    _c("loc.subgoal_spacing_mm", 2000.0, [], _ROUTE_TEXT, "Corridors are long and straight.",
+       [5], "map", _LOC + "subgoal_spacing_mm"),
+    _c("loc.subgoal_radius_mm", 400.0, [], "§5.8, Fig. 5.17", "As the lab's.", [5], "map",
+       _LOC + "subgoal_radius_mm"),
+    _c("loc.odo_trans_sd_mm_per_m", 20.0, [10.0], "§5.8: odometry drifts; no numbers",
+       "A P3-AT without gyro.", [5], "noise", _LOC + "odo_trans_sd_mm_per_m"),
+    _c("loc.odo_rot_sd_deg_per_rev", 4.0, [2.0], "§5.8", "A P3-AT without gyro.", [5],
+       "noise", _LOC + "odo_rot_sd_deg_per_rev"),
+    _c("loc.odo_heading_bias_deg_per_m", 0.4, [0.2], "§5.8", "A P3-AT without gyro.", [5],
+       "noise", _LOC + "odo_heading_bias_deg_per_m"),
+    _c("loc.search_xy_mm", 600.0, [], "§5.8: a GA (ref. [112]) matches the scan",
+       "Differential evolution searches ±600 mm around the corrected pose.", [5],
+       "numerics", _LOC + "search_xy_mm"),
+    _c("loc.search_theta_deg", 8.0, [], "§5.8", "±8° around the corrected heading.", [5],
+       "numerics", _LOC + "search_theta_deg"),
+    _c("loc.range_cap_mm", 500.0, [], "§5.8", "A residual counts at most 500 mm (outliers).",
+       [5], "numerics", _LOC + "range_cap_mm"),
+    _c("loc.popsize", 10, [], "§5.8", "scipy's convention, per parameter.", [5], "numerics",
+       _LOC + "popsize"),
+    _c("loc.maxiter", 30, [], "§5.8", "Enough to converge within the search box.", [5],
+       "numerics", _LOC + "maxiter"),
+    _c("loc.trace_steps", 48, [], "§5.8", "Sphere-tracing iterations per predicted ray.", [5],
+       "numerics", _LOC + "trace_steps"),
+    _c("loc.radius_degree", 1, [2], "§5.8, Fig. 5.17: a fitted model of the error radius",
+       "A straight line fits the 25 observations.", [5], "numerics", _LOC + "radius_degree"),
+    _c("loc.time_limit_s", 300.0, [], "§5.8 gives no time", "As Chapter 5.", [5],
+       "time limit", _LOC + "time_limit_s"),
+
+    # ------------------------------------------------------------------ Chapter 6
+    _c("ch6.far_goal_pix", 50.0, [], "§6.3, Fig. 6.3 (lost); §6.4: 10 pix is a peak",
+       "z₁₁, z₂₂ range 10–50 pix (200–1000 mm).", [6], "membership", _PULL + "far_goal_pix"),
+    _c("ch6.far_object_pix", 90.0, [], "§6.3, Fig. 6.3 (lost); §6.4: 30 pix is a peak",
+       "z₄₁, z₅₁, z₆₁ range 30–90 pix (600–1800 mm).", [6], "membership",
+       _PULL + "far_object_pix"),
+    _c("ch6.angle_deg", (0.0, 30.0), [], "§6.3, Fig. 6.3 (lost); §6.4: 15° is a peak",
+       "Medium at 15°.", [6], "membership", _PULL + "angle_deg"),
+    _c("ch6.overlap", 0.2, [], "Fig. 6.3 (lost)", "As in Chapter 5.", [6], "membership",
+       _PULL + "overlap"),
+    _c("ch6.degrees", 0.8, [], "§6.3 prints no d_e", "As in Chapter 5 (§5.3).", [6],
+       "membership", _PULL + "degrees"),
+    _c("ch6.L", ((0, 0.4, 0.8), (0.4, 0, 0.4), (0.8, 0.4, 0)), [], "§6.3 prints no L",
+       "As in Chapter 5 (§5.3).", [6], "membership", _PULL + "L"),
+    _c("ch6.W", ((0, 0, 1), (0, 0, 0), (1, 0, 0)), [], "§6.3 prints no W",
+       "As in Chapter 5 (§5.3).", [6], "membership", _PULL + "W"),
+    _c("ch6.anchor_memory_s", 1.0, [], "§6.5: the anchor is seen by the camera",
+       "A sighting of the anchor is trusted for 1 s.", [6], "reading",
+       _PULL + "anchor_memory_s"),
+    _c("ch6.sonar_rays", 3, [5], "—", "Three rays per beam are cheaper and enough here.", [6],
+       "numerics", _PULL + "sonar_rays"),
+    _c("ch6.pix_mm", 20.0, [], "§6.4 prints thresholds in pixels; §5.8: 35.1 m ↔ 1755 pix",
+       "The only scale the thesis gives.", [6], "reading", "fdes_theory.apps.pulling:PIX_MM"),
+    _c("ch6.pix_mm_sequencing", 20.0, [], "§6.4", "As ch6.pix_mm.", [6], "reading",
+       "fdes_theory.apps.sequencing:PIX_MM"),
+    _c("ch6.room", (8000.0, 8000.0), [], "Fig. 6.6 (lost): the rooms of the cases",
+       "An 8 m square room.", [6], "map", "fdes_theory.apps.pull_cases:ROOM"),
+    _c("ch6.start", (4800.0, 3000.0, 180.0), [], "Fig. 6.6 (lost)", "Facing the box.", [6],
+       "map", "fdes_theory.apps.pull_cases:START"),
+    _c("ch6.box_pose", (2300.0, 3000.0, 150.0), [], "Fig. 6.6 (lost)",
+       "The anchor faces −30°, away from the robot.", [6], "map",
+       "fdes_theory.apps.pull_cases:BOX_POSE"),
+    _c("ch6.goal", (5800.0, 5800.0), [], "Fig. 6.6 (lost)", "Across the room.", [6], "map",
+       "fdes_theory.apps.pull_cases:GOAL"),
+    _c("ch6.clearance_mm", 450.0, [], "§5.2", "As the lab's.", [6], "map",
+       "fdes_theory.apps.pull_cases:CLEARANCE_MM"),
+    _c("ch6.subgoal_spacing_mm", 1000.0, [], _ROUTE_TEXT, "As the lab's.", [6], "map",
+       "fdes_theory.apps.pull_cases:SUBGOAL_SPACING_MM"),
+    _c("ch6.search_pan_deg", (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0),
+       ["no search: the box stays in view"], "§6.5 assumes the box stays in view",
+       "When the box is lost the camera sweeps these pan angles.", [6], "reading",
+       "fdes_theory.apps.pull_episode:SEARCH_PAN_DEG"),
+    _c("ch6.time_limit_s", 180.0, [], "§6.5 gives no time limit",
+       "Long enough for a successful anchoring and pull.", [6], "time limit",
+       "fdes_theory.apps.pull_episode:max_time_s(default)"),
+    _c("ch6.box_length_mm", 400.0, [], "§6.5 gives only the box's 0.5 kg",
+       "A small cardboard box.", [6], "scene", _BOX + "length_mm"),
+    _c("ch6.box_width_mm", 400.0, [], "§6.5", "A small cardboard box.", [6], "scene",
+       _BOX + "width_mm"),
+    _c("ch6.floor_mu", 0.5, [], "§6.5", "Cardboard on a lab floor.", [6], "scene",
+       _BOX + "floor_mu"),
+    _c("ch6.anchor_width_mm", 240.0, [], "§6.5: a strip of tape", "Most of the box's face.",
+       [6], "scene", _BOX + "anchor_width_mm"),
+    _c("ch6.rope_mm", 350.0, [], "§6.5", "100 mm behind the robot's back.", [6], "scene",
+       _BOX + "rope_mm"),
+    _c("ch6.fasten_mm", 40.0, [], "§6.3: anchor-object fastens the tape",
+       "The robot's front within 40 mm of the tape ...", [6], "scene", _BOX + "fasten_mm"),
+    _c("ch6.fasten_deg", 30.0, [], "§6.3", "... and square to it within 30°.", [6], "scene",
+       _BOX + "fasten_deg"),
+    _c("ch6.camera_fov_deg", 60.0, [], "§6.5: a Bumblebee camera on a pan–tilt unit",
+       "A typical field of view.", [6], "robot", _BCAM + "fov_deg"),
+    _c("ch6.pan_limit_deg", 150.0, [], "§6.5", "A pan–tilt unit's range.", [6], "robot",
+       _BCAM + "pan_limit_deg"),
+    _c("ch6.bearing_sd_deg", 1.0, [], "§6.5 gives no camera noise", "A pixel or two.", [6],
+       "noise", _BCAM + "bearing_sd_deg"),
+    _c("ch6.camera_range_mm", 8000.0, [], "§6.5", "The room's size.", [6], "robot",
+       _BCAM + "range_mm"),
+    _c("ch6.anchor_view_deg", 35.0, [], "§6.5", "The tape is recognised up to 35° off its "
+       "normal.", [6], "robot", _BCAM + "anchor_view_deg"),
+    _c("ch6.miss_prob", 0.0, [0.25], "§6.5", "A fault to inject; none by default.", [6],
+       "noise", _BCAM + "miss_prob"),
+    _c("ch6.false_prob", 0.0, [0.25], "§6.5", "A fault to inject; none by default.", [6],
+       "noise", _BCAM + "false_prob"),
+
+    # ------------------------------------------------------------------ Chapter 7
+    _c("ch7.feature_range", (0.0, 1.0), [], "§7.4.2, Fig. 7.6 (lost): f_ij^e = f_i1^e",
+       "Features are normalised to [0, 1].", [7], "membership", _ATT + "feature_range"),
+    _c("ch7.overlap", 0.5, [], "§7.4.2's L_i1 is eq. 4.18–4.19 with λ = 0.5",
+       "The overlap the printed L implies.", [7], "membership", _ATT + "overlap"),
+    _c("ch7.threshold", 0.75, [], "§7.4.1: objects on a white background",
+       "RGB background threshold as a fraction of 255.", [7], "reading",
+       _ATT + "threshold"),
+    _c("ch7.min_area_px", 60, [], "§7.4.1", "Smaller components are noise.", [7], "reading",
+       _ATT + "min_area_px"),
+    _c("ch7.track_gate", 0.25, [], "§7.3: the best match by Euclidean distance",
+       "The largest feature distance of a tracked match.", [7], "reading",
+       _ATT + "track_gate"),
+    _c("ch7.cue_cycles", 10, [], "§7.4.3: working-memory cues", "A cue is held 10 cycles.",
+       [7], "reading", _ATT + "cue_cycles"),
+    _c("ch7.scene", "exp. 1: a red disc; exp. 2: a red disc and a yellow card; exp. 3: a red "
+       "box, a yellow card (cycle 22), a green book (cycle 44), cues at 75, 85, 100", [],
+       "§7.4.3, Fig. 7.7–7.11 (lost)", "Laid out as the text describes; under review "
+       "(issue 15).", [7], "scene", "fdes_theory.apps.attention:experiment"),
+    _c("ch7.red_disc", {"name": "red disc", "shape": "disc", "az_deg": 13.0, "el_deg": -7.0,
+                        "width_deg": 16.0, "height_deg": 16.0, "rgb": (205, 45, 35),
+                        "texture": "none", "texture_period_deg": 2.0, "texture_depth": 0.0,
+                        "appears_at": 0}, [],
+       "§7.4.3: a red cardboard disc", "A saturated red disc.", [7], "scene",
+       "fdes_theory.apps.attention:RED_DISC"),
+    _c("ch7.yellow_card", {"name": "yellow card", "shape": "box", "az_deg": -15.0,
+                           "el_deg": 5.0, "width_deg": 12.0, "height_deg": 9.0,
+                           "rgb": (245, 215, 50), "texture": "none", "texture_period_deg": 2.0,
+                           "texture_depth": 0.0, "appears_at": 0}, [],
+       "§7.4.3: a yellow card", "A yellow card.", [7], "scene",
+       "fdes_theory.apps.attention:YELLOW_CARD"),
+    _c("ch7.art2_theta", 0.05, ["1/√n"], "ART2 (ref. [134])",
+       "The usual 1/√n would zero most of the six normalised features.", [7], "learning",
+       _ART2 + "theta"),
+    _c("ch7.art2_rho", 0.995, [], "§7.3: a new object is a new cluster",
+       "A vigilance that separates the experiments' objects.", [7], "learning",
+       _ART2 + "rho"),
+    _c("ch7.art2_e", 1e-9, [], "ART2", "Guards the normalisations against 0/0.", [7],
+       "numerics", _ART2 + "e"),
+    _c("ch7.art2_f1_iterations", 10, [], "ART2", "F1 settles within ten passes.", [7],
+       "numerics", _ART2 + "f1_iterations"),
+    _c("ch7.camera_pan_limits_deg", (-90.0, 90.0), [], "§7.4.2: a pan–tilt camera",
+       "A pan–tilt unit's range.", [7], "robot", _CAM + "pan_limits_deg"),
+    _c("ch7.camera_tilt_limits_deg", (-30.0, 30.0), [], "§7.4.2", "A pan–tilt unit's range.",
+       [7], "robot", _CAM + "tilt_limits_deg"),
+    _c("ch7.noise_sd", 0.02, [], "§7.4 gives no image noise", "Pixel noise on the 0…1 scale.",
+       [7], "noise", _CAM + "noise_sd"),
+    _c("ch7.illumination_sd", 0.02, [], "§7.4", "A per-frame gain 1 + N(0, sd).", [7],
+       "noise", _CAM + "illumination_sd"),
+    _c("ch7.glare_probability", 0.03, [], "§7.4", "A rare glare stripe.", [7], "noise",
+       _CAM + "glare_probability"),
+    _c("ch7.glare_width_px", 6, [], "§7.4", "A narrow glare stripe.", [7], "noise",
+       _CAM + "glare_width_px"),
+    _c("ch7.reference_area_px", 10000, [], "§7.4.1: the area feature",
+       "Areas are normalised by 10 000 pixels.", [7], "reading",
+       "fdes_theory.vision:REFERENCE_AREA_PX"),
+)
+
+#: Every value taken from the thesis as printed.
+_PRINTED = (
+    Printed(_NAV + "initial_state", (0.1, 0.9, 0.1), "§5.3"),
+    Printed(_NAV + "degrees", 0.8, "§5.3"),
+    Printed(_NAV + "delta_deg", 15.0, "§5.3"),
+    Printed(_NAV + "L", ((0, 0.4, 0.8), (0.4, 0, 0.4), (0.8, 0.4, 0)), "§5.3"),
+    Printed(_NAV + "W", ((0, 0, 1), (0, 0, 0), (1, 0, 0)), "§5.3"),
+    Printed(_NAV + "kappa", 1.0, "§5.5: Ω = κθ"),
+    Printed(_NAV + "v_max_mm_s", 180.0, "§5.5: v = 180 − |Ω|"),
+    Printed(_NAV + "t_p_s", 0.05, "§5.5"),
+    Printed(_CH3 + "sonar_range", 5000.0, "§3.2: the sonar's 5 m range"),
+    Printed(_PULL + "initial_state", (0.1, 0.9, 0.1), "§6.3"),
+    Printed(_PULL + "delta_deg", 15.0, "§6.3"),
+    Printed(_PULL + "kappa", 1.0, "§6.5"),
+    Printed(_PULL + "v_max_mm_s", 180.0, "§6.5"),
+    Printed(_PULL + "t_anchoring_s", 0.25, "§6.5"),
+    Printed(_PULL + "t_anchor_object_s", 3.0, "§6.5"),
+    Printed(_PULL + "t_navigate_s", 0.05, "§6.5"),
+    Printed(_PULL + "near_goal_pix", 10.0, "§6.4"),
+    Printed(_PULL + "near_object_pix", 30.0, "§6.4"),
+    Printed(_PULL + "aligned_deg", 15.0, "§6.4"),
+    Printed(_BOX + "mass_kg", 0.5, "§6.5"),
+    Printed("fdes_theory.apps.pull_episode:THESIS_TABLE_6_2",
+            {"fdes": (0.9, 0), "sequencing": (0.6, 4)}, "Table 6.2"),
+    Printed(_ATT + "n_states", 5, "§7.4.2"),
+    Printed(_ATT + "up", (4, 4, 3, 2, 1, 1), "§7.4.2, Fig. 7.5"),
+    Printed(_ATT + "up_overall", 1, "§7.4.2, Fig. 7.5(d)"),
+    Printed(_ATT + "down", 1, "§7.4.2, Fig. 7.5"),
+    Printed(_ATT + "reversed_features", (2,), "§7.4.2: f_i3 is reversed"),
+    Printed(_ATT + "default_state", (0.9, 0.1, 0.1, 0.1, 0.1),
+            "§7.4.2 (printed with six entries; see the errata)"),
+    Printed(_ATT + "delta_deg", 0.0, "§7.4.2"),
+    Printed(_ATT + "fov_deg", 63.0, "§7.4.2"),
+    Printed(_ATT + "width_px", 320, "§7.4.2"),
+    Printed(_ATT + "height_px", 240, "§7.4.2"),
+    Printed(_ATT + "learn_cycles", 10, "§7.4.3: 2N cycles (§7.3 says N; see the errata)"),
+    Printed(_CAM + "fov_deg", 63.0, "§7.4.2"),
+    Printed(_CAM + "width_px", 320, "§7.4.2"),
+    Printed(_CAM + "height_px", 240, "§7.4.2"),
+    Printed(_ART2 + "a", 10.0, "Carpenter & Grossberg (1987), the thesis's ref. [134]"),
+    Printed(_ART2 + "b", 10.0, "Carpenter & Grossberg (1987)"),
+    Printed(_ART2 + "c", 0.1, "Carpenter & Grossberg (1987)"),
+    Printed(_ART2 + "d", 0.9, "Carpenter & Grossberg (1987)"),
+    Printed("fdes_theory.apps.attention:PRINTED_L",
+            ((0, 0.125, 0.375, 0.65625, 0.9375), (0.125, 0, 0.125, 0.375, 0.65625),
+             (0.375, 0.125, 0, 0.125, 0.375), (0.65625, 0.375, 0.125, 0, 0.125),
+             (0.9375, 0.65625, 0.375, 0.125, 0)), "§7.4.2: L_i1"),
+    Printed(_LOC + "width_mm", 35100.0, "§5.8: 1755 pix × 20 mm"),
+    Printed(_LOC + "height_mm", 23760.0, "§5.8: 1188 pix × 20 mm"),
+    Printed(_LOC + "pixel_mm", 20.0, "§5.8"),
+    Printed(_LOC + "gain", 0.5, "§5.8: xE = 0.5 xE' + 0.5 (x_odo − x_loc)"),
+    Printed(_LOC + "fix_distance_mm", 2000.0, "§5.8: after more than 2 m"),
+    Printed(_LOC + "n_observations", 25, "§5.8, Fig. 5.17"),
+)
+
+#: Module-level constants that are names, labels or implementation handles, not values a
+#: result depends on, with the reason (the ledger test skips them).
+NOT_CHOICES = {
+    "fdes_theory.sim.world:ROBOT": "a pymunk collision type (a label)",
+    "fdes_theory.sim.world:OBSTACLE": "a pymunk collision type (a label)",
+    "fdes_theory.sim.world:_ROBOT_GROUP": "a pymunk shape-filter group (a label)",
+    "fdes_theory.sim.world:_CHUNK": "a buffer size; no result depends on it",
+    "fdes_theory.sim.world:_STREAMS": "keys of the random streams (labels)",
+    "fdes_theory.sim.pulling:OBSTACLE": "a pymunk collision type (a label)",
+    "fdes_theory.sim.pulling:BOX": "a pymunk collision type (a label)",
+    "fdes_theory.sim.pulling:_CAMERA_STREAM": "the key of the camera's random stream",
+    "fdes_theory.sim.pulling:_GRAVITY_MM_S2": "standard gravity, a physical constant",
+    "fdes_theory.apps.nav_episode:_INF": "infinity",
+    "fdes_theory.apps.ch3_results:CH3_CONTROLLERS": "method names and numbers",
+    "fdes_theory.apps.nav_episode:CH3_CONTROLLERS": "method names and numbers",
+    "fdes_theory.apps.attention:_W1": "part of the printed W of §7.4.2 (PRINTED_W)",
+    "fdes_theory.apps.attention:_W3": "part of the printed W of §7.4.2 (PRINTED_W)",
+    "fdes_theory.apps.attention:_W4": "part of the printed W of §7.4.2 (PRINTED_W)",
+    "fdes_theory.apps.attention:_W5": "part of the printed W of §7.4.2 (PRINTED_W)",
+    "fdes_theory.apps.attention:PRINTED_W": "the printed W of §7.4.2 (tested in test_attention)",
+    "fdes_theory.apps.pulling:TABLE_6_1": "Table 6.1 as printed (tested in test_pulling)",
+    "fdes_theory.apps.sequencing:TRANSITIONS": "the machine of Fig. 6.5 (§6.4's events)",
+    "fdes_theory.apps.sequencing:BEHAVIOUR_OF": "names of §6.4's states",
+    "fdes_theory.apps.ch3_results:THESIS": "§3.4.3's statements (the claims register)",
+}
+
+#: The parameter sets whose every field must be registered (``module:Class``).
+PARAMETER_SETS = (
+    "fdes_theory.apps.navigation:NavParams",
+    "fdes_theory.apps.fuzzy_schemas:Ch3Params",
+    "fdes_theory.apps.pulling:PullParams",
+    "fdes_theory.apps.attention:AttentionParams",
+    "fdes_theory.apps.localization:LocParams",
+    "fdes_theory.art2:ART2Params",
+    "fdes_theory.sim.robot:RobotSpec",
+    "fdes_theory.sim.camera:CameraSpec",
+    "fdes_theory.sim.pulling:BoxSpec",
+    "fdes_theory.sim.pulling:BearingCameraSpec",
+)
+
+
+def _index(entries, key):
+    out = {}
+    for e in entries:
+        k = getattr(e, key)
+        if k in out:
+            raise FDESValueError(f"{key}: {k!r} is registered twice")
+        out[k] = e
+    return out
+
+
+CHOICES: dict[str, Choice] = _index(_CHOICES, "name")
+PRINTED: dict[str, Printed] = _index(_PRINTED, "where")
+_BY_WHERE: dict[str, Choice] = {}
+for _ch in _CHOICES:
+    _BY_WHERE.setdefault(_ch.where, _ch)
+
+
+def choice(name: str) -> Choice:
+    """The registered :class:`Choice` called ``name``."""
+    if not isinstance(name, str):
+        raise FDESTypeError(f"name: expected a choice's name, got {type(name).__name__}")
+    try:
+        return CHOICES[name]
+    except KeyError:
+        raise FDESValueError(f"name: no choice {name!r} is registered") from None
+
+
+def value(name: str):
+    """The value of the choice called ``name``."""
+    return choice(name).value
+
+
+def resolve(where: str):
+    """What ``where`` names: ``(kind, object)`` with kind ``"field"``, ``"constant"``,
+    ``"parameter"`` or ``"callable"``, and the code's value (for a callable, the callable).
+
+    Examples
+    --------
+    >>> resolve("fdes_theory.apps.navigation:NavParams.overlap")
+    ('field', 0.2)
+    >>> resolve("fdes_theory.apps.nav_episode:max_time_s(default)")
+    ('parameter', 300.0)
+    """
+    module, _, path = where.partition(":")
+    if not path:
+        raise FDESValueError(f"where: expected 'module:name', got {where!r}")
+    obj = importlib.import_module(module)
+    param = None
+    if path.endswith(")"):
+        path, _, param = path[:-1].partition("(")
+    parts = path.split(".")
+    for k, part in enumerate(parts):
+        if (k == len(parts) - 1 and inspect.isclass(obj) and dataclasses.is_dataclass(obj)
+                and part in {f.name for f in dataclasses.fields(obj)}):
+            f = {f.name: f for f in dataclasses.fields(obj)}[part]
+            if f.default is not dataclasses.MISSING:
+                return "field", f.default
+            if f.default_factory is not dataclasses.MISSING:
+                return "field", f.default_factory()
+            raise FDESValueError(f"where: {where!r} has no default")
+        if not hasattr(obj, part):
+            raise FDESValueError(f"where: {where!r} does not exist ({part!r} is missing)")
+        obj = getattr(obj, part)
+    if param is not None:
+        default = inspect.signature(obj).parameters[param].default
+        return "parameter", default
+    if callable(obj) and not isinstance(obj, type(None)):
+        return "callable", obj
+    return "constant", obj
+
+
+def data(v):
+    """``v`` as JSON-ready data: tuples as lists, membership functions as their breakpoints,
+    dataclasses as dicts, infinities as strings.
+
+    Examples
+    --------
+    >>> data((1.0, math.inf, (2, 3)))
+    [1.0, 'inf', [2, 3]]
+    """
+    if isinstance(v, PiecewiseLinear):
+        return {"xs": data(tuple(v.xs)), "ys": data(tuple(v.ys))}
+    if dataclasses.is_dataclass(v) and not isinstance(v, type):
+        return {f.name: data(getattr(v, f.name)) for f in dataclasses.fields(v) if f.init}
+    if isinstance(v, dict):
+        return {str(k): data(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [data(x) for x in v]
+    if hasattr(v, "tolist"):
+        return data(v.tolist())
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)
+    return v
+
+
+def _shown(v) -> str:
+    """A short text for a value in a table."""
+    if isinstance(v, str):
+        return v
+    if isinstance(v, tuple) and v and all(isinstance(f, PiecewiseLinear) for f in v):
+        peaks = [float(f.xs[max(range(len(f.ys)), key=lambda k: f.ys[k])]) for f in v]
+        return f"{len(v)} sets peaking at " + ", ".join(f"{p:g}" for p in peaks)
+    text = str(data(v))
+    return text if len(text) <= 80 else text[:77] + "…"
+
+
+def table(chapter: int | None = None) -> list[dict]:
+    """The registered choices (of one chapter), as rows for the book and the CLI.
+
+    Each row: ``name, value, alternatives, thesis, why, used_by, kind, where``
+    (values as :func:`data`), plus ``shown``, a short text of the value.
+    """
+    rows = []
+    for c in _CHOICES:
+        if chapter is not None and chapter not in c.used_by:
+            continue
+        rows.append({"name": c.name, "value": data(c.value),
+                     "alternatives": data(c.alternatives), "thesis": c.thesis, "why": c.why,
+                     "used_by": list(c.used_by), "kind": c.kind, "where": c.where,
+                     "shown": _shown(c.value)})
+    return rows
+
+
+def parameters(parameter_set: str) -> list[dict]:
+    """One row per field of a parameter set (``"module:Class"``): printed or chosen, and why.
+
+    Rows: ``field, value`` (the code's default, :func:`data`), ``source`` (``"printed"``,
+    ``"chosen"`` or ``"part"`` for a nested parameter set), ``where`` (the section it is
+    printed in, or the choice's name) and ``why``.
+    """
+    module, _, name = parameter_set.partition(":")
+    cls = getattr(importlib.import_module(module), name)
+    rows = []
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        where = f"{parameter_set}.{f.name}"
+        _, v = resolve(where)
+        if where in PRINTED:
+            rows.append({"field": f.name, "value": data(v), "shown": _shown(v),
+                         "source": "printed", "where": PRINTED[where].section, "why": ""})
+        elif where in _BY_WHERE:
+            c = _BY_WHERE[where]
+            rows.append({"field": f.name, "value": data(v), "shown": _shown(v),
+                         "source": "chosen", "where": c.name, "why": c.why})
+        elif dataclasses.is_dataclass(v):
+            rows.append({"field": f.name, "value": type(v).__name__, "shown": type(v).__name__,
+                         "source": "part", "where": f"{type(v).__module__}:"
+                                                    f"{type(v).__name__}", "why": ""})
+        else:
+            rows.append({"field": f.name, "value": data(v), "shown": _shown(v),
+                         "source": "unregistered", "where": "", "why": ""})
+    return rows

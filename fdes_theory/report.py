@@ -1,0 +1,85 @@
+"""Tables for the book, generated from the registers (nothing here computes a result).
+
+Each function returns Markdown text (MyST: tables, ``$math$`` and ``{doc}`` links),
+which a notebook shows with ``IPython.display.Markdown``.
+
+Examples
+--------
+>>> print(markdown_table([{"a": 1, "b": "x"}], ["a", "b"]))
+| a | b |
+|---|---|
+| 1 | x |
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from . import choices as ch
+
+__all__ = ["choices_table", "markdown_table", "notebook_link", "parameter_table",
+           "scorecard_counts", "scorecard_table"]
+
+
+def _cell(v) -> str:
+    return str(v).replace("|", "\\|").replace("\n", " ")
+
+
+def markdown_table(rows, columns, headers=None) -> str:
+    """A Markdown table of ``rows`` (dicts) with the given ``columns``."""
+    headers = columns if headers is None else headers
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    lines += ["| " + " | ".join(_cell(r[c]) for c in columns) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def parameter_table(parameter_set: str) -> str:
+    """A chapter's parameter table: every field, its value, printed (where) or chosen (why)."""
+    rows = []
+    for r in ch.parameters(parameter_set):
+        source = {"printed": f"printed, {r['where']}", "chosen": f"chosen (`{r['where']}`)",
+                  "part": f"see `{r['where']}`"}.get(r["source"], "unregistered")
+        rows.append({"field": f"`{r['field']}`", "value": r["shown"], "source": source,
+                     "why": r["why"]})
+    return markdown_table(rows, ["field", "value", "source", "why"])
+
+
+def choices_table(chapter: int | None = None) -> str:
+    """The register of choices (of one chapter) as a table: name, value, thesis, why."""
+    rows = [{**r, "name": f"`{r['name']}`",
+             "alternatives": ", ".join(map(str, r["alternatives"])) or "–"}
+            for r in ch.table(chapter)]
+    return markdown_table(rows, ["name", "shown", "alternatives", "thesis", "why"],
+                          ["choice", "value", "alternatives", "the thesis", "why"])
+
+
+def notebook_link(name: str) -> str:
+    """A ``{doc}`` link to a book page named by a claim's ``notebook`` field."""
+    page = name if name in ("errata", "intro") else f"notebooks/{name}"
+    return f"{{doc}}`/{page}`"
+
+
+def scorecard_counts(rows) -> str:
+    """Claims per chapter by verdict, as a table."""
+    chapters = sorted({r["chapter"] for r in rows})
+    out = []
+    for c in chapters:
+        n = Counter(r["verdict"] for r in rows if r["chapter"] == c)
+        out.append({"chapter": c, "claims": sum(n.values()), "holds": n["holds"],
+                    "fails": n["fails"], "undecided": n["undecided"]})
+    return markdown_table(out, ["chapter", "claims", "holds", "fails", "undecided"])
+
+
+def scorecard_table(rows) -> str:
+    """One line per claim: section, claim, verdict, share of settings, evidence, where shown."""
+    out = []
+    for r in rows:
+        share = "–" if r["share_of_settings"] is None else f"{r['share_of_settings']:.0%}"
+        out.append({"id": f"`{r['id']}`", "section": r["section"], "text": r["text"],
+                    "verdict": f"**{r['verdict']}**", "share": share,
+                    "evidence": r["evidence"], "sensitive": ", ".join(r["sensitive_to"]) or "–",
+                    "page": notebook_link(r["notebook"])})
+    return markdown_table(out, ["id", "section", "text", "verdict", "share", "sensitive",
+                                "evidence", "page"],
+                          ["claim", "section", "the thesis says", "verdict",
+                           "share of settings", "most sensitive to", "evidence", "shown in"])
