@@ -379,8 +379,10 @@ def plot_scorecard(rows, *, ax=None):
                 ax.add_patch(Rectangle((x, -y), 0.9, 0.8 * share, facecolor=colour, lw=0))
     ax.set_xlim(-0.2, width + 0.1)
     ax.set_ylim(-len(chapters) + 0.8, 1.0)
+    held = {c: (sum(r["chapter"] == c and r["verdict"] == "holds" for r in rows),
+                sum(r["chapter"] == c for r in rows)) for c in chapters}
     ax.set_yticks([0.4 - y for y in range(len(chapters))],
-                  [f"Chapter {c}" for c in chapters])
+                  [f"Chapter {c}: {held[c][0]} of {held[c][1]} hold" for c in chapters])
     ax.set_xticks([])
     for side in ("top", "right", "bottom", "left"):
         ax.spines[side].set_visible(False)
