@@ -99,6 +99,7 @@ _ATT = "fdes_theory.apps.attention:AttentionParams."
 _ART2 = "fdes_theory.art2:ART2Params."
 _CAM = "fdes_theory.sim.camera:CameraSpec."
 _LOC = "fdes_theory.apps.localization:LocParams."
+_LAB = "fdes_theory.apps.cases:LabParams."
 
 _ROUTE_TEXT = ("§5.2: subgoals are Voronoi vertices of the known map; 'once the robot comes "
                "close to a subgoal, the available closest Voronoi vertex is redefined as the "
@@ -216,7 +217,21 @@ _CHOICES = (
        "study", "fdes_theory.apps.sensitivity:CH3_VARIATIONS"),
     _c("ch3.time_limit_s", 120.0, [300.0], "§3.4.3 reports no times beyond the figures",
        "Long enough for every successful path in the lab.", [3], "time limit",
-       "fdes_theory.apps.reproduction:ch3_one(time_limit_s)"),
+       "fdes_theory.apps.nav_episode:CH3_TIME_LIMIT_S"),
+    _c("ch3.subgoal_pick", "nearest", ["route (a misreading)"],
+       "§3.2 (line 923): V̂_R is 'directed to the nearest subgoal (towards the target) with "
+       "respect to current robot's position'; V̂_T to the second nearest",
+       "The text's reading, as in Chapter 5.", [3], "reading",
+       "fdes_theory.apps.nav_episode:CH3_SUBGOAL_PICK"),
+    _c("ch3.study_factors", {"obstacle_range_mm": (1500.0, 3000.0),
+                             "subgoal_range_mm": (2000.0, 4000.0), "overlap": (0.25, 0.75)},
+       [], "Fig. 3.10–3.11 (lost)", "The plausible range of each chosen range; a Latin "
+       "hypercube spreads the settings.", [3], "study", "fdes_theory.apps.ch3_study:FACTORS"),
+    _c("ch3.study_default", {"obstacle_range_mm": 2000.0, "subgoal_range_mm": 3000.0,
+                             "overlap": 0.5}, [], "Fig. 3.10–3.11 (lost)",
+       "CH3_PARAMS's own values.", [3], "study", "fdes_theory.apps.ch3_study:DEFAULT"),
+    _c("ch3.study_cases", (1, 2, 3, 4), [], "§3.4.2", "Every case.", [3], "study",
+       "fdes_theory.apps.ch3_study:CASES"),
     _c("ch3.claim_rule", "a statement about one case holds when it holds for every seed",
        ["a majority of seeds"], "§3.4.3 reports single runs",
        "The strictest reading of a single reported run.", [3], "counting",
@@ -227,66 +242,206 @@ _CHOICES = (
        "its seeded trials.", [5, 7], "counting", "fdes_theory.claims:TRIAL_RULE"),
 
     # ------------------------------------------------------------------ Chapters 3 and 5: lab
-    _c("lab.map", "a 9 m × 12 m room with five pieces of furniture known to the planner",
-       ["other furniture layouts"], "Fig. 3.2 (lost): the lab map; §3.4.2, §5.5",
-       "Reconstructed; to be calibrated on the unmodulated coordinator (issue 14).", [3, 5],
-       "map", "fdes_theory.apps.cases:lab"),
-    _c("lab.start", (2000.0, 2000.0, 60.0), [], "Fig. 3.2 (lost)",
-       "A corner start with the goal across the room.", [3, 5], "map",
-       "fdes_theory.apps.cases:START"),
-    _c("lab.goal", (6500.0, 9500.0), [], "Fig. 3.2 (lost)",
-       "Across the room from the start.", [3, 5], "map", "fdes_theory.apps.cases:GOAL"),
-    _c("lab.clearance_mm", 450.0, [], "§5.2: a configuration space around the known obstacles",
+    # The lab's free values are calibrated on the unmodulated coordinator only (issue 14):
+    # apps.calibration's staged grids against Table 5.1's unmodulated row, frozen in
+    # apps.cases.CALIBRATED before any other coordinator ran on the lab.
+    _c("lab.map", "a 9 m × 12 m walled room, furniture along the walls only, route on its "
+       "long axis", ["the earlier five-piece layout (twice as cluttered: the unmodulated robot "
+                     "kept 1.1–1.2 m where Table 5.1 has 2.4–2.7 m)"],
+       "Fig. 3.2 (lost); §3.2 (line 921): 9 m × 12 m; §5.5: the same lab for every case",
+       "The thesis's unmodulated robot keeps 2.4–2.7 m from everything in the open cases: a "
+       "sparse lab.", [3, 5], "map", "fdes_theory.apps.cases:lab"),
+    _c("lab.furniture", ((400.0, 7000.0, 800.0, 2400.0), (8500.0, 4000.0, 1000.0, 1200.0),
+                         (1700.0, 11600.0, 2400.0, 800.0), (7200.0, 500.0, 2000.0, 1000.0)),
+       ["none (walls only: the route's clearance changes by 4 mm)"], "Fig. 3.2 (lost)",
+       "Four pieces against the walls, none on the route; the planner's Voronoi roadmap runs "
+       "between them.", [3, 5], "map", _LAB + "furniture"),
+    _c("lab.route_length_mm", 7600.0, [7800.0, 8000.0],
+       "Table 5.1: the unmodulated D_tra is 8.2–8.7 m", "Calibrated (stage I).", [3, 5], "map",
+       _LAB + "route_length_mm"),
+    _c("lab.calibrated", {"route_length_mm": 7600.0, "case1_box_mm": 400.0,
+                          "case1_offset_mm": 200.0, "case1_at": 0.65, "case2_u_mouth_deg": 0.0,
+                          "case2_u_depth_mm": 2400.0, "case2_u_width_mm": 1200.0,
+                          "case2_offset_mm": 400.0, "case3_gap_mm": 700.0,
+                          "case3_wall_mm": 1800.0, "case3_offset_mm": 0.0, "case3_at": 0.75},
+       [], "Table 5.1's unmodulated row (lines ~1966–1984)",
+       "What calibration.search found on the unmodulated coordinator, seeds 0–1.", [3, 5],
+       "map", "fdes_theory.apps.cases:CALIBRATED"),
+    _c("lab.start", (4500.0, 2200.0, 90.0), [], "Fig. 3.2 (lost)",
+       "On the room's long axis, facing the goal; symmetric about the centre with the goal.",
+       [3, 5], "map", "fdes_theory.apps.cases:START"),
+    _c("lab.goal", (4500.0, 9800.0), [], "Fig. 3.2 (lost)", "See lab.start.", [3, 5], "map",
+       "fdes_theory.apps.cases:GOAL"),
+    _c("lab.clearance_mm", 450.0, [], "§3.2 (line 921): 'obstacles are outgrown by an amount "
+       "equal to the width of the robot'",
        "Half the robot's width (250 mm) plus a 200 mm margin.", [3, 5], "map",
        "fdes_theory.apps.cases:CLEARANCE_MM"),
     _c("lab.subgoal_spacing_mm", 1000.0, [], _ROUTE_TEXT,
        "About two robot lengths between subgoals after thinning the Voronoi route.", [3, 5],
        "map", "fdes_theory.apps.cases:SUBGOAL_SPACING_MM"),
+    _c("lab.route_on_roadmap", "the route runs on the Voronoi roadmap all the way",
+       ["a direct start–goal link when they see each other (the route is then the goal "
+        "alone)"], "§3.2 (line 921): 'The Voronoi vertices within the optimum path are "
+                   "considered as subgoals'",
+       "Every subgoal is a Voronoi vertex, as the text has them.", [3, 5], "map",
+       "fdes_theory.apps.cases:route"),
     _c("lab.subgoal_radius_mm", 400.0, ["a radius growing with the distance travelled (§5.8)"],
        "§5.8, Fig. 5.17: a radius around a subgoal within which it counts as reached",
-       "Less than the subgoal spacing; the robot's half-diagonal plus a margin.", [3, 5],
+       "Chapter 3: the robot's half-diagonal plus a margin (Chapter 5: NavParams).", [3],
        "map", "fdes_theory.apps.nav_episode:SUBGOAL_RADIUS_MM"),
-    _c("lab.cases_ch5", "I: a box on the path; II: a U around the start and a second box; "
-       "III: a 1 m passage across the route; moving: an obstacle that approaches (§5.7)",
+    _c("lab.case1_box_mm", 400.0, [600.0], "§5.5: 'A box ... is placed on the safe path'",
+       "Calibrated (stage I).", [5], "scene", _LAB + "case1_box_mm"),
+    _c("lab.case1_at", 0.65, [0.2, 0.35, 0.8], "§5.5; Fig. 5.8(a) (lost)",
+       "Calibrated (stage I): the middle of the route's segment at 65 % of its length.", [5],
+       "scene", _LAB + "case1_at"),
+    _c("lab.case1_offset_mm", 200.0, [0.0], "§5.5: 'on the safe path'",
+       "Calibrated (stage I); centred on the route the unmodulated robot jams against it.", [5],
+       "scene", _LAB + "case1_offset_mm"),
+    _c("lab.case2_u_width_mm", 1200.0, [1500.0], "§5.5: 'A U-shaped obstacle is placed at the "
+       "initial position of the robot'", "Calibrated (stage II).", [5], "scene",
+       _LAB + "case2_u_width_mm"),
+    _c("lab.case2_u_depth_mm", 2400.0, [1200.0], "§5.5", "Calibrated (stage II).", [5],
+       "scene", _LAB + "case2_u_depth_mm"),
+    _c("lab.case2_u_mouth_deg", 0.0, [90.0, 180.0], "§5.5 (the U's orientation is not given)",
+       "Calibrated (stage II): the mouth towards the goal; facing away, the unmodulated robot "
+       "never got out (Table 5.1 has it arrive).", [5], "scene", _LAB + "case2_u_mouth_deg"),
+    _c("lab.case2_box_mm", 600.0, [400.0, 700.0], "§5.5: 'a second obstacle is positioned on "
+       "the way'", "Not varied by the final stage II grid (an earlier grid tried 400 and 700).",
+       [5], "scene", _LAB + "case2_box_mm"),
+    _c("lab.case2_at", 0.6, [], "§5.5", "Between the U and the goal.", [5], "scene",
+       _LAB + "case2_at"),
+    _c("lab.case2_offset_mm", 400.0, [200.0], "§5.5", "Calibrated (stage II).", [5], "scene",
+       _LAB + "case2_offset_mm"),
+    _c("lab.case3_gap_mm", 700.0, [900.0, 1100.0], "§5.5: 'forced to pass through a narrow "
+       "passage'", "Calibrated (stage III): 200 mm wider than the robot.", [5], "scene",
+       _LAB + "case3_gap_mm"),
+    _c("lab.case3_wall_mm", 1800.0, [1000.0], "§5.5", "Calibrated (stage III).", [5], "scene",
+       _LAB + "case3_wall_mm"),
+    _c("lab.case3_at", 0.75, [0.25, 0.5], "§5.5; Fig. 5.8(c) (lost)", "Calibrated (stage III).",
+       [5], "scene", _LAB + "case3_at"),
+    _c("lab.case3_offset_mm", 0.0, [500.0], "§5.5", "Calibrated (stage III).", [5], "scene",
+       _LAB + "case3_offset_mm"),
+    _c("lab.cases_ch5", "I: a box by the path; II: a U around the start and a second box; "
+       "III: a passage across the route; moving: an obstacle that approaches (§5.7)",
        [], "§5.5: the three cases; §5.7: the moving obstacle",
-       "Placed relative to the planned route so they do what the text describes.", [5],
+       "Placed relative to the planned route (LabParams); the moving obstacle as before.", [5],
        "map", "fdes_theory.apps.cases:ch5_case"),
     _c("lab.cases_ch3", "I: a U on the way; II: two boxes 700 mm apart; III: a wall ending in a "
-       "block; IV: a 900 mm corridor", [], "§3.4.2: the four cases",
-       "Placed relative to the planned route so they do what the text describes.", [3],
+       "block; IV: a 900 mm corridor", [], "§3.4.2: the four cases, in the lab of Fig. 3.2",
+       "Placed relative to the planned route of the calibrated lab.", [3],
        "map", "fdes_theory.apps.cases:ch3_case"),
+    _c("lab.calibration_grids", {
+        "I": {"route_length_mm": (7600.0, 7800.0, 8000.0), "case1_box_mm": (400.0, 600.0),
+              "case1_offset_mm": (0.0, 200.0), "case1_at": (0.2, 0.35, 0.65, 0.8)},
+        "II": {"case2_u_mouth_deg": (0.0, 180.0), "case2_u_depth_mm": (1200.0, 2400.0),
+               "case2_u_width_mm": (1200.0, 1500.0), "case2_offset_mm": (200.0, 400.0)},
+        "III": {"case3_gap_mm": (700.0, 900.0, 1100.0), "case3_wall_mm": (1000.0, 1800.0),
+                "case3_offset_mm": (0.0, 500.0), "case3_at": (0.25, 0.5, 0.75)}},
+       [], "Table 5.1's unmodulated row; §5.5's case descriptions",
+       "A few values per case, each within what §5.5 describes.", [3, 5], "study",
+       "fdes_theory.apps.calibration:GRIDS"),
+    _c("lab.calibration_tolerance", {"D_obs_mm": 0.2, "D_tra_mm": 0.1, "t_nav_s": 0.15,
+                                     "COL": 0.75}, [],
+       "Table 5.1 (one run per cell; Case I's 8204 mm in 43.953 s is 187 mm/s, above §5.5's "
+       "180 mm/s)", "Relative for the distances and the time, absolute for contacts per trial; "
+       "t_nav must admit Case I's impossible speed.", [3, 5], "study",
+       "fdes_theory.apps.calibration:TOLERANCE"),
+    _c("lab.calibration_loss", "Σ relative errors of D_obs, D_tra, t_nav + |ΔCOL|/max(COL, 1) "
+       "+ 10 × the share of trials not reaching", ["weighted errors"],
+       "§5.6.1: the unmodulated robot reached the goal in every case",
+       "Every metric counts alike; a lab the unmodulated robot cannot cross is out.", [3, 5],
+       "study", "fdes_theory.apps.calibration:loss"),
 
     # ------------------------------------------------------------------ Chapter 5
-    _c("ch5.obstacle_mm", (0.0, 1000.0), [(0.0, 600.0), (0.0, 1500.0), (0.0, 5000.0)],
-       "§5.3, Fig. 5.4 (lost); §4.5.5: divide each range equally",
-       "Within 1 m the robot must act; the sonar reaches 5 m.", [5], "membership",
+    _c("ch5.subgoal_pick", "nearest", ["route (the next two in route order: a misreading)"],
+       "§5.2 (lines 1781–1784): V₂ 'directed to the nearest subgoal with respect to the "
+       "current robot's position', V₁ to the second nearest; 'the available closest Voronoi "
+       "vertex is redefined as the next subgoal'",
+       "The text's reading; in route order z₁₂ = D₂ − D₁ was negative in 42–69 % of cycles.",
+       [3, 5], "reading", _NAV + "subgoal_pick"),
+    _c("ch5.obstacle_origin", "robot", ["transducer (the raw range: a misreading)"],
+       "eq. 3.3 (line 955) and §5.3 (line 1822): 'distance to the closest obstacle with "
+       "respect to current robot's position'",
+       "The text's reading: ranges converted to the robot's centre (≈ 250 mm more).", [5],
+       "reading", _NAV + "obstacle_origin"),
+    _c("ch5.carry", "executed", ["predicted"],
+       "§4.4 Step 5 (the executed ṡ̃_i are the states after the Arbiter) vs the notation list "
+       "(ṡ_i(k) by decision cycle), §7.3 (the lookup table stores ṡ_i(k−1)) and §4.4 "
+       "(the recalculated s̃̇_i are used 'to generate the modulating factors')",
+       "The engine's behaviour before the option existed; the project-wide default is the "
+       "coordinator's to set from the text (expected: predicted).", [5], "reading",
+       _NAV + "carry"),
+    _c("ch5.rescale", "per_sensor", ["per_behavior", "none (underflows within ~100 cycles)"],
+       "§4.4 is silent; the thesis's runs last thousands of cycles, so some rescaling was used",
+       "The engine's behaviour before the option existed. Not scale-free: eq. 4.13 averages "
+       "F_ij outputs, so rescaling each on its own changes β, O and the Arbiter's choice.",
+       [5], "reading", _NAV + "rescale"),
+    _c("ch5.step1_ties", "lower", ["higher"], "§4.4 Step 1: the state of maximum possibility",
+       "The engine's behaviour before the option existed.", [5], "reading",
+       _NAV + "step1_ties"),
+    _c("ch5.obstacle_mm", (600.0, 2400.0), [(300.0, 1500.0), (600.0, 5000.0)],
+       "Fig. 5.4 (lost); §4.5.5: divide each range equally; §6.4 (line 2260): 30 pix = 600 mm "
+       "is 'near'; Table 5.1: the unmodulated D_obs of the open Case I is 2388 mm; sonar 5 m",
+       "f₁₁'s low peak at §6.4's 600 mm, its high peak at the distance the robot cruises at "
+       "(Table 5.1's unmodulated row, never the FDES row).", [5], "membership",
        _NAV + "obstacle_mm"),
-    _c("ch5.subgoal_gap_mm", (0.0, 1000.0), [(0.0, 600.0), (0.0, 1500.0)],
-       "§5.3, Fig. 5.4 (lost): z₁₂ = D₂ − D₁", "Subgoals are about 1 m apart.", [5],
+    _c("ch5.subgoal_gap_mm", (0.0, 1000.0), [(0.0, 500.0), (0.0, 1500.0)],
+       "§5.3, Fig. 5.4 (lost): z₁₂ = D₂ − D₁",
+       "With the nearest subgoals picked by distance, 0 ≤ D₂ − D₁ ≤ the subgoal spacing.", [5],
        "membership", _NAV + "subgoal_gap_mm"),
-    _c("ch5.angle_deg", (0.0, 180.0), [], "§5.3, Fig. 5.4 (lost): z₁₃, z₂₃ angles",
-       "The whole range of an angle between two headings.", [5], "membership",
-       _NAV + "angle_deg"),
-    _c("ch5.overlap", 0.2, [0.1, 0.35],
-       "§5.3's L (l₁₂ = 0.4) through eq. 4.18: 0.5·(1 − λ) = 0.4",
-       "The overlap the printed L implies.", [5], "membership", _NAV + "overlap"),
+    _c("ch5.angle_deg", (0.0, 180.0), [(15.0, 180.0), (30.0, 180.0)],
+       "§5.3, Fig. 5.4 (lost): z₁₃, z₂₃; δ = 15° (§5.3, §6.4)",
+       "The whole range of an angle between two headings, divided equally.", [5],
+       "membership", _NAV + "angle_deg"),
+    _c("ch5.overlap", 0.2, [0.3, 0.45],
+       "§5.3's L: l₁₂ = 0.4 gives λ = 0.2 through eq. 4.18; l₁₃ = 0.8 gives λ ≈ 0.45 "
+       "through eq. 4.19", "The overlap the printed l₁₂ implies.", [5], "membership",
+       _NAV + "overlap"),
     _c("ch5.detect_mm", math.inf, [1000.0, 2000.0],
        "eq. 3.3 sums over the obstacle points detected in a cycle",
        "Every echo shorter than the sonar's range is a detected point.", [5], "reading",
        _NAV + "detect_mm"),
     _c("ch5.t_p_min_s", 0.01, [], "§5.5: t_p = 50 ms", "A decision cycle is never shorter "
        "than one physics step.", [5], "numerics", _NAV + "t_p_min_s"),
-    _c("ch5.time_limit_s", 300.0, ["twice the thesis's longest successful t_nav (153.4 s)"],
-       "Table 5.1: the longest successful t_nav is 153.4 s (DES, Case II)",
-       "Long enough for every successful run; under review (issue 14).", [5],
-       "time limit", "fdes_theory.apps.nav_episode:max_time_s(default)"),
-    _c("ch5.sensitivity", {"obstacle_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0),
-                                           (0.0, 5000.0)),
+    _c("ch5.subgoal_radius", "growing", ["fixed"],
+       "§5.8 (lines 2107–2113): 'In the navigation experiments presented in this work, this "
+       "problem has been partially compensated by increasing the radius of uncertainty'",
+       "The Table 5.1 runs grew the radius with the distance travelled.", [5], "reading",
+       _NAV + "subgoal_radius"),
+    _c("ch5.subgoal_radius_mm", 400.0, [], "§5.8, Fig. 5.17 (lost)",
+       "The radius at the start: the robot's half-diagonal plus a margin.", [5], "map",
+       _NAV + "subgoal_radius_mm"),
+    _c("ch5.radius_slope", 0.013, [0.0], "§5.8, Fig. 5.17 (lost): 25 observations, least "
+       "squares", "calibration.fit_radius_slope: the lab robot's odometry error per mm driven, "
+       "25 observations of the unmodulated runs.", [5], "noise", _NAV + "radius_slope"),
+    _c("ch5.time_limit_factor", 2.0, [1.5, 3.0],
+       "Table 5.1: the longest successful t_nav per case (81.9, 153.4, 86.6 s)",
+       "An episode fails after twice the thesis's slowest success in its case.", [5],
+       "time limit", _NAV + "time_limit_factor"),
+    _c("ch5.moving_time_limit_s", 120.0, [], "§5.7, Fig. 5.13: no time is given",
+       "Long enough for several approaches of the moving obstacle.", [5], "time limit",
+       "fdes_theory.apps.nav_episode:MOVING_TIME_LIMIT_S"),
+    _c("ch5.quick_time_limit_s", 20.0, [], "none (the tests' FDES_QUICK flag)",
+       "Short runs under test; stored studies never use it.", [3, 5], "time limit",
+       "fdes_theory.apps.nav_episode:QUICK_TIME_LIMIT_S"),
+    _c("ch5.sensitivity", {"obstacle_mm": ((300.0, 1500.0), (600.0, 2400.0), (600.0, 5000.0)),
                            "subgoal_gap_mm": ((0.0, 600.0), (0.0, 1000.0), (0.0, 1500.0)),
-                           "overlap": (0.1, 0.2, 0.35), "detect_mm": (1000.0, 2000.0, math.inf)},
-       [], "Fig. 5.4 (lost)", "A narrower and a wider value of each chosen range.", [5],
-       "study", "fdes_theory.apps.sensitivity:VARIATIONS"),
-
+                           "overlap": (0.2, 0.3, 0.45), "detect_mm": (1000.0, 2000.0, math.inf)},
+       [], "Fig. 5.4 (lost)", "A narrower and a wider value of each chosen range (one at a "
+       "time; the claims study varies them jointly).", [5], "study",
+       "fdes_theory.apps.sensitivity:VARIATIONS"),
+    _c("ch5.study_factors", {"obstacle_low_mm": (300.0, 900.0),
+                             "obstacle_high_mm": (1500.0, 5000.0),
+                             "subgoal_gap_mm": (500.0, 1500.0), "angle_low_deg": (0.0, 30.0),
+                             "overlap": (0.2, 0.45), "subgoal_radius": ("growing", "fixed")},
+       [], "Fig. 5.4 (lost): the sonar's 5 m, §6.4's 600 mm and 15°, δ = 15°, §5.3's L; §5.8",
+       "The plausible range of each lost choice; a Latin hypercube spreads the settings "
+       "(the engine's options join when the engine has them).", [5], "study",
+       "fdes_theory.apps.nav_study:FACTORS"),
+    _c("ch5.study_cases", (1, 2, 3), [], "Table 5.1", "Every case of the table.", [5],
+       "study", "fdes_theory.apps.nav_study:CASES"),
+    _c("ch5.study_moving_case", 4, [], "§5.7, Fig. 5.13", "The moving obstacle's case.", [5],
+       "study", "fdes_theory.apps.nav_study:MOVING"),
     # ------------------------------------------------------------------ the robot (3, 5, 6)
     _c("robot.length_mm", 500.0, [508.0], "§5.5: a Pioneer 3-AT",
        "A square body close to the P3-AT's 508 × 497 mm.", [3, 5, 6], "robot",
@@ -538,6 +693,24 @@ _PRINTED = (
     Printed(_NAV + "v_max_mm_s", 180.0, "§5.5: v = 180 − |Ω|"),
     Printed(_NAV + "t_p_s", 0.05, "§5.5"),
     Printed(_CH3 + "sonar_range", 5000.0, "§3.2: the sonar's 5 m range"),
+    Printed("fdes_theory.apps.nav_episode:LONGEST_SUCCESS_S",
+            {"I": 81.930, "II": 153.441, "III": 86.598}, "Table 5.1: the longest t_nav of a "
+                                                         "success per case"),
+    Printed("fdes_theory.apps.calibration:TARGETS", {
+        "I": {"D_obs_mm": 2388.0, "D_tra_mm": 8204.0, "t_nav_s": 43.953, "COL": 1.0},
+        "II": {"D_obs_mm": 878.0, "D_tra_mm": 8519.0, "t_nav_s": 68.530, "COL": 2.0},
+        "III": {"D_obs_mm": 2671.0, "D_tra_mm": 8730.0, "t_nav_s": 49.617, "COL": 2.0}},
+            "Table 5.1, the unmodulated rows"),
+    Printed("fdes_theory.apps.nav_study:THESIS_TABLE", {
+        ("I", "unmodulated"): (2388, 8204, 43953, 1, 34),
+        ("I", "des"): (2599, 9320, 52865, 0, 78), ("I", "arbitration"): None,
+        ("I", "fdes"): (2017, 8437, 81930, 0, 45),
+        ("II", "unmodulated"): (878, 8519, 68530, 2, 122),
+        ("II", "des"): (1277, 26347, 153441, 0, 167), ("II", "arbitration"): None,
+        ("II", "fdes"): (1554, 10591, 124601, 0, 97),
+        ("III", "unmodulated"): (2671, 8730, 49617, 2, 119), ("III", "des"): None,
+        ("III", "arbitration"): None, ("III", "fdes"): (2948, 9382, 86598, 0, 77)},
+            "Table 5.1"),
     Printed(_PULL + "initial_state", (0.1, 0.9, 0.1), "§6.3"),
     Printed(_PULL + "delta_deg", 15.0, "§6.3"),
     Printed(_PULL + "kappa", 1.0, "§6.5"),
@@ -606,11 +779,13 @@ NOT_CHOICES = {
     "fdes_theory.apps.sequencing:TRANSITIONS": "the machine of Fig. 6.5 (§6.4's events)",
     "fdes_theory.apps.sequencing:BEHAVIOUR_OF": "names of §6.4's states",
     "fdes_theory.apps.ch3_results:THESIS": "§3.4.3's statements (the claims register)",
+    "fdes_theory.apps.calibration:_NUMBER": "case names to case numbers (labels)",
 }
 
 #: The parameter sets whose every field must be registered (``module:Class``).
 PARAMETER_SETS = (
     "fdes_theory.apps.navigation:NavParams",
+    "fdes_theory.apps.cases:LabParams",
     "fdes_theory.apps.fuzzy_schemas:Ch3Params",
     "fdes_theory.apps.pulling:PullParams",
     "fdes_theory.apps.attention:AttentionParams",

@@ -467,6 +467,28 @@ def _ch5_distance_text(result):
                      for c in _CASES5 for x in [_ratio_dtra(result, c)])
 
 
+def _near_far(result):
+    """The FDES runs of §5.7's moving obstacle that were both near it and far from it."""
+    return [r for r in _rows(result, case="moving", coordinator="fdes")
+            if r.get("oc_near") == r.get("oc_near") and r.get("oc_far") == r.get("oc_far")
+            and "oc_near" in r]
+
+
+def _slows(result):
+    return _mostly(_rate(_near_far(result), lambda r: r["oc_near"] < r["oc_far"]))
+
+
+def _slows_text(result):
+    rows = _near_far(result)
+    if not rows:
+        return "the robot was never both near (< 1.5 m) and far (> 2.5 m) from the mover"
+    k = sum(r["oc_near"] < r["oc_far"] for r in rows)
+    near = float(np.mean([r["oc_near"] for r in rows]))
+    far = float(np.mean([r["oc_far"] for r in rows]))
+    return (f"O_a·C_a lower near the mover in {k}/{len(rows)} runs (mean {near:.2f} within "
+            f"1.5 m, {far:.2f} beyond 2.5 m)")
+
+
 def _study5(id_, section, text, criterion, describe):
     return StudyClaim(id_, 5, section, text, "ch5", criterion, describe,
                       "ch5_navigation", "tests/test_nav.py")
@@ -498,6 +520,9 @@ _CH5 = (
             f"The FDES coordinator travels about as far as the unmodulated one (mean D_tra at "
             f"most {DTRA_RATIO}× in every case, the thesis's largest ratio being 1.24).",
             _ch5_distance, lambda r: "D_tra ratio FDES/unmodulated " + _ch5_distance_text(r)),
+    _study5("ch5.oc-slows-near-mover", "§5.6.4, §5.7, Fig. 5.13",
+            "With the FDES coordinator, O_a·C_a drops (the robot slows down and samples "
+            "faster) when the moving obstacle is near.", _slows, _slows_text),
 )
 
 

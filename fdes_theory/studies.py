@@ -46,6 +46,8 @@ FOLDER = Path(__file__).resolve().parent / "data" / "studies"
 RUNNERS = {name: {"run": f"fdes_theory.apps.reproduction:{name}_study",
                   "one": f"fdes_theory.apps.reproduction:{name}_one"}
            for name in ("ch3", "ch5", "ch6", "ch7")}
+RUNNERS.update({name: {"run": f"fdes_theory.apps.reproduction:{name}_study"}
+                for name in ("ch5_calibration",)})
 
 
 def code_version() -> dict:

@@ -38,7 +38,8 @@ import numpy as np
 
 from ..errors import FDESValueError
 from .cases import LAB, LabParams, ch5_case
-from .nav_episode import LONGEST_SUCCESS_S, Ch5Controller, run_episode
+from . import nav_episode as _ne
+from .nav_episode import Ch5Controller, run_episode
 
 __all__ = ["GRIDS", "TARGETS", "TOLERANCE", "achieved", "loss", "radius_slope", "search",
            "within"]
@@ -78,7 +79,7 @@ _NUMBER = {"I": 1, "II": 2, "III": 3}
 def _episode(task):
     lab, n, seed = task
     ctl = Ch5Controller("unmodulated")
-    limit = ctl.params.time_limit_factor * LONGEST_SUCCESS_S[("I", "II", "III")[n - 1]]
+    limit = ctl.params.time_limit_factor * _ne.LONGEST_SUCCESS_S[("I", "II", "III")[n - 1]]
     m = run_episode(ch5_case(n, lab), ctl, seed, time_limit_s=limit).metrics
     return {"D_obs_mm": m["D_obs_mm"], "D_obs_body_mm": m["D_obs_body_mm"],
             "D_tra_mm": m["D_tra_mm"], "t_nav_s": m["t_nav_ms"] / 1000.0,
@@ -255,3 +256,23 @@ def route_clearance(n: int, *, lab: LabParams = LAB, step_mm: float = 20.0) -> f
                for k in range(len(seg))
                for t in [np.arange(0.0, 1.0, step_mm / length[k])]]
     return float(static_clearance(c.world, np.vstack(samples)).mean())
+
+
+def _odometry_episode(task):
+    import dataclasses as dc
+
+    from . import navigation as nav
+
+    n, seed = task
+    params = dc.replace(nav.CH5, subgoal_radius="fixed")
+    return run_episode(ch5_case(n), Ch5Controller("unmodulated", params), seed,
+                       time_limit_s=params.time_limit_factor
+                       * _ne.LONGEST_SUCCESS_S[("I", "II", "III")[n - 1]])
+
+
+def fit_radius_slope(seeds=range(4), *, mapper=map) -> float:
+    """§5.8's radius model for the calibrated lab: :func:`radius_slope` of the unmodulated
+    coordinator's runs in Cases I–III (fixed radius), rounded to 0.001 mm per mm. This is
+    the value frozen as ``NavParams.radius_slope``."""
+    eps = list(mapper(_odometry_episode, [(n, s) for n in (1, 2, 3) for s in seeds]))
+    return round(radius_slope(eps), 3)

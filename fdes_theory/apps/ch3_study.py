@@ -12,14 +12,13 @@ serve every setting.
 
 from __future__ import annotations
 
-import re
-
 from . import ch3_results as ch3
 from .cases import ch3_case
-from .nav_episode import CH3_CONTROLLERS, Ch3Controller, run_episode
+from . import nav_episode as _ne
+from .nav_episode import Ch3Controller, run_episode
 from .sensitivity import ch3_params
 
-__all__ = ["FACTORS", "design", "one", "study", "verdicts"]
+__all__ = ["CASES", "DEFAULT", "FACTORS", "design", "one", "rerun", "study", "summary"]
 
 #: The choices varied and their plausible ranges (see :class:`~fdes_theory.apps.fuzzy_schemas.Ch3Params`).
 FACTORS = {
@@ -64,7 +63,7 @@ def _task(task):
 
 def _rows_by_key(rows):
     out = {}
-    for r in rows:
+    for r in sorted(rows, key=lambda r: (r["n"], list(_ne.CH3_CONTROLLERS).index(r["coordinator"]))):
         out.setdefault((r["n"], r["coordinator"]), []).append(r)
     return out
 
@@ -79,14 +78,22 @@ def summary(rows) -> list[dict]:
     return ch3.summary({k: [_Ep(r) for r in v] for k, v in _rows_by_key(rows).items()})
 
 
-def one(setting: dict, *, seeds=(0, 1), mapper=map, shared=None) -> dict:
-    """One setting's episode rows: every case × method × seed (``shared``: the rows of
-    Methods 1 and 2, which do not depend on the setting, if already run)."""
+def _result(episodes) -> dict:
+    """A setting's result: ``rows`` (the :func:`summary` rows the claims register reads)
+    and ``episodes`` (one row per episode)."""
+    return {"rows": summary(episodes), "episodes": list(episodes)}
+
+
+def one(setting: dict, *, seeds=(0, 1), mapper=map) -> dict:
+    """One setting's result: every case × method × seed."""
     o = setting["options"]
-    methods = ["fuzzy"] if shared is not None else list(CH3_CONTROLLERS)
-    tasks = [(o, n, m, s) for n in CASES for m in methods for s in seeds]
-    rows = list(mapper(_task, tasks)) + list(shared or [])
-    return {"rows": rows}
+    tasks = [(o, n, m, s) for n in CASES for m in _ne.CH3_CONTROLLERS for s in seeds]
+    return _result(mapper(_task, tasks))
+
+
+def rerun(options: dict, n: int, method: str, seed: int) -> dict:
+    """One stored episode row computed again."""
+    return _task((options, n, method, seed))
 
 
 def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
@@ -103,32 +110,10 @@ def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
     tasks = [(s["options"], c, "fuzzy", sd) for s in settings for c in CASES for sd in seeds]
     fuzzy = list(mapper(_task, tasks))
     k = len(CASES) * len(seeds)
-    results = [{"rows": fuzzy[i * k:(i + 1) * k] + fixed} for i in range(len(settings))]
+    results = [_result(fuzzy[i * k:(i + 1) * k] + fixed) for i in range(len(settings))]
     text = (f"the default set and a {n}-point Latin hypercube (scipy.stats.qmc, seed 20062) "
             f"over {', '.join(FACTORS)}; Cases I–IV × Methods 1–3 × seeds {seeds} "
             f"(Methods 1 and 2 read no membership function: run once, shared)")
     return {"design": text, "settings": settings, "results": results}
 
 
-def _slug(text):
-    return "ch3-" + re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-")
-
-
-def verdicts(stored: dict) -> list[dict]:
-    """Each §3.4.3 statement (:func:`ch3_results.claims`): ``id, section, text, verdict``
-    on the default setting, ``share_of_settings``, ``per_setting`` and ``evidence``."""
-    per_setting = [ch3.claims(summary(r["rows"])) for r in stored["results"]]
-    d = next(i for i, s in enumerate(stored["settings"]) if s.get("default"))
-    out = []
-    for j, c in enumerate(per_setting[d]):
-        per = [claims[j]["holds"] if j < len(claims) else None for claims in per_setting]
-        decided = [v for v in per if v is not None]
-        v = per[d]
-        out.append({"id": _slug(c["claim"]), "section": "§3.4.3", "text": c["claim"],
-                    "verdict": "undecided" if v is None else "holds" if v else "fails",
-                    "share_of_settings": (sum(decided) / len(decided)) if decided else None,
-                    "per_setting": per,
-                    "evidence": f"default: {c['ours']}; holds in "
-                                f"{sum(bool(x) for x in decided)} of {len(decided)} decided "
-                                f"settings ({len(per)} in all)"})
-    return out

@@ -11,10 +11,11 @@ the ranges of Fig. 5.4 and the overlap λ. The settings are a Latin hypercube
 
 Each setting runs Cases I–III with every coordinator, and the moving obstacle of §5.7
 with the FDES coordinator, over a few seeds (:func:`one`); its result is a list of
-episode rows. :data:`CLAIMS` lists each claim with its criterion, a function of one
-setting's rows that returns True, False or None (cannot be decided). :func:`verdicts`
-gives each claim's verdict on the default setting and the share of settings where it
-holds.
+episode rows. The claims register (:mod:`fdes_theory.claims`, Chapter 5) judges each
+claim on every setting's rows; the study is stored as ``ch5``
+(:mod:`fdes_theory.studies`). Its default setting runs 20 seeds: its Cases I–III rows are
+Table 5.1. The calibration is stored beside it as ``ch5_calibration``
+(:func:`calibration_study`).
 """
 
 from __future__ import annotations
@@ -29,9 +30,9 @@ from . import navigation as nav
 from .cases import ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
-__all__ = ["CLAIMS", "ENGINE_FACTORS", "FACTORS", "THESIS_TABLE", "calibration_markdown",
-           "calibration_study", "cells", "design", "factors", "full_limit_s", "one", "params_of",
-           "rerun", "study", "table_markdown", "table_study", "verdicts"]
+__all__ = ["ENGINE_FACTORS", "FACTORS", "THESIS_TABLE", "calibration_markdown",
+           "calibration_study", "cells", "design", "factors", "full_limit_s", "matches", "one",
+           "params_of", "per_setting", "rerun", "study", "table_markdown"]
 
 #: The open choices the study varies and their plausible ranges. Continuous: (low, high);
 #: categorical: a tuple of values. Each range is what the text allows (see
@@ -48,8 +49,8 @@ FACTORS = {
 #: The engine's open readings (§4.4): varied only when the engine has the option.
 ENGINE_FACTORS = {
     "carry": ("executed", "predicted"),
-    "rescale": ("per_sensor", "per_behavior", "none"),
-    "step1_ties": ("lower", "higher"),
+    "rescale": ("per_sensor", "per_behavior"),   # "none" underflows within ~100 cycles: the
+    "step1_ties": ("lower", "higher"),            # thesis's runs of thousands of cycles rescaled
 }
 
 CASES = (1, 2, 3)
@@ -191,21 +192,28 @@ def one(setting: dict, *, seeds=(0, 1, 2), mapper=map) -> dict:
     return {"rows": list(mapper(_task, tasks(setting, list(seeds))))}
 
 
-def study(n: int = 16, *, seeds=(0, 1, 2), workers: int | None = 2) -> dict:
-    """The whole study, in the stored-study form ``{"design", "settings", "results"}``."""
+def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
+          workers: int | None = 2) -> dict:
+    """The whole study, in the stored-study form ``{"design", "settings", "results"}``.
+
+    The default setting runs ``default_seeds`` (its Cases I–III rows are Table 5.1 over
+    that many seeds per cell), every other setting ``seeds``."""
     from ..sweep import sweep
 
     settings = design(n)
-    seeds = list(seeds)
-    all_tasks = [t for s in settings for t in tasks(s, seeds)]
-    rows = sweep(_task, all_tasks, workers=workers, label="ch5-claims")
-    k = len(tasks(settings[0], seeds))
-    results = [{"rows": rows[i * k:(i + 1) * k]} for i in range(len(settings))]
+    seeds, default_seeds = list(seeds), list(default_seeds)
+    per = [tasks(s, default_seeds if s["default"] else seeds) for s in settings]
+    rows = sweep(_task, [t for ts in per for t in ts], workers=workers, label="ch5-claims")
+    results, k = [], 0
+    for ts in per:
+        results.append({"rows": rows[k:k + len(ts)]})
+        k += len(ts)
     names = ", ".join(factors())
-    text = (f"the default reconstruction and a {n}-point Latin hypercube (scipy.stats.qmc, "
-            f"seed 20061) over {names}; each setting runs Cases I–III × "
-            f"{len(COORDINATORS)} coordinators and §5.7's moving obstacle (FDES) over seeds "
-            f"{seeds}")
+    text = (f"the default reconstruction (seeds {default_seeds[0]}…{default_seeds[-1]}) and a "
+            f"{n}-point Latin hypercube (scipy.stats.qmc, seed 20061) over {names} (seeds "
+            f"{seeds}); each setting runs Cases I–III × {len(COORDINATORS)} coordinators and "
+            "§5.7's moving obstacle (FDES); each case's time limit is twice its longest "
+            "successful t_nav in Table 5.1")
     missing = [k for k in ENGINE_FACTORS if k not in factors()]
     if missing:
         text += (f"; {', '.join(missing)} held at the engine's only behaviour (the engine "
@@ -213,126 +221,14 @@ def study(n: int = 16, *, seeds=(0, 1, 2), workers: int | None = 2) -> dict:
     return {"design": text, "settings": settings, "results": results}
 
 
-# --- the claims and their criteria ----------------------------------------------------------
-
-def _by(rows, case, coordinator):
-    return [r for r in rows if r["case"] == case and r["coordinator"] == coordinator]
-
-
-def fdes_reaches_without_collision(result) -> bool | None:
-    """Table 5.1, §5.7: FDES reaches the goal in every trial of Cases I–III, never touching."""
-    rows = [r for c in ("I", "II", "III") for r in _by(result["rows"], c, "fdes")]
-    if not rows:
-        return None
-    return all(r["reached"] and r["COL"] == 0 for r in rows)
-
-
-def des_fails_case_iii(result) -> bool | None:
-    """§5.6.2: the DES coordinator fails Case III (reaches in fewer than half the trials)."""
-    rows = _by(result["rows"], "III", "des")
-    if not rows:
-        return None
-    return sum(r["reached"] for r in rows) < len(rows) / 2
-
-
-def arbitration_fails_every_case(result) -> bool | None:
-    """§5.6.3: arbitration fails every case (reaches in fewer than half the trials of each)."""
-    out = []
-    for c in ("I", "II", "III"):
-        rows = _by(result["rows"], c, "arbitration")
-        if not rows:
-            return None
-        out.append(sum(r["reached"] for r in rows) < len(rows) / 2)
-    return all(out)
-
-
-def fdes_travels_about_as_far(result) -> bool | None:
-    """Table 5.1: FDES's D_tra is at most 25 % above the unmodulated one in every case
-    (the thesis: +3 %, +24 %, +7 %). Undecided when either never reached a case."""
-    out = []
-    for c in ("I", "II", "III"):
-        f = [r["D_tra_mm"] for r in _by(result["rows"], c, "fdes") if r["reached"]]
-        u = [r["D_tra_mm"] for r in _by(result["rows"], c, "unmodulated") if r["reached"]]
-        if not f or not u:
-            return None
-        out.append(np.mean(f) <= 1.25 * np.mean(u))
-    return bool(all(out))
-
-
-def modulation_slows_near_the_mover(result) -> bool | None:
-    """§5.6.4, §5.7: O_a·C_a is lower with the moving obstacle near than far (mean over
-    the FDES runs of §5.7's case)."""
-    rows = [r for r in result["rows"] if r["case"] == "moving"]
-    near = [r["oc_near"] for r in rows if r.get("oc_near") == r.get("oc_near")]
-    far = [r["oc_far"] for r in rows if r.get("oc_far") == r.get("oc_far")]
-    if not near or not far:
-        return None
-    return bool(np.mean(near) < np.mean(far))
-
-
-#: id → (section, text in our words, criterion).
-CLAIMS = {
-    "ch5-fdes-reaches-all": ("Table 5.1, §5.7", "The FDES coordinator reaches the goal in "
-                             "every case, without a collision.", fdes_reaches_without_collision),
-    "ch5-des-fails-iii": ("§5.6.2", "The DES coordinator fails Case III (the narrow "
-                          "passage).", des_fails_case_iii),
-    "ch5-arbitration-fails": ("§5.6.3", "Behaviour arbitration fails every case.",
-                              arbitration_fails_every_case),
-    "ch5-fdes-distance": ("Table 5.1", "The FDES coordinator travels about as far as the "
-                          "unmodulated one (at most 25 % more).", fdes_travels_about_as_far),
-    "ch5-oc-slows": ("§5.6.4, §5.7", "O_a·C_a drops, slowing the robot, when the moving "
-                     "obstacle is near.", modulation_slows_near_the_mover),
-}
-
-
-def verdicts(stored: dict) -> list[dict]:
-    """Each claim of :data:`CLAIMS` on a stored study: ``id, section, text, verdict``
-    ("holds", "fails", "undecided" on the default setting), ``share_of_settings`` (the
-    share of the decided settings where it holds; None if none is decided),
-    ``per_setting`` (True/False/None per setting) and ``evidence``."""
-    settings, results = stored["settings"], stored["results"]
-    d = next(i for i, s in enumerate(settings) if s.get("default"))
-    out = []
-    for cid, (section, text, crit) in CLAIMS.items():
-        per = [crit(r) for r in results]
-        decided = [v for v in per if v is not None]
-        v = per[d]
-        out.append({"id": cid, "section": section, "text": text,
-                    "verdict": "undecided" if v is None else "holds" if v else "fails",
-                    "share_of_settings": (sum(decided) / len(decided)) if decided else None,
-                    "per_setting": per,
-                    "evidence": f"default: {v}; holds in {sum(bool(x) for x in decided)} of "
-                                f"{len(decided)} decided settings ({len(per)} in all)"})
-    return out
-
-
 # --- the stored studies of the Chapter 5 page -----------------------------------------------
 
-def _table_task(task):
-    n, name, seed = task
-    return _task((default_options(), n, name, seed))
-
-
-def table_study(trials: int = 20, *, seed: int = 0, workers: int | None = 2) -> dict:
-    """Table 5.1 on the default reconstruction over ``trials`` seeds per cell: one row per
-    episode (summarise a cell with :func:`~fdes_theory.apps.nav_episode.summarise`)."""
-    from ..sweep import sweep
-
-    seeds = list(range(seed, seed + trials))
-    tasks = [(n, name, s) for n in CASES for name in COORDINATORS for s in seeds]
-    rows = sweep(_table_task, tasks, workers=workers, label="table-5.1")
-    return {"design": f"Cases I–III × {len(COORDINATORS)} coordinators × seeds "
-                      f"{seeds[0]}…{seeds[-1]} on the default reconstruction; each case's time "
-                      "limit twice its longest successful t_nav in Table 5.1",
-            "settings": [{"options": default_options(), "default": True}],
-            "results": [{"rows": rows}]}
-
-
-def calibration_study(seeds=range(10), *, search_seeds=(0, 1), workers: int | None = 2,
-                      search: dict | None = None) -> dict:
+def calibration_study(seeds=range(10), *, search_seeds=(0, 1), radius_seeds=range(4),
+                      workers: int | None = 2, search: dict | None = None) -> dict:
     """The calibration of :mod:`~fdes_theory.apps.calibration` and its check: the search
-    (``search``: one already run, else it runs on ``search_seeds``) and the unmodulated
-    row of the frozen lab on ``seeds``."""
+    (``search``: one already run, else it runs on ``search_seeds``), the radius growth
+    (:func:`~fdes_theory.apps.calibration.fit_radius_slope`), and the unmodulated row of
+    the frozen lab on ``seeds``."""
     from ..sweep import sweep
     from . import calibration as cal
 
@@ -340,12 +236,62 @@ def calibration_study(seeds=range(10), *, search_seeds=(0, 1), workers: int | No
         return sweep(f, list(tasks), workers=workers, label="calibration")
 
     found = cal.search(search_seeds, mapper=mapper) if search is None else search
+    slope = cal.fit_radius_slope(radius_seeds, mapper=mapper)
     got = cal.achieved(list(seeds), mapper=mapper)
     return {"design": "three staged grids (calibration.GRIDS) of the unmodulated coordinator "
-                      f"on seeds {list(search_seeds)}, scored by calibration.loss; the frozen "
-                      f"lab re-measured on seeds {list(seeds)}",
+                      f"on seeds {list(found['seeds'])}, scored by calibration.loss; the radius "
+                      f"growth fitted on seeds {list(radius_seeds)}; the frozen lab re-measured "
+                      f"on seeds {list(seeds)}",
             "settings": [{"options": found["values"], "default": True}],
-            "results": [{"search": found, "achieved": got}]}
+            "results": [{"search": found, "radius_slope": slope, "achieved": got}]}
+
+
+def matches(stored_rows, new_rows, stored: dict, *, rtol: float = 0.02) -> tuple[bool, str]:
+    """Whether re-run rows match the stored ones: to the last digit when this machine's
+    floating point is the study's (:func:`fdes_theory.sweep.fingerprint`), else every
+    number within ``rtol`` (booleans, counts and names exactly).
+
+    Examples
+    --------
+    >>> from fdes_theory.sweep import fingerprint
+    >>> matches([{"a": 1.0}], [{"a": 1.0}], {"fingerprint": fingerprint()})
+    (True, 'identical to the last digit (same floating point)')
+    """
+    from .. import studies
+    from ..sweep import fingerprint
+
+    a = studies._restore(studies._clean(list(stored_rows)))
+    b = studies._restore(studies._clean(list(new_rows)))
+    if stored.get("fingerprint") == fingerprint():
+        ok = _equal(a, b)
+        return ok, ("identical to the last digit (same floating point)" if ok else
+                    "DIFFERENT from the stored numbers on the same floating point")
+    ok = len(a) == len(b) and all(_close(x, y, rtol) for x, y in zip(a, b, strict=True))
+    return ok, (f"another machine's floating point: within {rtol:.0%}" if ok else
+                f"another machine's floating point: NOT within {rtol:.0%}")
+
+
+def _equal(a, b):
+    if isinstance(a, float) and isinstance(b, float) and a != a and b != b:
+        return True
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_equal(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_equal(x, y) for x, y in zip(a, b, strict=True))
+    return a == b
+
+
+def _close(a, b, rtol):
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_close(a[k], b[k], rtol) for k in a)
+    if isinstance(a, float) and isinstance(b, float):
+        return (a != a and b != b) or abs(a - b) <= rtol * max(abs(a), abs(b), 1.0)
+    return a == b
+
+
+def per_setting(claim, stored: dict) -> list:
+    """A study claim's criterion on every setting of ``stored`` (True, False or None)."""
+    return [claim.criterion(r) for r in stored["results"]]
 
 
 # --- presenting the stored studies (the Chapter 5 page) -------------------------------------

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from ..sweep import sweep
 
-__all__ = ["ch3_one", "ch3_study", "ch5_one", "ch5_study", "ch6_one", "ch6_study", "ch7_one",
-           "ch7_study"]
+__all__ = ["ch3_one", "ch3_study", "ch5_calibration_study", "ch5_one", "ch5_study",
+           "ch6_one", "ch6_study", "ch7_one", "ch7_study"]
 
 _DEFAULT = {"options": {}, "default": True}
 
@@ -25,47 +25,45 @@ def _study(design, one, setting):
     return {"design": design, "settings": [setting], "results": [one(setting)]}
 
 
-# --- Chapter 3: the four cases, three methods ---------------------------------------------
+# --- Chapter 3: the four cases, three methods (apps.ch3_study) --------------------------------
 
-def ch3_one(setting: dict, *, seeds=(0, 1, 2), time_limit_s=120.0, workers=None) -> dict:
-    """§3.4.3's cases and methods over ``seeds``: the rows of :func:`ch3_results.summary`."""
-    from . import ch3_results as ch3
+def ch3_one(setting: dict, *, seeds=(0, 1), workers=2) -> dict:
+    """§3.4.3's cases and methods for one setting: :func:`ch3_study.one`."""
+    from . import ch3_study
 
-    runs = ch3.results(seeds, time_limit_s=time_limit_s, workers=workers)
-    return {"rows": ch3.summary(runs)}
-
-
-def ch3_study(seeds=(0, 1, 2), workers=None) -> dict:
-    return _study(f"Cases I–IV × Methods 1–3 × seeds {list(seeds)}, 120 s each; the "
-                  f"default reconstruction only", lambda s: ch3_one(s, seeds=seeds,
-                                                                     workers=workers), _DEFAULT)
+    return ch3_study.one(setting, seeds=seeds,
+                         mapper=lambda f, t: sweep(f, list(t), workers=workers, label="chapter-3"))
 
 
-# --- Chapter 5: Table 5.1 -------------------------------------------------------------------
+def ch3_study(n=8, seeds=(0, 1), workers=2) -> dict:
+    """The Chapter 3 claims study: :func:`ch3_study.study`."""
+    from . import ch3_study as study
 
-def _nav_task(task) -> dict:
-    from .nav_episode import run
-
-    n, name, seed = task
-    m = run(5, n, name, seed).metrics
-    return {"case": ("I", "II", "III")[n - 1], "coordinator": name, "seed": seed,
-            "reached": bool(m["reached"]), "COL": int(m["COL"]), "D_obs_mm": m["D_obs_mm"],
-            "D_tra_mm": m["D_tra_mm"], "t_nav_s": m["t_nav_ms"] / 1000.0,
-            "dv_deg_s2": m["dv_deg_s2"], "R_cur_mm": m["R_cur_mm"]}
+    return study.study(n, seeds=seeds, workers=workers)
 
 
-def ch5_one(setting: dict, *, trials=3, workers=None) -> dict:
-    """Table 5.1's cases and coordinators over ``trials`` seeds: one row per episode."""
-    from .navigation import COORDINATORS
+# --- Chapter 5: the claims study, Table 5.1, the calibration (apps.nav_study) -----------------
 
-    tasks = [(n, name, s) for n in (1, 2, 3) for name in COORDINATORS for s in range(trials)]
-    return {"rows": sweep(_nav_task, tasks, workers=workers, label="chapter-5")}
+def ch5_one(setting: dict, *, seeds=(0, 1, 2), workers=2) -> dict:
+    """One setting of the Chapter 5 claims study: :func:`nav_study.one`."""
+    from . import nav_study
+
+    return nav_study.one(setting, seeds=seeds,
+                         mapper=lambda f, t: sweep(f, list(t), workers=workers, label="chapter-5"))
 
 
-def ch5_study(trials=3, workers=None) -> dict:
-    return _study(f"Table 5.1: Cases I–III × 4 coordinators × {trials} seeds; the default "
-                  f"reconstruction only", lambda s: ch5_one(s, trials=trials, workers=workers),
-                  _DEFAULT)
+def ch5_study(n=12, seeds=(0, 1, 2), default_seeds=range(20), workers=2) -> dict:
+    """The Chapter 5 claims study (its default setting is Table 5.1): :func:`nav_study.study`."""
+    from . import nav_study
+
+    return nav_study.study(n, seeds=seeds, default_seeds=default_seeds, workers=workers)
+
+
+def ch5_calibration_study(workers=2) -> dict:
+    """The lab's calibration and its check: :func:`nav_study.calibration_study`."""
+    from . import nav_study
+
+    return nav_study.calibration_study(workers=workers)
 
 
 # --- Chapter 6: Table 6.2 -------------------------------------------------------------------
