@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fdes_theory.apps import navigation as nav
-from fdes_theory.apps.cases import ch3_case, ch5_case, lab, route
+from fdes_theory.apps.cases import GOAL, ch3_case, ch5_case, lab, route
 from fdes_theory.apps.nav_episode import run
 from fdes_theory.sim.planner import static_clearance
 
@@ -99,7 +99,7 @@ def test_velocity_law():
 def test_the_planned_route_keeps_its_clearance():
     r = route()
     assert (static_clearance(lab(), r) >= 450 - 1e-6).all()
-    assert np.allclose(r[-1], (6500, 9500))
+    assert np.allclose(r[-1], GOAL)
 
 
 @pytest.mark.parametrize("make,n", [(ch3_case, k) for k in (1, 2, 3, 4)]
@@ -220,7 +220,9 @@ def test_d_obs_is_the_nearest_reading_and_the_body_clearance_is_kept():
     # §5.5: D_obs(k) "is the distance to the nearest obstacle in the k-th decision cycle",
     # here as the robot senses it (nearest reading from its position); the true clearance of
     # the body is a second column.
-    ep = run(5, 1, "unmodulated", 0, time_limit_s=3.0)
+    from fdes_theory.sim.robot import RobotSpec
+
+    ep = run(5, 1, "unmodulated", 0, time_limit_s=3.0, robot=RobotSpec().without_noise())
     a = ep.arrays()
     assert ep.metrics["D_obs_mm"] == pytest.approx(float(np.mean(a["d_obs"])))
     assert ep.metrics["D_obs_body_mm"] == pytest.approx(float(np.mean(a["clearance"])))

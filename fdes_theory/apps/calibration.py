@@ -9,8 +9,9 @@ set, and only here. The procedure (:func:`search`), in three stages on
 
 1. Case I fixes the shared values: a grid over the route length, the box's side, its
    offset from the route and where along the route it stands;
-2. Case II, with stage 1's values frozen: a grid over the U's mouth direction, its
-   depth and width, and the second box's offset from the route;
+2. Case II, with stage 1's values frozen: a grid over the U's depth and width, and the
+   second box's side and offset from the route (the U's mouth faces the goal: in
+   earlier grids, facing sideways or away, it never let the unmodulated robot out);
 3. Case III, likewise: a grid over the passage's width, its walls' length, its
    offset from the route and where along the route it stands.
 
@@ -63,10 +64,10 @@ GRIDS = {
           "case1_box_mm": (400.0, 600.0),
           "case1_offset_mm": (0.0, 200.0),
           "case1_at": (0.2, 0.35, 0.65, 0.8)},
-    "II": {"case2_u_mouth_deg": (0.0, 180.0),
-           "case2_u_depth_mm": (1200.0, 2400.0),
+    "II": {"case2_u_depth_mm": (1200.0, 2400.0, 3600.0),
            "case2_u_width_mm": (1200.0, 1500.0),
-           "case2_offset_mm": (200.0, 400.0)},
+           "case2_offset_mm": (200.0, 400.0),
+           "case2_box_mm": (400.0, 700.0)},
     "III": {"case3_gap_mm": (700.0, 900.0, 1100.0),
             "case3_wall_mm": (1000.0, 1800.0),
             "case3_offset_mm": (0.0, 500.0),

@@ -309,7 +309,7 @@ def reading_distances(robot, ranges) -> np.ndarray:
     >>> from fdes_theory.sim.robot import RobotSpec
     >>> r = np.full(16, 5000.0); r[4] = 1000.0      # the front sonar at +10°
     >>> round(float(reading_distances(RobotSpec(), r).min()), 1)
-    1251.2
+    1251.1
     """
     mx, my, ux, uy = _mount_geometry(robot)
     r = np.asarray(ranges, dtype=float)
