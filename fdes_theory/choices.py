@@ -256,21 +256,22 @@ _CHOICES = (
        ["none (walls only: the route's clearance changes by 4 mm)"], "Fig. 3.2 (lost)",
        "Four pieces against the walls, none on the route; the planner's Voronoi roadmap runs "
        "between them.", [3, 5], "map", _LAB + "furniture"),
-    _c("lab.route_length_mm", 7600.0, [7800.0, 8000.0],
+    _c("lab.route_length_mm", 8000.0, [7600.0, 7800.0],
        "Table 5.1: the unmodulated D_tra is 8.2–8.7 m", "Calibrated (stage I).", [3, 5], "map",
        _LAB + "route_length_mm"),
-    _c("lab.calibrated", {"route_length_mm": 7600.0, "case1_box_mm": 400.0,
-                          "case1_offset_mm": 200.0, "case1_at": 0.65, "case2_u_mouth_deg": 0.0,
-                          "case2_u_depth_mm": 2400.0, "case2_u_width_mm": 1200.0,
-                          "case2_offset_mm": 400.0, "case3_gap_mm": 700.0,
-                          "case3_wall_mm": 1800.0, "case3_offset_mm": 0.0, "case3_at": 0.75},
+    _c("lab.calibrated", {"route_length_mm": 8000.0, "case1_box_mm": 600.0,
+                          "case1_offset_mm": 200.0, "case1_at": 0.65, "case2_u_depth_mm": 2400.0,
+                          "case2_u_width_mm": 1200.0, "case2_offset_mm": 400.0,
+                          "case2_box_mm": 700.0, "case3_gap_mm": 700.0, "case3_wall_mm": 1000.0,
+                          "case3_offset_mm": 0.0, "case3_at": 0.25},
        [], "Table 5.1's unmodulated row (lines ~1966–1984)",
-       "What calibration.search found on the unmodulated coordinator, seeds 0–1.", [3, 5],
+       "What calibration.search found on the unmodulated coordinator (screened on seeds 0–2, "
+       "confirmed on 0–9).", [3, 5],
        "map", "fdes_theory.apps.cases:CALIBRATED"),
-    _c("lab.start", (4500.0, 2200.0, 90.0), [], "Fig. 3.2 (lost)",
+    _c("lab.start", (4500.0, 2000.0, 90.0), [], "Fig. 3.2 (lost)",
        "On the room's long axis, facing the goal; symmetric about the centre with the goal.",
        [3, 5], "map", "fdes_theory.apps.cases:START"),
-    _c("lab.goal", (4500.0, 9800.0), [], "Fig. 3.2 (lost)", "See lab.start.", [3, 5], "map",
+    _c("lab.goal", (4500.0, 10000.0), [], "Fig. 3.2 (lost)", "See lab.start.", [3, 5], "map",
        "fdes_theory.apps.cases:GOAL"),
     _c("lab.clearance_mm", 450.0, [], "§3.2 (line 921): 'obstacles are outgrown by an amount "
        "equal to the width of the robot'",
@@ -289,7 +290,7 @@ _CHOICES = (
        "§5.8, Fig. 5.17: a radius around a subgoal within which it counts as reached",
        "Chapter 3: the robot's half-diagonal plus a margin (Chapter 5: NavParams).", [3],
        "map", "fdes_theory.apps.nav_episode:SUBGOAL_RADIUS_MM"),
-    _c("lab.case1_box_mm", 400.0, [600.0], "§5.5: 'A box ... is placed on the safe path'",
+    _c("lab.case1_box_mm", 600.0, [400.0], "§5.5: 'A box ... is placed on the safe path'",
        "Calibrated (stage I).", [5], "scene", _LAB + "case1_box_mm"),
     _c("lab.case1_at", 0.65, [0.2, 0.35, 0.8], "§5.5; Fig. 5.8(a) (lost)",
        "Calibrated (stage I): the middle of the route's segment at 65 % of its length.", [5],
@@ -303,11 +304,11 @@ _CHOICES = (
     _c("lab.case2_u_depth_mm", 2400.0, [1200.0], "§5.5", "Calibrated (stage II).", [5],
        "scene", _LAB + "case2_u_depth_mm"),
     _c("lab.case2_u_mouth_deg", 0.0, [90.0, 180.0], "§5.5 (the U's orientation is not given)",
-       "Calibrated (stage II): the mouth towards the goal; facing away, the unmodulated robot "
-       "never got out (Table 5.1 has it arrive).", [5], "scene", _LAB + "case2_u_mouth_deg"),
-    _c("lab.case2_box_mm", 600.0, [400.0, 700.0], "§5.5: 'a second obstacle is positioned on "
-       "the way'", "Not varied by the final stage II grid (an earlier grid tried 400 and 700).",
-       [5], "scene", _LAB + "case2_box_mm"),
+       "The mouth towards the goal: in earlier grids, facing sideways or away, the U never let "
+       "the unmodulated robot out (Table 5.1 has it arrive).", [5], "scene",
+       _LAB + "case2_u_mouth_deg"),
+    _c("lab.case2_box_mm", 700.0, [400.0], "§5.5: 'a second obstacle is positioned on "
+       "the way'", "Calibrated (stage II).", [5], "scene", _LAB + "case2_box_mm"),
     _c("lab.case2_at", 0.6, [], "§5.5", "Between the U and the goal.", [5], "scene",
        _LAB + "case2_at"),
     _c("lab.case2_offset_mm", 400.0, [200.0], "§5.5", "Calibrated (stage II).", [5], "scene",
@@ -315,9 +316,9 @@ _CHOICES = (
     _c("lab.case3_gap_mm", 700.0, [900.0, 1100.0], "§5.5: 'forced to pass through a narrow "
        "passage'", "Calibrated (stage III): 200 mm wider than the robot.", [5], "scene",
        _LAB + "case3_gap_mm"),
-    _c("lab.case3_wall_mm", 1800.0, [1000.0], "§5.5", "Calibrated (stage III).", [5], "scene",
+    _c("lab.case3_wall_mm", 1000.0, [1800.0], "§5.5", "Calibrated (stage III).", [5], "scene",
        _LAB + "case3_wall_mm"),
-    _c("lab.case3_at", 0.75, [0.25, 0.5], "§5.5; Fig. 5.8(c) (lost)", "Calibrated (stage III).",
+    _c("lab.case3_at", 0.25, [0.5, 0.75], "§5.5; Fig. 5.8(c) (lost)", "Calibrated (stage III).",
        [5], "scene", _LAB + "case3_at"),
     _c("lab.case3_offset_mm", 0.0, [500.0], "§5.5", "Calibrated (stage III).", [5], "scene",
        _LAB + "case3_offset_mm"),
@@ -333,8 +334,9 @@ _CHOICES = (
     _c("lab.calibration_grids", {
         "I": {"route_length_mm": (7600.0, 7800.0, 8000.0), "case1_box_mm": (400.0, 600.0),
               "case1_offset_mm": (0.0, 200.0), "case1_at": (0.2, 0.35, 0.65, 0.8)},
-        "II": {"case2_u_mouth_deg": (0.0, 180.0), "case2_u_depth_mm": (1200.0, 2400.0),
-               "case2_u_width_mm": (1200.0, 1500.0), "case2_offset_mm": (200.0, 400.0)},
+        "II": {"case2_u_depth_mm": (1200.0, 2400.0, 3600.0),
+               "case2_u_width_mm": (1200.0, 1500.0), "case2_offset_mm": (200.0, 400.0),
+               "case2_box_mm": (400.0, 700.0)},
         "III": {"case3_gap_mm": (700.0, 900.0, 1100.0), "case3_wall_mm": (1000.0, 1800.0),
                 "case3_offset_mm": (0.0, 500.0), "case3_at": (0.25, 0.5, 0.75)}},
        [], "Table 5.1's unmodulated row; §5.5's case descriptions",
@@ -411,7 +413,7 @@ _CHOICES = (
     _c("ch5.subgoal_radius_mm", 400.0, [], "§5.8, Fig. 5.17 (lost)",
        "The radius at the start: the robot's half-diagonal plus a margin.", [5], "map",
        _NAV + "subgoal_radius_mm"),
-    _c("ch5.radius_slope", 0.013, [0.0], "§5.8, Fig. 5.17 (lost): 25 observations, least "
+    _c("ch5.radius_slope", 0.012, [0.0, 0.013], "§5.8, Fig. 5.17 (lost): 25 observations, least "
        "squares", "calibration.fit_radius_slope: the lab robot's odometry error per mm driven, "
        "25 observations of the unmodulated runs.", [5], "noise", _NAV + "radius_slope"),
     _c("ch5.time_limit_factor", 2.0, [1.5, 3.0],

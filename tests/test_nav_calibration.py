@@ -45,7 +45,7 @@ def test_the_frozen_lab_is_the_calibrations_result():
     assert stored["results"][0]["search"]["values"] == cases.CALIBRATED
     assert stored["results"][0]["radius_slope"] == nav.CH5.radius_slope
     for stage in stored["results"][0]["search"]["stages"]:
-        assert stage["best"]["loss"] == min(g["loss"] for g in stage["grid"])
+        assert stage["best"]["loss"] == min(g["loss"] for g in stage["confirmed"])
         assert set(stage["best"]["point"]) == set(cal.GRIDS[stage["case"]])
 
 

@@ -15,9 +15,9 @@ set, and only here. The procedure (:func:`search`), in three stages on
 3. Case III, likewise: a grid over the passage's width, its walls' length, its
    offset from the route and where along the route it stands.
 
-Each grid point runs the unmodulated coordinator on ``seeds`` and scores the mean
-(D_obs, D_tra, t_nav, COL) against :data:`TARGETS` with :func:`loss`; the best point of
-each stage is kept. The result was frozen into :data:`~fdes_theory.apps.cases.CALIBRATED`
+Each grid point runs the unmodulated coordinator on three seeds and scores the mean
+(D_obs, D_tra, t_nav, COL) against :data:`TARGETS` with :func:`loss`; the five best are
+scored again on ten seeds, and the best of those is kept. The result was frozen into :data:`~fdes_theory.apps.cases.CALIBRATED`
 before any other coordinator ran on the lab. :func:`achieved` re-measures a lab on more
 seeds and :func:`within` checks it against :data:`TOLERANCE`.
 
@@ -122,33 +122,69 @@ def _grid(stage):
             for values in itertools.product(*GRIDS[stage].values())]
 
 
-def search(seeds=(0, 1, 2), *, base: LabParams = LAB, mapper=map, stages=("I", "II", "III"),
-           values: dict | None = None) -> dict:
+def search(seeds=(0, 1, 2), *, confirm_seeds=range(10), top: int = 5, base: LabParams = LAB,
+           mapper=map, stages=("I", "II", "III"), values: dict | None = None,
+           previous: dict | None = None) -> dict:
     """Run the stages; returns ``{"values": {field: value}, "stages": [...]}``.
 
-    ``stages`` lists, per stage, every grid point with its mean metrics and loss.
-    ``mapper(func, tasks)`` runs the episodes (e.g. a parallel sweep); the tasks carry
-    their seeds, so the result does not depend on the mapper. ``stages`` and ``values``
-    (the earlier stages' choices) run a part of the search.
+    Each stage screens its grid on ``seeds``, then scores the ``top`` best points again
+    on ``confirm_seeds`` and keeps the best of those (a point that does well on three
+    seeds by luck does not survive ten). ``stages`` lists, per stage, every grid point
+    with its screening metrics and loss, and the confirmed points. ``mapper(func, tasks)``
+    runs the episodes (e.g. a parallel sweep); the tasks carry their seeds, so the result
+    does not depend on the mapper. ``stages`` and ``values`` (the earlier stages'
+    choices) run a part of the search; ``previous`` (an earlier result with the same
+    seeds) lends the scores of the grid points it already ran with the same values.
     """
-    seeds = list(seeds)
-    if not seeds:
+    seeds, confirm_seeds = list(seeds), list(confirm_seeds)
+    if not seeds or not confirm_seeds:
         raise FDESValueError("seeds: expected at least one seed, got none")
     values, done = dict(values or {}), []
-    for stage in stages:
-        points = _grid(stage)
+    known = {}
+    if previous is not None and list(previous.get("seeds", [])) == seeds:
+        before = {}
+        for st in previous["stages"]:
+            for g in st["grid"]:
+                lab = dataclasses.replace(base, **before, **g["point"])
+                known[(st["case"], _key(_fields(lab, st["case"])))] = g
+            before.update(st["best"]["point"])
+
+    def score(stage, points, run_seeds):
         labs = [dataclasses.replace(base, **values, **p) for p in points]
-        tasks = [(lab, _NUMBER[stage], s) for lab in labs for s in seeds]
+        todo = [i for i, lab in enumerate(labs)
+                if run_seeds is not seeds or (stage, _key(_fields(lab, stage))) not in known]
+        tasks = [(labs[i], _NUMBER[stage], s) for i in todo for s in run_seeds]
         rows = list(mapper(_episode, tasks))
-        k = len(seeds)
-        scored = []
+        k, out = len(run_seeds), []
         for i, p in enumerate(points):
-            got = _mean(rows[i * k:(i + 1) * k])
-            scored.append({"point": p, "got": got, "loss": loss(stage, got)})
-        best = min(scored, key=lambda r: r["loss"])
-        values.update(best["point"])
-        done.append({"case": stage, "grid": scored, "best": best})
-    return {"values": values, "stages": done, "seeds": seeds}
+            lab = _fields(labs[i], stage)
+            if i in todo:
+                j = todo.index(i)
+                got = _mean(rows[j * k:(j + 1) * k])
+                out.append({"point": p, "lab": lab, "got": got, "loss": loss(stage, got)})
+            else:
+                out.append({**known[(stage, _key(lab))], "point": p, "lab": lab})
+        return out
+
+    for stage in stages:
+        scored = score(stage, _grid(stage), seeds)
+        best = sorted(scored, key=lambda r: r["loss"])[:top]
+        confirmed = score(stage, [b["point"] for b in best], confirm_seeds)
+        winner = min(confirmed, key=lambda r: r["loss"])
+        values.update(winner["point"])
+        done.append({"case": stage, "grid": scored, "confirmed": confirmed, "best": winner})
+    return {"values": values, "stages": done, "seeds": seeds, "confirm_seeds": confirm_seeds}
+
+
+def _fields(lab: LabParams, stage: str) -> dict:
+    """The fields of ``lab`` that case ``stage`` reads (the route and its own obstacles)."""
+    mine = f"case{_NUMBER[stage]}_"
+    return {f.name: getattr(lab, f.name) for f in dataclasses.fields(lab)
+            if f.name == "route_length_mm" or f.name.startswith(mine)}
+
+
+def _key(d: dict):
+    return tuple(sorted(d.items()))
 
 
 def achieved(seeds, *, lab: LabParams = LAB, mapper=map) -> dict:

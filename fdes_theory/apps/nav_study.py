@@ -223,7 +223,7 @@ def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
 
 # --- the stored studies of the Chapter 5 page -----------------------------------------------
 
-def calibration_study(seeds=range(10), *, search_seeds=(0, 1), radius_seeds=range(4),
+def calibration_study(seeds=range(10), *, search_seeds=(0, 1, 2), radius_seeds=range(4),
                       workers: int | None = 2, search: dict | None = None) -> dict:
     """The calibration of :mod:`~fdes_theory.apps.calibration` and its check: the search
     (``search``: one already run, else it runs on ``search_seeds``), the radius growth
@@ -239,7 +239,8 @@ def calibration_study(seeds=range(10), *, search_seeds=(0, 1), radius_seeds=rang
     slope = cal.fit_radius_slope(radius_seeds, mapper=mapper)
     got = cal.achieved(list(seeds), mapper=mapper)
     return {"design": "three staged grids (calibration.GRIDS) of the unmodulated coordinator "
-                      f"on seeds {list(found['seeds'])}, scored by calibration.loss; the radius "
+                      f"on seeds {list(found['seeds'])}, the five best of each confirmed on seeds "
+                      f"{list(found['confirm_seeds'])}, scored by calibration.loss; the radius "
                       f"growth fitted on seeds {list(radius_seeds)}; the frozen lab re-measured "
                       f"on seeds {list(seeds)}",
             "settings": [{"options": found["values"], "default": True}],
