@@ -175,3 +175,12 @@ def test_stored_rows_match_a_rerun():
     again = nav_study.rerun(st["settings"][k]["options"], 1, "unmodulated", row["seed"])
     ok, how = nav_study.matches([row], [again], st)
     assert ok, how
+
+
+def test_a_ch3_result_keeps_its_episodes_and_their_summary():
+    rows = [{"n": 1, "case": "I", "coordinator": m, "seed": 0, "reached": True, "COL": 0,
+             "D_tra_mm": 8000.0, "t_nav_ms": 50000.0, "dv_deg_s2": 10.0}
+            for m in ("schema", "unmodulated", "fuzzy")]
+    got = ch3_study._result(iter(rows))        # a mapper may hand back an iterator
+    assert len(got["episodes"]) == 3 and [r["method"] for r in got["rows"]] == [
+        "schema", "unmodulated", "fuzzy"]

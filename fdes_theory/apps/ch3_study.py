@@ -81,7 +81,8 @@ def summary(rows) -> list[dict]:
 def _result(episodes) -> dict:
     """A setting's result: ``rows`` (the :func:`summary` rows the claims register reads)
     and ``episodes`` (one row per episode)."""
-    return {"rows": summary(episodes), "episodes": list(episodes)}
+    episodes = list(episodes)
+    return {"rows": summary(episodes), "episodes": episodes}
 
 
 def one(setting: dict, *, seeds=(0, 1), mapper=map) -> dict:
