@@ -54,7 +54,7 @@ def _task(task):
     options, n, method, seed = task
     ctl = Ch3Controller(method, params=ch3_params(**options)) if method == "fuzzy" \
         else Ch3Controller(method)
-    ep = run_episode(ch3_case(n), ctl, seed)
+    ep = run_episode(ch3_case(n), ctl, seed, time_limit_s=_ne.CH3_TIME_LIMIT_S)  # never QUICK
     m = ep.metrics
     return {"n": n, "case": ep.case, "coordinator": method, "seed": seed,
             **{k: float(v) for k, v in m.items() if k not in ("reached", "COL")},
