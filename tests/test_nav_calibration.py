@@ -1,4 +1,4 @@
-"""The calibrated lab, the open readings as options, and the Chapter 3/5 claims studies (issue 14)."""
+"""The calibrated lab, the open readings as options, the Chapter 3/5 claims studies (issue 14)."""
 
 import dataclasses
 import os
@@ -143,7 +143,8 @@ def test_the_claims_design_spans_the_plausible_ranges():
             assert min(vals) >= space[0] and max(vals) <= space[1]
             assert max(vals) - min(vals) > 0.5 * (space[1] - space[0])   # it spreads
     p = nav_study.params_of(s[3]["options"])
-    assert p.obstacle_mm == (s[3]["options"]["obstacle_low_mm"], s[3]["options"]["obstacle_high_mm"])
+    o = s[3]["options"]
+    assert p.obstacle_mm == (o["obstacle_low_mm"], o["obstacle_high_mm"])
     with pytest.raises(FDESValueError, match="options"):
         nav_study.params_of({"kappa": 2.0})
     assert nav_study.params_of(nav_study.default_options()) == nav.CH5

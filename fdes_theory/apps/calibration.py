@@ -17,9 +17,10 @@ set, and only here. The procedure (:func:`search`), in three stages on
 
 Each grid point runs the unmodulated coordinator on three seeds and scores the mean
 (D_obs, D_tra, t_nav, COL) against :data:`TARGETS` with :func:`loss`; the five best are
-scored again on ten seeds, and the best of those is kept. The result was frozen into :data:`~fdes_theory.apps.cases.CALIBRATED`
-before any other coordinator ran on the lab. :func:`achieved` re-measures a lab on more
-seeds and :func:`within` checks it against :data:`TOLERANCE`.
+scored again on ten seeds, and the best of those is kept. The result was frozen into
+:data:`~fdes_theory.apps.cases.CALIBRATED` before any other coordinator ran on the lab.
+:func:`achieved` re-measures a lab on more seeds and :func:`within` checks it against
+:data:`TOLERANCE`.
 
 D_obs is what the robot senses: the nearest sonar reading measured from the robot's
 position (eq. 3.3's origin), averaged over the decision cycles.
@@ -38,8 +39,8 @@ import itertools
 import numpy as np
 
 from ..errors import FDESValueError
-from .cases import LAB, LabParams, ch5_case
 from . import nav_episode as _ne
+from .cases import LAB, LabParams, ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
 __all__ = ["GRIDS", "TARGETS", "TOLERANCE", "achieved", "loss", "radius_slope", "search",

@@ -13,14 +13,15 @@ serve every setting.
 from __future__ import annotations
 
 from . import ch3_results as ch3
-from .cases import ch3_case
 from . import nav_episode as _ne
+from .cases import ch3_case
 from .nav_episode import Ch3Controller, run_episode
 from .sensitivity import ch3_params
 
 __all__ = ["CASES", "DEFAULT", "FACTORS", "design", "one", "rerun", "study", "summary"]
 
-#: The choices varied and their plausible ranges (see :class:`~fdes_theory.apps.fuzzy_schemas.Ch3Params`).
+#: The choices varied and their plausible ranges
+#: (see :class:`~fdes_theory.apps.fuzzy_schemas.Ch3Params`).
 FACTORS = {
     "obstacle_range_mm": (1500.0, 3000.0),   # z1^O's range: 3 … 6 robot widths
     "subgoal_range_mm": (2000.0, 4000.0),    # z1^R's range: 2 … 4 subgoal spacings
@@ -63,7 +64,8 @@ def _task(task):
 
 def _rows_by_key(rows):
     out = {}
-    for r in sorted(rows, key=lambda r: (r["n"], list(_ne.CH3_CONTROLLERS).index(r["coordinator"]))):
+    order = list(_ne.CH3_CONTROLLERS)
+    for r in sorted(rows, key=lambda r: (r["n"], order.index(r["coordinator"]))):
         out.setdefault((r["n"], r["coordinator"]), []).append(r)
     return out
 

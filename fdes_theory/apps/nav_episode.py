@@ -30,7 +30,7 @@ __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "cont
            "case_time_limit_s", "max_time_s", "run_episode", "summarise", "table_5_1", "table_rows"]
 
 SUBGOAL_RADIUS_MM = 400.0      # Chapter 3's subgoal radius (Chapter 5: NavParams)
-CH3_SUBGOAL_PICK = "nearest"    # §3.2: "the nearest subgoal ... with respect to current robot's position"
+CH3_SUBGOAL_PICK = "nearest"    # §3.2: "the nearest subgoal ... with respect to current robot's …"
 CH3_TIME_LIMIT_S = 120.0        # Chapter 3 prints no times: a fixed limit for every case
 MOVING_TIME_LIMIT_S = 120.0     # the moving obstacle of §5.7 (no row in Table 5.1)
 QUICK_TIME_LIMIT_S = 20.0       # FDES_QUICK=1: every episode this short

@@ -346,8 +346,8 @@ def table_markdown(rows) -> str:
              "body clearance (mm) |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in cells(rows):
         t = THESIS_TABLE[(r["case"], r["coordinator"])]
-        th = (lambda k, f=lambda x: f"{x}": "Fail") if t is None else \
-            (lambda k, f=lambda x: f"{x}": f(t[k]))
+        def th(k, f=lambda x: f"{x}", t=t):
+            return "Fail" if t is None else f(t[k])
         ok = round(r["success_rate"] * r["trials"])
         lines.append(
             f"| {r['case']} | {r['coordinator']} | {ok}/{r['trials']} / "

@@ -8,10 +8,21 @@ here is a pure function of the robot's situation; the episode loop lives in
 :mod:`fdes_theory.apps.nav_episode`.
 
 The membership functions of Fig. 5.4 are lost. :data:`CH5` holds the one
-parameter set used for every case of the chapter, chosen by §4.5's guidelines:
-each input range is divided equally into low / medium / high (§4.5.5), and
-neighbouring sets cross at λ = 0.2, the overlap that the printed L of §5.3
-implies through eq. 4.18 (0.5 · (1 − λ) = 0.4).
+parameter set used for every case of the chapter, chosen from the text's
+constraints and never from the FDES row of Table 5.1: each input range is
+divided equally into low / medium / high (§4.5.5); f₁₁'s low peak is §6.4's
+30-pixel (600 mm) obstacle threshold and its high peak the distance the
+unmodulated robot keeps in the open Case I of Table 5.1 (2.4 m); f₁₂ spans
+0 to the subgoal spacing (D₂ − D₁ cannot exceed it); neighbouring sets cross
+at λ = 0.2, the overlap that the printed L of §5.3 implies through eq. 4.18
+(0.5 · (1 − λ) = 0.4). The readings the text leaves open are named options
+of :class:`NavParams` (see its docstring); the register of choices
+(:mod:`fdes_theory.choices`, "Chapter 5") holds every value with its reasons.
+
+A note on scale: the rescaling of the state vectors (``rescale``) is not a
+presentation detail. Eq. 4.13 averages the F_ij outputs of a behaviour, so
+rescaling each F_ij on its own changes the weights of that mean, and with them
+β, O and the Arbiter's choice.
 """
 
 from __future__ import annotations
