@@ -45,9 +45,10 @@ P3AT_SONAR_ARIA = (
 
 def _push_to_edge(x, y, heading_deg, half_length, half_width):
     """Move (x, y) along its heading until it reaches the box |x| ≤ L/2, |y| ≤ W/2."""
-    c, s = np.cos(np.radians(heading_deg)), np.sin(np.radians(heading_deg))
-    ts = [(half_length * np.sign(c) - x) / c if abs(c) > 1e-12 else np.inf,
-          (half_width * np.sign(s) - y) / s if abs(s) > 1e-12 else np.inf]
+    a = math.radians(heading_deg)
+    c, s = math.cos(a), math.sin(a)
+    ts = [(math.copysign(half_length, c) - x) / c if abs(c) > 1e-12 else math.inf,
+          (math.copysign(half_width, s) - y) / s if abs(s) > 1e-12 else math.inf]
     t = max(0.0, min(ts))
     return (round(float(x + t * c), 6), round(float(y + t * s), 6), float(heading_deg))
 
@@ -226,10 +227,29 @@ def _ray_layout(spec: RobotSpec):
     return m, spread
 
 
+@functools.lru_cache(maxsize=16)
+def _sonar_rays_local(spec: RobotSpec):
+    """The sonar rays in the robot frame, worked out once with the C library's cos and
+    sin: the mounts' x and y (S, 1), the rays' unit directions ux, uy (S, R) and the
+    sonars' axes hx, hy (S,), as read-only arrays."""
+    m, spread = _ray_layout(spec)
+    ang = [[math.radians(h + o) for o in spread.tolist()] for h in m[:, 2].tolist()]
+    axes = [math.radians(h) for h in m[:, 2].tolist()]
+    out = (m[:, 0:1].copy(), m[:, 1:2].copy(),
+           np.array([[math.cos(a) for a in row] for row in ang]),
+           np.array([[math.sin(a) for a in row] for row in ang]),
+           np.array([math.cos(a) for a in axes]), np.array([math.sin(a) for a in axes]))
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
 def sonar_rays(spec: RobotSpec, pose) -> tuple[np.ndarray, np.ndarray]:
     """Start points (S, 2) and unit directions (S, R, 2) of every sonar ray.
 
-    S sonars, R = ``rays_per_beam`` rays each, in the map frame.
+    S sonars, R = ``rays_per_beam`` rays each, in the map frame: the robot-frame
+    mounts and ray directions turned by the pose's heading (the geometry
+    :class:`~fdes_theory.sim.world.World` casts).
 
     Examples
     --------
@@ -237,10 +257,12 @@ def sonar_rays(spec: RobotSpec, pose) -> tuple[np.ndarray, np.ndarray]:
     >>> origins.shape, dirs.shape
     ((16, 2), (16, 3, 2))
     """
-    m, spread = _ray_layout(spec)
-    origins = _to_world(m[:, :2], pose)
-    ang = np.radians(pose[2] + m[:, 2, None] + spread[None, :])
-    return origins, np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    x, y, theta = _checked_pose(pose)
+    mx, my, ux, uy, _, _ = _sonar_rays_local(spec)
+    a = math.radians(theta)
+    c, s = math.cos(a), math.sin(a)
+    origins = np.stack([(c * mx - s * my + x)[:, 0], (s * mx + c * my + y)[:, 0]], axis=-1)
+    return origins, np.stack([c * ux - s * uy, s * ux + c * uy], axis=-1)
 
 
 def corrupt_ranges(spec: RobotSpec, true_ranges, rng: np.random.Generator) -> np.ndarray:
@@ -295,19 +317,20 @@ def sonar_points(spec: RobotSpec, ranges, pose) -> np.ndarray:
     """
     r = _checked_ranges(ranges, spec.n_sonars)
     p = _checked_pose(pose)
-    return _echo_points(_ray_layout(spec)[0], spec.sonar_range_mm, r, p)
+    return _echo_points(spec, spec.sonar_range_mm, r, p)
 
 
-def _echo_points(mounts, max_range, r, p) -> np.ndarray:
-    """sonar_points of checked ranges (S,) and pose, the mounts (S, 3) given."""
-    a = math.radians(p[2])                 # _to_world() of the mounts, one axis at a time
+def _echo_points(spec, max_range, r, p) -> np.ndarray:
+    """sonar_points of checked ranges (S,) and pose: each sonar's mount seen from ``p``
+    plus the reading along its axis turned by the pose's heading (plain + − ×, the C
+    library's cos and sin of one angle)."""
+    mx, my, _, _, hx, hy = _sonar_rays_local(spec)
+    a = math.radians(p[2])
     c, s = math.cos(a), math.sin(a)
-    mx, my = mounts[:, 0], mounts[:, 1]
-    ang = np.radians(p[2] + mounts[:, 2])
     keep = r < max_range
     out = np.empty((len(r), 2))
-    out[:, 0] = (c * mx - s * my + p[0]) + r * np.cos(ang)
-    out[:, 1] = (s * mx + c * my + p[1]) + r * np.sin(ang)
+    out[:, 0] = (c * mx[:, 0] - s * my[:, 0] + p[0]) + r * (c * hx - s * hy)
+    out[:, 1] = (s * mx[:, 0] + c * my[:, 0] + p[1]) + r * (s * hx + c * hy)
     return out[keep]
 
 

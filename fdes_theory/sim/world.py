@@ -22,9 +22,7 @@ Examples
 
 from __future__ import annotations
 
-import collections
 import functools
-import itertools
 import math
 from dataclasses import dataclass
 
@@ -42,12 +40,14 @@ from .geometry import (
     signed_area,
     triangulate,
 )
+from .raycast import Planes, first_hits, sonar_ranges, transformed
 from .robot import (
     RobotSpec,
     _checked_pose,
     _checked_ranges,
     _echo_points,
     _ray_layout,
+    _sonar_rays_local,
     body_corners,
     compose,
     corrupt_ranges,
@@ -71,15 +71,20 @@ _WALL_THICKNESS_MM = 200.0      # outer walls are boxes just outside the map
 _RAY_BACKOFF_MM = 20.0          # rays start this far inside the body (see World.sonar)
 _EPISODE_GAP_S = 0.1            # a contact episode ends after this long out of contact
 _STREAMS = {"sonar": 0, "odometry": 1}   # fixed spawn keys: one random stream per purpose
-_consume = collections.deque             # deque(iterator, maxlen=0) runs an iterator through
 
-try:  # pymunk's cffi module: World.sonar calls chipmunk's segment query directly
+try:  # pymunk's cffi module: World.step and World.pose call chipmunk directly
     from pymunk._chipmunk import ffi as _ffi
     from pymunk._chipmunk import lib as _lib
 
-    _CP = (_ffi, _lib) if hasattr(_lib, "cpSpaceSegmentQueryFirst") else None
-except ImportError:  # pragma: no cover - another pymunk layout: the public method
+    _CP = (_ffi, _lib) if hasattr(_lib, "cpSpaceStep") else None
+except ImportError:  # pragma: no cover - another pymunk layout: the public properties
     _CP = None
+
+
+def _rejects(a, b) -> bool:
+    """chipmunk's cpShapeFilterReject: shapes with filters a and b ignore each other."""
+    return ((a.group != 0 and a.group == b.group) or (a.categories & b.mask) == 0
+            or (a.mask & b.categories) == 0)
 
 
 # --------------------------------------------------------------------------- shapes
@@ -521,9 +526,11 @@ class World:
                      for name, k in _STREAMS.items()}
         self._odometry = self.pose
         self._query_filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
-        self._rays = None               # _ray_arrays: (shape, filter, arrays, C buffers, trig)
+        self._static_planes = None      # (number of static shapes, their Planes)
+        self._local_planes = {}         # a moving shape: its Planes in its body's frame
         m, spread = _ray_layout(robot)
         self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
+        self._rays = _sonar_rays_local(robot)
         # static geometry for clearances(), rows of length 1 that broadcast over poses
         outlines = [np.asarray(o.points) for o in map.obstacles]
         self._static_outlines = [(p[None, :, 0], p[None, :, 1]) for p in outlines]
@@ -766,111 +773,68 @@ class World:
 
     def _sonar(self, pose=None):
         """:meth:`sonar`, and with ``pose`` (checked) also :meth:`sonar_points` of its
-        ranges seen from there: ``(ranges, points or None)``. The rays' and the echoes'
-        angles go through one np.radians, one np.cos and one np.sin (each element is
-        computed alone: batching is exact)."""
+        ranges seen from there: ``(ranges, points or None)``.
+
+        The rays' directions are their robot-frame unit vectors (cosine and sine of the
+        sonar's heading plus the ray's offset, worked out once) turned by the pose's
+        heading, and every ray of the cycle is cast at once by
+        :func:`~fdes_theory.sim.raycast.sonar_ranges` (chipmunk's polygon query,
+        vectorised or compiled): only + − × ÷, comparisons and the C library's cos and
+        sin of the heading, so the ranges do not depend on numpy's choice of SIMD code.
+        """
         spec = self.robot
         x, y, theta = self.pose
-        mx, my, heading, spread, mounts = self._ray_layout
         a = math.radians(theta)
-        c, s = math.cos(a), math.sin(a)
-        back, reach = _RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM
-        starts, ends, d, coef = self._ray_arrays((len(mounts), len(spread)))
-        angles, trig = self._rays[4]
-        k = d.shape[1] * d.shape[2]
-        np.add(theta + heading, spread, out=angles[:k].reshape(d.shape[1:]))   # (S, R)
-        if pose is not None:
-            np.add(pose[2], mounts[:, 2], out=angles[k:])      # the echoes: _echo_points
-        np.radians(angles, out=angles)
-        np.cos(angles, out=trig[0])                           # d: trig's first k columns
-        np.sin(angles, out=trig[1])
-        # sonar_rays(spec, pose) and the rays' ends, x and y at once, with the same
-        # operations: origins c·mx − s·my + x (as c·mx + (−s)·my + x, the same bits) and
-        # s·mx + c·my + y; starts origin − back·direction; ends start + reach·direction.
-        # Rows 2 and 3: the mounts seen from ``pose``, for the echoes (_echo_points).
-        if pose is None:
-            coef.ravel()[:] = c, s, c, s, -s, c, -s, c, x, y, x, y
-        else:
-            e = math.radians(pose[2])
-            ce, se = math.cos(e), math.sin(e)
-            coef.ravel()[:] = c, s, ce, se, -s, c, -se, ce, x, y, pose[0], pose[1]
-        origins = (coef[0] * mx + coef[1] * my) + coef[2]                 # (4, S, 1)
-        np.subtract(origins[:2], back * d, out=starts)
-        np.add(starts, reach * d, out=ends)
-        alphas = self._first_hits(starts, ends)
-        # each sonar: the least of sonar_range_mm and max(0, alpha·reach − back) over its
-        # rays (a ray that hits nothing has alpha = inf)
-        true = np.minimum(spec.sonar_range_mm,
-                          np.maximum(0.0, alphas * reach - back).min(axis=1))
+        true = sonar_ranges(self._scene_planes(), x, y, math.cos(a), math.sin(a),
+                            self._rays, _RAY_BACKOFF_MM, spec.sonar_range_mm)
         ranges = corrupt_ranges(spec, true, self._rng["sonar"])
         if pose is None:
             return ranges, None
-        # _echo_points: (c·mx − s·my + x) + r·cos(angle), (s·mx + c·my + y) + r·sin(angle)
-        echoes = origins[2:, :, 0] + ranges * trig[:, k:]
-        return ranges, echoes.T[ranges < spec.sonar_range_mm]
+        return ranges, _echo_points(spec, spec.sonar_range_mm, ranges, pose)
 
-    def _ray_arrays(self, shape):
-        """Work arrays for rays (S, R) = ``shape``: starts, ends and directions, each
-        (2, S, R) with x then y, and the (3, 4, 1, 1) rotation and shift of the mounts
-        (rows 2 and 3: seen from another pose).
-        The starts and ends are _first_hits' query buffer when chipmunk is called
-        directly."""
+    def _scene_planes(self) -> Planes:
+        """The planes of every shape a sonar ray can hit now: the static ones (worked out
+        once) and those of the other bodies (moving obstacles, a box) where they are,
+        less the shapes the rays' filter rejects (the robot's group)."""
+        space = self.space
+        if self._static_planes is None or self._static_planes[0] != len(space.static_body.shapes):
+            shapes = [sh for sh in space.static_body.shapes if isinstance(sh, pymunk.Poly)]
+            self._static_planes = (len(space.static_body.shapes),
+                                   Planes.of([[tuple(v) for v in sh.get_vertices()]
+                                              for sh in shapes]))
+        static = self._static_planes[1]
         flt = self._query_filter
-        if self._rays is not None and self._rays[0] == shape and self._rays[1] is flt:
-            return self._rays[2]
-        n_s, n_r = shape
-        k = n_s * n_r
-        # the angles of the k rays and the n_s echoes, their cosines (row 0) and sines
-        angles, trig = np.empty(k + n_s), np.empty((2, k + n_s))
-        d, coef = trig[:, :k].reshape(2, n_s, n_r), np.empty((3, 4, 1, 1))
-        if _CP is None:
-            self._rays = (shape, flt, (np.empty((2, *shape)), np.empty((2, *shape)), d, coef),
-                          None, (angles, trig))
-            return self._rays[2]
-        ffi = _CP[0]
-        ends = ffi.new(f"cpVect[{2 * k}]")                  # k starts, then k ends
-        xy = np.frombuffer(ffi.buffer(ends), dtype=np.float64)
-        # x (0) or y (1) of ray (sonar i, ray j), where chipmunk reads it: 16 bytes a cpVect
-        start, stop = (np.ndarray((2, n_s, n_r), np.float64, xy, at, (8, 16 * n_r, 16))
-                       for at in (0, 16 * k))
-        infos = ffi.new(f"cpSegmentQueryInfo[{k}]")          # one answer per ray
-        raw = np.frombuffer(ffi.buffer(infos), dtype=np.uint8)
-        size = ffi.sizeof("cpSegmentQueryInfo")
-        hit, alpha = (np.ndarray(shape, dtype, raw, ffi.offsetof("cpSegmentQueryInfo", field),
-                                 (size * n_r, size))
-                      for dtype, field in ((np.uintp, "shape"), (np.float64, "alpha")))
-        cflt = ffi.new("cpShapeFilter *", (flt.group, flt.categories, flt.mask))[0]
-        cspace = self.space._space        # the argument tuples of the k queries, made once
-        rays = [(cspace, ends[i], ends[k + i], 0.0, cflt, infos + i) for i in range(k)]
-        self._rays = (shape, flt, (start, stop, d, coef), ((ends, infos), hit, alpha, cflt, rays),
-                      (angles, trig))
-        return self._rays[2]
+        moving = []
+        for sh in space.shapes:
+            body = sh.body
+            if (body is None or body is space.static_body or body is self._body
+                    or not isinstance(sh, pymunk.Poly) or sh.sensor or _rejects(sh.filter, flt)):
+                continue
+            local = self._local_planes.get(sh)
+            if local is None:
+                local = self._local_planes[sh] = Planes.of([[tuple(v)
+                                                             for v in sh.get_vertices()]])
+            rot, pos, cog = body.rotation_vector, body.position, body.center_of_gravity
+            tx = pos.x - (cog.x * rot.x - cog.y * rot.y)      # chipmunk's body transform
+            ty = pos.y - (cog.x * rot.y + cog.y * rot.x)
+            moving.append(transformed(local, rot.x, rot.y, tx, ty))
+        return Planes.join(static, *moving) if moving else static
 
     def _first_hits(self, starts, ends) -> np.ndarray:
-        """``alpha`` of the first hit of each ray (S, R) (inf: no hit), robot ignored.
+        """``alpha`` of the first hit of each ray (S, R) (inf: no hit), robot ignored:
+        :func:`~fdes_theory.sim.raycast.first_hits` of the rays from ``starts`` to
+        ``ends``, (2, S, R) arrays of x then y."""
+        return first_hits(self._scene_planes(), starts[0], starts[1], ends[0], ends[1])
 
-        The rays run from ``starts`` to ``ends``, (2, S, R) arrays of x then y
-        (best the ones :meth:`_ray_arrays` gives). The same chipmunk query as
-        ``Space.segment_query_first``, called directly when pymunk's cffi module is
-        available (a few times quicker per ray: the ray ends go to chipmunk from one
-        buffer and the answers come back in one, no Python objects on the way), else
-        through the public method.
-        """
-        shape = starts.shape[1:]
-        work = self._ray_arrays(shape)
-        if _CP is None:
-            space, flt = self.space, self._query_filter
-            rays = zip(zip(*starts.reshape(2, -1).tolist()), zip(*ends.reshape(2, -1).tolist()))
-            hits = [space.segment_query_first(a, b, 0.0, flt) for a, b in rays]
-            return np.array([np.inf if h is None else h.alpha for h in hits]).reshape(shape)
-        if starts is not work[0]:
-            work[0][...] = starts
-        if ends is not work[1]:
-            work[1][...] = ends
-        _, hit, alpha, _, rays = self._rays[3]
-        # every query, run by C iterators (no Python loop): the answers land in the buffer
-        _consume(itertools.starmap(_CP[1].cpSpaceSegmentQueryFirst, rays), maxlen=0)
-        return np.where(hit != 0, alpha, np.inf)
+    def _first_hits_chipmunk(self, starts, ends) -> np.ndarray:
+        """:meth:`_first_hits` by chipmunk's own ``Space.segment_query_first``, one ray at a
+        time (the reference the tests compare the vectorised cast with)."""
+        space, flt = self.space, self._query_filter
+        shape = np.shape(starts)[1:]
+        rays = zip(zip(*np.reshape(starts, (2, -1)).tolist()),
+                   zip(*np.reshape(ends, (2, -1)).tolist()))
+        hits = [space.segment_query_first(a, b, 0.0, flt) for a, b in rays]
+        return np.array([np.inf if h is None else h.alpha for h in hits]).reshape(shape)
 
     def sonar_points(self, ranges, pose=None) -> np.ndarray:
         """Map-frame points (K, 2) of the echoes shorter than the maximum range.
@@ -879,7 +843,7 @@ class World:
         echoes where the robot believes they are.
         """
         p = self.pose if pose is None else _checked_pose(pose)
-        return _echo_points(self._ray_layout[4], self.robot.sonar_range_mm,
+        return _echo_points(self.robot, self.robot.sonar_range_mm,
                             _checked_ranges(ranges, self.robot.n_sonars), p)
 
     def odometry(self) -> tuple[float, float, float]:

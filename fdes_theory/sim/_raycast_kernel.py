@@ -1,0 +1,75 @@
+""":func:`fdes_theory.sim.raycast.first_hits_numpy` as one compiled loop (optional numba).
+
+Imported only when numba is installed (the ``fast`` extra) and ``FDES_NUMBA`` is not
+``0``; compiled once per machine (``cache=True``). The same float operations in the same
+order as the numpy form, without fast-math (so no fused multiply-adds and no
+reordering): the same bits, which the tests check. numba compiles for the host CPU, but
+IEEE + − × ÷ and comparisons give the same results on every CPU.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+_DBL_MIN = 2.2250738585072014e-308
+
+
+@njit(cache=True, nogil=True)
+def first_hit(data, a_x, a_y, b_x, b_y):  # pragma: no cover - compiled
+    """The first hit's alpha of one ray (inf: none), as raycast.first_hits_numpy."""
+    n_shapes, m = data.shape[0], data.shape[1]
+    best = math.inf
+    for s in range(n_shapes):
+        outside = False
+        alpha = math.inf
+        for i in range(m):
+            nx, ny = data[s, i, 0], data[s, i, 1]
+            if nx * (a_x - data[s, i, 5]) + ny * (a_y - data[s, i, 6]) > 0.0:
+                outside = True
+            an = a_x * nx + a_y * ny
+            d = an - data[s, i, 2]
+            if not d >= 0.0:
+                continue
+            bn = b_x * nx + b_y * ny
+            den = an - bn
+            t = d / (den if den > _DBL_MIN else _DBL_MIN)
+            if not (t >= 0.0 and t <= 1.0):
+                continue
+            px = a_x * (1.0 - t) + b_x * t
+            py = a_y * (1.0 - t) + b_y * t
+            dt = nx * py - ny * px
+            if data[s, i, 3] <= dt and dt <= data[s, i, 4]:
+                alpha = t
+        if not outside:
+            alpha = 0.0
+        if alpha < best:
+            best = alpha
+    return best if best < 1.0 else math.inf
+
+
+@njit(cache=True, nogil=True)
+def kernel(data, counts, ax, ay, bx, by, out):  # pragma: no cover - compiled
+    for k in range(ax.shape[0]):
+        out[k] = first_hit(data, ax[k], ay[k], bx[k], by[k])
+
+
+@njit(cache=True, nogil=True)
+def sonar(data, x, y, c, s, mx, my, ux, uy, back, reach, max_range, out):  # pragma: no cover
+    """raycast.sonar_ranges: the same operations in the same order."""
+    for i in range(ux.shape[0]):
+        ox = (c * mx[i, 0] - s * my[i, 0]) + x
+        oy = (s * mx[i, 0] + c * my[i, 0]) + y
+        least = math.inf
+        for j in range(ux.shape[1]):
+            dx = c * ux[i, j] - s * uy[i, j]
+            dy = s * ux[i, j] + c * uy[i, j]
+            ax = ox - back * dx
+            ay = oy - back * dy
+            alpha = first_hit(data, ax, ay, ax + reach * dx, ay + reach * dy)
+            r = alpha * reach - back
+            r = r if r > 0.0 else 0.0         # np.maximum(0.0, r): r is never NaN here
+            if r < least:
+                least = r
+        out[i] = max_range if max_range < least else least
