@@ -91,8 +91,14 @@ def _f(s, theta):
     return np.where(s >= theta, s, 0.0)
 
 
+def _norm(v) -> float:
+    """‖v‖ as √(Σ v_i²), the sum by numpy's add.reduce (a fixed order; np.linalg.norm
+    of a vector is a BLAS dot product, whose order depends on the CPU's kernel)."""
+    return float(np.sqrt((v * v).sum()))
+
+
 def _unit(v, e):
-    return v / (e + np.linalg.norm(v))
+    return v / (e + _norm(v))
 
 
 @dataclass
@@ -152,15 +158,16 @@ class ART2:
 
     def _match(self, u, p):
         P = self.params
-        r = (u + P.c * p) / (P.e + np.linalg.norm(u) + np.linalg.norm(P.c * p))
-        return float(np.linalg.norm(r))
+        r = (u + P.c * p) / (P.e + _norm(u) + _norm(P.c * p))
+        return _norm(r)
 
     def _search(self, s):
         """The resonating committed category and its match, or (None, 0)."""
         if self.n_categories == 0:
             return None, 0.0
         u0, p0 = self._f1(s, np.zeros_like(s))
-        order = np.argsort(-(self.bottom_up @ p0), kind="stable")   # F2 choice, largest T first
+        t = (self.bottom_up * p0).sum(axis=1)     # bottom-up inputs T_j, without BLAS
+        order = np.argsort(-t, kind="stable")     # F2 choice, largest T first
         for j in order.tolist():   # the test as the winner's top-down signal first reaches F1
             m = self._match(u0, u0 + self.params.d * self.top_down[j])
             if m >= self.params.rho:
@@ -195,4 +202,4 @@ class ART2:
         if k >= self.n_categories:
             raise FDESValueError(f"category: expected one of 0…{self.n_categories - 1}, got {k}")
         z = self.top_down[k]
-        return z / np.linalg.norm(z)
+        return z / _norm(z)

@@ -13,12 +13,14 @@ Images are ``(H, W, 3)`` arrays of uint8 (0…255) or floats in [0, 1].
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
 
 from .errors import FDESTypeError, FDESValueError, count, real_number
+from .sim.geometry import hypot, libm
 
 __all__ = [
     "FEATURE_NAMES",
@@ -73,8 +75,13 @@ def rgb_to_hsi(image) -> np.ndarray:
     with np.errstate(invalid="ignore", divide="ignore"):
         sat = np.where(total > 0, 1.0 - 3.0 * rgb.min(axis=-1) / total, 0.0)
     sat = np.clip(sat, 0.0, 1.0)
-    hue = np.arctan2(np.sqrt(3.0) / 2.0 * (g - b), (2.0 * r - g - b) / 2.0) / (2.0 * np.pi)
-    hue = np.where(sat > 1e-12, np.mod(hue, 1.0), 0.0)
+    # atan2 by the C library (math), pixel by pixel where the hue is used: numpy's own
+    # arctan2 runs SIMD code chosen by the CPU, whose last bits differ between CPUs
+    coloured = sat > 1e-12
+    hue = np.zeros_like(sat)
+    hue[coloured] = libm(math.atan2, (np.sqrt(3.0) / 2.0 * (g - b))[coloured],
+                         ((2.0 * r - g - b) / 2.0)[coloured]) / (2.0 * np.pi)
+    hue = np.where(coloured, np.mod(hue, 1.0), 0.0)
     hue = np.where(hue >= 1.0, 0.0, hue)  # mod of a tiny negative number can round to 1.0
     return np.stack([hue, sat, intensity], axis=-1)
 
@@ -138,13 +145,13 @@ def gradient_strength(intensity: np.ndarray) -> np.ndarray:
         raise FDESTypeError("intensity: expected a 2-D numpy array")
     gx = ndimage.sobel(intensity, axis=1, mode="nearest") / 4.0
     gy = ndimage.sobel(intensity, axis=0, mode="nearest") / 4.0
-    return np.clip(np.hypot(gx, gy), 0.0, 1.0)
+    return np.clip(hypot(gx, gy), 0.0, 1.0)
 
 
 def _circular_mean(h: np.ndarray) -> float:
     """Mean of hues on the colour circle, in [0, 1) (red at 0 and 1 averages to red)."""
     ang = 2.0 * np.pi * h
-    m = np.arctan2(np.sin(ang).mean(), np.cos(ang).mean()) / (2.0 * np.pi)
+    m = math.atan2(libm(math.sin, ang).mean(), libm(math.cos, ang).mean()) / (2.0 * np.pi)
     m = float(np.mod(m, 1.0))
     return 0.0 if m >= 1.0 else m
 

@@ -17,6 +17,7 @@ tolerances), used for all three experiments.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -28,6 +29,7 @@ from ..behavior import arbitrate, combine_outputs, deactivating_events, defuzzif
 from ..errors import FDESTypeError, FDESValueError, count, real_array
 from ..membership import memberships, partition
 from ..sim.camera import Camera, CameraSpec, SceneObject
+from ..sim.geometry import hypot
 from ..structure import (
     event_matrices,
     inconsistency_matrix,
@@ -282,7 +284,8 @@ class AttentionSystem:
         out: list[_Track | None] = [None] * len(feats)
         if self.table and len(feats):
             stored = np.stack([t.features for t in self.table])
-            d = np.linalg.norm(feats[:, None, :] - stored[None, :, :], axis=-1)
+            diff = feats[:, None, :] - stored[None, :, :]
+            d = np.sqrt((diff * diff).sum(axis=-1))     # the norm, as np.linalg.norm sums it
             pairs = sorted((float(d[i, k]), i, k) for i in range(d.shape[0])
                            for k in range(d.shape[1]))
             used_i, used_k = set(), set()
@@ -311,7 +314,8 @@ class AttentionSystem:
 
     @staticmethod
     def _nearest(values, target) -> np.ndarray:
-        d = np.linalg.norm(np.asarray(values, float) - np.asarray(target, float), axis=-1)
+        diff = np.asarray(values, float) - np.asarray(target, float)
+        d = np.sqrt((diff * diff).sum(axis=-1))
         return d == d.min()
 
     def cycle(self, detections, *, camera: tuple = (0.0, 0.0), cue: Cue | None = None) -> dict:
@@ -338,7 +342,7 @@ class AttentionSystem:
         a_pan = p.fov_deg / p.width_px * d_pan          # ∠A_i,pan = FV/WFV · D_i,pan
         a_tilt = p.fov_deg / p.height_px * d_tilt       # ∠A_i,tilt = FV/HFV · D_i,tilt
         # priority by distance from the image centre: the nearest gets the highest (§7.2)
-        order = np.lexsort((np.array([t.track_id for t in tracks]), -np.hypot(d_pan, d_tilt)))
+        order = np.lexsort((np.array([t.track_id for t in tracks]), -hypot(d_pan, d_tilt)))
         prios = np.empty(len(dets), int)
         prios[order] = np.arange(1, len(dets) + 1)
         # Prediction: every F_ij, then F_i
@@ -409,8 +413,11 @@ class AttentionSystem:
 
 def _weighted_angle(beta, angles_deg) -> float:
     """∠(Σ β_i A_i) for unit vectors A_i at the given angles (eq. 7.1–7.2), degrees."""
-    z = (np.asarray(beta, float) * np.exp(1j * np.radians(angles_deg))).sum()
-    return float(np.degrees(np.angle(z))) if abs(z) > 0 else 0.0
+    re = im = 0.0            # Σ β_i (cos, sin)(A_i) in order, by math (no SIMD code)
+    for b, a in zip(np.asarray(beta, float).tolist(), np.radians(angles_deg).tolist(),
+                    strict=True):
+        re, im = re + b * math.cos(a), im + b * math.sin(a)
+    return math.degrees(math.atan2(im, re)) if (re != 0.0 or im != 0.0) else 0.0
 
 
 # --- the experiments of §7.4.3 -------------------------------------------------------------
@@ -486,7 +493,7 @@ def name_at(objects, cam: Camera, centroid) -> str | None:
     az, el = cam.direction_of(*centroid)
     best, dist = None, np.inf
     for o in objects:
-        d = np.hypot((az - o.az_deg) / o.width_deg, (el - o.el_deg) / o.height_deg)
+        d = hypot((az - o.az_deg) / o.width_deg, (el - o.el_deg) / o.height_deg)
         if d < dist:
             best, dist = o.name, d
     return best if dist <= 0.75 else None

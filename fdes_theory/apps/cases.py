@@ -9,11 +9,13 @@ passage, …). Every case of a chapter uses the same lab, start and goal.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import FDESValueError
+from ..sim.geometry import hypot
 from ..sim.planner import plan, thin
 from ..sim.world import Map, MovingObstacle, Polygon, box, u_shape
 
@@ -47,12 +49,12 @@ def _along(r, frac):
     """The point at fraction ``frac`` of the route's length, and the route's direction there."""
     pts = np.vstack([START[:2], r])
     seg = np.diff(pts, axis=0)
-    length = np.hypot(*seg.T)
+    length = hypot(*seg.T)
     s = frac * length.sum()
     k = int(np.searchsorted(np.cumsum(length), s))
     k = min(k, len(seg) - 1)
     t = (s - (np.cumsum(length)[k] - length[k])) / length[k]
-    return pts[k] + t * seg[k], float(np.degrees(np.arctan2(*seg[k][::-1])))
+    return pts[k] + t * seg[k], math.degrees(math.atan2(float(seg[k][1]), float(seg[k][0])))
 
 
 @dataclass(frozen=True)
@@ -85,27 +87,27 @@ def ch5_case(n: int) -> Case:
         p, _ = _along(r, 0.45)
         return Case("I", "a box on the planned path", known, _with(known, box(*p, 600, 600)))
     if n == 2:
-        toward = np.degrees(np.arctan2(GOAL[1] - START[1], GOAL[0] - START[0]))
-        trap = u_shape(START[0] + 250 * np.cos(np.radians(toward)),
-                       START[1] + 250 * np.sin(np.radians(toward)),
+        toward = math.degrees(math.atan2(GOAL[1] - START[1], GOAL[0] - START[0]))
+        trap = u_shape(START[0] + 250 * math.cos(math.radians(toward)),
+                       START[1] + 250 * math.sin(math.radians(toward)),
                        width=1500, depth=1200, thickness=150, opening_deg=toward + 180)
         p, _ = _along(r, 0.65)
         return Case("II", "a U-shaped trap at the start, a second obstacle on the way",
                     known, _with(known, trap, box(*p, 700, 500)))
     if n == 3:
         p, heading = _along(r, 0.5)
-        side = np.radians(heading + 90)
+        side = math.radians(heading + 90)
         gap, wall = 1000.0, 1800.0
         off = (gap + wall) / 2
-        walls = [box(p[0] + s * off * np.cos(side), p[1] + s * off * np.sin(side),
+        walls = [box(p[0] + s * off * math.cos(side), p[1] + s * off * math.sin(side),
                      400, wall, heading) for s in (-1, 1)]
         return Case("III", "a narrow passage (1 m wide) across the route", known,
                     _with(known, *walls))
     if n == 4:
         p, heading = _along(r, 0.4)
-        side = np.radians(heading + 90)
-        near = p + 700 * np.array([np.cos(side), np.sin(side)])
-        far = p + 2200 * np.array([np.cos(side), np.sin(side)])
+        side = math.radians(heading + 90)
+        near = p + 700 * np.array([math.cos(side), math.sin(side)])
+        far = p + 2200 * np.array([math.cos(side), math.sin(side)])
         mover = MovingObstacle(box(0, 0, 500, 500), (tuple(far), tuple(near)), 300.0,
                                mode="pingpong")
         return Case("moving", "an obstacle that periodically approaches the route and "
@@ -129,7 +131,7 @@ def ch3_case(n: int) -> Case:
     known = lab()
     r = route(known)
     p, heading = _along(r, 0.45)
-    ahead = np.array([np.cos(np.radians(heading)), np.sin(np.radians(heading))])
+    ahead = np.array([math.cos(math.radians(heading)), math.sin(math.radians(heading))])
     side = np.array([-ahead[1], ahead[0]])
     if n == 1:
         trap = u_shape(*(p + 300 * ahead), width=1600, depth=1200, thickness=150,

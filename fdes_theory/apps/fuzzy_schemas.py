@@ -34,6 +34,7 @@ Conventions where the thesis is silent or inconsistent
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from numbers import Real
 
@@ -42,7 +43,7 @@ import numpy as np
 from ..errors import FDESTypeError, FDESValueError, real_array
 from ..fis import FIS, infer, rules_fs_o, rules_fs_r, rules_fs_t, rules_fs_w
 from ..membership import PiecewiseLinear, partition
-from ..sim.geometry import wrap_deg
+from ..sim.geometry import hypot, libm, wrap_deg
 
 __all__ = [
     "CH3_PARAMS",
@@ -211,8 +212,8 @@ def obstacle_force(position, obstacles) -> np.ndarray:
     """
     p = _point(position, "position")
     d = p - _obstacles(obstacles, p)  # (K, 2), robot minus obstacle
-    r = np.hypot(d[:, 0], d[:, 1])
-    return (d / r[:, None] ** 3).sum(axis=0)
+    r = hypot(d[:, 0], d[:, 1])
+    return (d / (r * r * r)[:, None]).sum(axis=0)      # D³ by products, summed in order
 
 
 def avoid_obstacle(position, obstacles) -> np.ndarray:
@@ -245,8 +246,9 @@ def wall_follow(v_o, v_r, heading: float = 0.0) -> np.ndarray:
     o, r = _vector(v_o, "v_o"), _vector(v_r, "v_r")
     h = np.deg2rad(_angle(heading, "heading"))
     ccw = np.array([-o[1], o[0]])
-    score = [ccw @ r, ccw @ np.array([np.cos(h), np.sin(h)])]
-    eps = 1e-12 * max(1.0, float(np.hypot(*o)))
+    cx, cy = float(ccw[0]), float(ccw[1])      # scalar products in plain floats, cos/sin by math
+    score = [cx * float(r[0]) + cy * float(r[1]), cx * math.cos(h) + cy * math.sin(h)]
+    eps = 1e-12 * max(1.0, hypot(*o))
     sign = next((np.sign(s) for s in score if abs(s) > eps), 1.0)
     return _unit(sign * ccw)
 
@@ -303,14 +305,14 @@ def fis_inputs(position, heading, subgoal1, subgoal2, obstacles, *,
     v_r, v_t = _towards(p, s1, "subgoal1"), _towards(p, s2, "subgoal2")
     v_o = avoid_obstacle(p, pts)
     if len(pts):
-        z_obs = float(np.hypot(*(pts - p).T).min())
-        a_o = np.degrees(np.arctan2(v_o[1], v_o[0]))
+        z_obs = float(hypot(*(pts - p).T).min())
+        a_o = _deg(v_o)
         z2, z3r, z3t = (angle_difference(a_o, h), angle_difference(_deg(v_r), a_o),
                         angle_difference(_deg(v_t), a_o))
     else:
         z_obs, z2, z3r, z3t = float(params.sonar_range), 0.0, 0.0, 0.0
-    return {"R": np.array([np.hypot(*(s1 - p)), z_obs, z3r]),
-            "T": np.array([np.hypot(*(s2 - p)), z_obs, z3t]),
+    return {"R": np.array([hypot(*(s1 - p)), z_obs, z3r]),
+            "T": np.array([hypot(*(s2 - p)), z_obs, z3t]),
             "O": np.array([z_obs, z2]),
             "W": np.array([z_obs, z2])}
 
@@ -331,13 +333,13 @@ def conventional_weights(position, heading, subgoal1, subgoal2, obstacles, *,
     """
     p = _point(position, "position")
     _angle(heading, "heading")
-    d1 = np.hypot(*(_point(subgoal1, "subgoal1") - p))
-    d2 = np.hypot(*(_point(subgoal2, "subgoal2") - p))
+    d1 = hypot(*(_point(subgoal1, "subgoal1") - p))
+    d2 = hypot(*(_point(subgoal2, "subgoal2") - p))
     for name, d in (("subgoal1", d1), ("subgoal2", d2)):
         if d == 0:
             raise FDESValueError(f"{name}: expected a point other than position")
     v_o = obstacle_force(p, obstacles)
-    return np.array([1 / d1**2, 1 / d2**2, np.hypot(*v_o), 0.0])
+    return np.array([1 / (d1 * d1), 1 / (d2 * d2), hypot(*v_o), 0.0])
 
 
 def unmodulated_weights(position, heading, subgoal1, subgoal2, obstacles, *,
@@ -411,24 +413,24 @@ def coordinate(weights, schemas, *, heading: float = 0.0):
     v = (w[..., :, None] * s).sum(axis=-2)
     h = _angle(heading, "heading")
     zero = (v[..., 0] == 0) & (v[..., 1] == 0)
-    theta = np.where(zero, 0.0, wrap_deg(np.degrees(np.arctan2(v[..., 1], v[..., 0])) - h))
+    theta = np.where(zero, 0.0, wrap_deg(np.degrees(libm(math.atan2, v[..., 1], v[..., 0])) - h))
     return float(theta) if theta.ndim == 0 else theta
 
 
 # --- helpers ---------------------------------------------------------------------------------
 
 def _deg(v):
-    return float(np.degrees(np.arctan2(v[1], v[0])))
+    return math.degrees(math.atan2(float(v[1]), float(v[0])))
 
 
 def _unit(v):
-    n = np.hypot(*v)
+    n = hypot(*v)
     return v / n + 0.0 if n > 0 else np.zeros(2)  # + 0.0: no negative zeros
 
 
 def _towards(p, goal, name):
     d = goal - p
-    n = np.hypot(*d)
+    n = hypot(*d)
     if n == 0:
         raise FDESValueError(f"{name}: expected a point other than position")
     return d / n

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,9 +50,9 @@ from scipy.optimize import differential_evolution
 
 from ..errors import FDESTypeError, FDESValueError
 from ..sim import _checks
-from ..sim.geometry import points_in_polygon, wrap_deg
+from ..sim.geometry import hypot, libm, points_in_polygon, wrap_deg
 from ..sim.planner import Subgoals, plan, thin
-from ..sim.robot import RobotSpec, _ray_layout
+from ..sim.robot import RobotSpec, _ray_layout, _sonar_rays_local
 from ..sim.world import Map, World, box
 from .cases import Case
 from .nav_episode import Ch5Controller, Episode, run_episode
@@ -365,13 +366,14 @@ def predicted_ranges(field: DistanceField, spec: RobotSpec, poses, *, steps: int
     ((1, 16), True)
     """
     p = _checks.array(poses, "poses", (None, 3))
-    m, spread = _ray_layout(spec)  # the simulated sonar's mounts and ray offsets
+    m, _ = _ray_layout(spec)  # the simulated sonar's mounts
+    _, _, ux, uy, _, _ = _sonar_rays_local(spec)   # and its rays' robot-frame directions
     th = np.radians(p[:, 2])[:, None]
-    c, s = np.cos(th), np.sin(th)
+    c, s = libm(math.cos, th), libm(math.sin, th)   # by the C library: no SIMD code
     ox = p[:, 0, None] + c * m[None, :, 0] - s * m[None, :, 1]        # (P, S)
     oy = p[:, 1, None] + s * m[None, :, 0] + c * m[None, :, 1]
-    ang = np.radians(p[:, 2, None, None] + m[None, :, 2, None] + spread[None, None, :])
-    dx, dy = np.cos(ang), np.sin(ang)                                   # (P, S, R)
+    c, s = c[:, :, None], s[:, :, None]
+    dx, dy = c * ux - s * uy, s * ux + c * uy      # (P, S, R): the rays turned by θ
     reach = spec.sonar_range_mm
     t = np.zeros(dx.shape)
     eps = field.pixel_mm
@@ -469,7 +471,7 @@ class _PathLength:
     def to(self, odo) -> float:
         """The length after moving to ``odo`` (x, y, θ)."""
         if self._prev is not None:
-            self.mm += float(np.hypot(odo[0] - self._prev[0], odo[1] - self._prev[1]))
+            self.mm += float(hypot(odo[0] - self._prev[0], odo[1] - self._prev[1]))
         self._prev = odo
         return self.mm
 
@@ -502,7 +504,7 @@ class Localizer:
         if self._last is None:
             self._last, self._remaining = odo[:2], len(goals.remaining)
         changed = len(goals.remaining) != self._remaining
-        moved = float(np.hypot(odo[0] - self._last[0], odo[1] - self._last[1]))
+        moved = float(hypot(odo[0] - self._last[0], odo[1] - self._last[1]))
         if should_localize(changed, moved, threshold_mm=self.params.fix_distance_mm):
             ranges = world.sonar()
             rng = np.random.default_rng(np.random.SeedSequence(self.seed,
@@ -587,7 +589,7 @@ class LocRun:
         """Distance between the robot's true final position and where it believed it was."""
         if not self.episode.pose:
             return 0.0
-        return float(np.hypot(*np.subtract(self.episode.pose[-1][:2],
+        return float(hypot(*np.subtract(self.episode.pose[-1][:2],
                                            self.episode.estimate[-1][:2])))
 
     @property
@@ -604,7 +606,7 @@ class LocRun:
         out, e = [], (0.0, 0.0, 0.0)
         for f in self.fixes:
             before, after = correct(f.odometry, e), correct(f.odometry, f.error)
-            out.append([float(np.hypot(p[0] - f.true[0], p[1] - f.true[1]))
+            out.append([float(hypot(p[0] - f.true[0], p[1] - f.true[1]))
                         for p in (f.localized, before, after)])
             e = f.error
         return np.array(out).reshape(-1, 3)
@@ -614,7 +616,7 @@ class LocRun:
         """Distance from the robot's true final position to the goal."""
         if not self.episode.pose:
             return float("nan")
-        return float(np.hypot(*np.subtract(self.episode.pose[-1][:2], self.episode.route[-1])))
+        return float(hypot(*np.subtract(self.episode.pose[-1][:2], self.episode.route[-1])))
 
 
 @functools.lru_cache(maxsize=2)
@@ -687,7 +689,7 @@ def observations(localized_runs, *, n: int = 25) -> tuple[np.ndarray, np.ndarray
         for f in lr.fixes:
             if len(d) < n:
                 d.append(f.travelled_mm)
-                r.append(float(np.hypot(f.error[0], f.error[1])))
+                r.append(float(hypot(f.error[0], f.error[1])))
     return np.array(d), np.array(r)
 
 

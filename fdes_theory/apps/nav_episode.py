@@ -11,6 +11,7 @@ trajectory to the last digit.
 from __future__ import annotations
 
 import functools
+import math
 import os
 from dataclasses import dataclass, field
 
@@ -95,7 +96,7 @@ class Ch3Controller:
         args = (est[:2], est[2], nearest, second, points)
         weights = fs.METHODS[CH3_CONTROLLERS[self.name]](*args, params=self.params)
         v = (weights[:, None] * fs.motor_schemas(*args)).sum(axis=0)
-        heading = None if not v.any() else float(np.degrees(np.arctan2(v[1], v[0])))
+        heading = None if not v.any() else math.degrees(math.atan2(float(v[1]), float(v[0])))
         return heading, 1.0, None, weights, -1
 
 

@@ -161,35 +161,30 @@ def _situation(pose, nearest, second, points):
     """:func:`schemas` and the distances to the subgoals: ``((∠V1, ∠V2, ∠V3), D1, D2)``
     (D1 to ``nearest``, D2 to ``second``), as Python floats.
 
-    Every number is computed as the straightforward form computes it (numpy's
-    ``hypot`` and ``arctan2`` per element, the force's sum over the points by numpy
-    on a C-ordered (K, 2) array), but in one ``hypot`` and one ``arctan2`` call on
-    one array of rows: second − p, nearest − p, the force, p − points (batching
-    is exact: numpy computes each element alone). What is left is plain float
-    arithmetic (``%``, ``abs``, comparisons; np.degrees is ``x·(180/π)`` as
-    math.degrees), the same IEEE operations in Python.
+    Plain float arithmetic on scalars: distances as √(dx² + dy²) and angles by the C
+    library's atan2 (through :mod:`math`), the force of eq. 3.3 summed over the points
+    in their order, |r − o|³ as a product. Nothing here goes through numpy's SIMD code,
+    whose last bits depend on the CPU.
     """
     x, y, th = pose
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    k = len(pts)
-    d = np.empty((k + 3, 2))
-    d[0], d[1], d[2] = second, nearest, 0.0
-    xy = (x, y)
-    np.subtract(d[:2], xy, out=d[:2])
-    np.subtract(xy, pts, out=d[3:])
-    r = np.hypot(d[:, 0], d[:, 1])
-    if k:
-        dp, rp = d[3:], r[3:]
-        if not rp.all():
-            dp, rp = dp[rp > 0], rp[rp > 0]
-        d[2] = (dp / rp[:, None] ** 3).sum(axis=0)     # eq. 3.3, pointing away
-    a1, a2, away = np.arctan2(d[:3, 1], d[:3, 0]).tolist()
-    d2, d1 = r[:2].tolist()
-    degrees = math.degrees
+    sqrt, atan2, degrees = math.sqrt, math.atan2, math.degrees
+    sx, sy = float(second[0]) - x, float(second[1]) - y
+    qx, qy = float(nearest[0]) - x, float(nearest[1]) - y
+    fx = fy = 0.0
+    k = 0
+    for px, py in np.asarray(points, dtype=float).reshape(-1, 2).tolist():
+        dx, dy = x - px, y - py
+        r = sqrt(dx * dx + dy * dy)
+        k += 1
+        if r > 0:
+            r3 = r * r * r
+            fx, fy = fx + dx / r3, fy + dy / r3          # eq. 3.3, pointing away
+    d2, d1 = sqrt(sx * sx + sy * sy), sqrt(qx * qx + qy * qy)
+    a1, a2 = atan2(sy, sx), atan2(qy, qx)
     if not k:
         v3 = (th + 180.0) % 360.0 - 180.0                # wrap(th)
     else:   # the two normals to the force, wrapped; the one nearer the heading
-        away = degrees(away)
+        away = degrees(atan2(fy, fx))
         n0, n1 = (away + 90.0 + 180.0) % 360.0 - 180.0, (away - 90.0 + 180.0) % 360.0 - 180.0
         e0, e1 = abs((n0 - th + 180.0) % 360.0 - 180.0), abs((n1 - th + 180.0) % 360.0 - 180.0)
         v3 = n1 if e1 < e0 else n0                       # argmin: the first on a tie
@@ -209,7 +204,8 @@ def detected(points, pose, params: NavParams = CH5) -> np.ndarray:
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if not np.isfinite(params.detect_mm):
         return pts
-    return pts[np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1]) <= params.detect_mm]
+    dx, dy = pts[:, 0] - pose[0], pts[:, 1] - pose[1]
+    return pts[np.sqrt(dx * dx + dy * dy) <= params.detect_mm]
 
 
 def inputs(s: Schemas, obstacle_mm: float, d1_mm: float, d2_mm: float):
@@ -286,15 +282,12 @@ def heading(beta, s: Schemas) -> float:
 
 
 def _heading(beta, angles) -> float:
-    """:func:`heading` for β (an array) and the headings (floats), in plain floats but
-    numpy's arctan2. It gives numpy's complex form's numbers, ∠Σ β_i·exp(iθ_i):
-    exp(iθ) is (cos θ, sin θ) of the C library (numpy's complex exp calls them; math
-    does too), β_i·exp(iθ_i) is numpy's complex product (β_i cos θ_i − 0·sin θ_i,
-    β_i sin θ_i + 0·cos θ_i), and the sum runs in order from 0."""
+    """:func:`heading` for β (an array) and the headings (floats), in plain floats:
+    ∠Σ β_i (cos θ_i, sin θ_i), the C library's cos, sin and atan2 (through
+    :mod:`math`), the sum in order from 0."""
     re = im = 0.0
     cos, sin, radians = math.cos, math.sin, math.radians
     for b, a in zip(beta.tolist(), angles, strict=True):
         t = radians(a)
-        c, s = cos(t), sin(t)
-        re, im = re + (b * c - 0.0 * s), im + (b * s + 0.0 * c)
-    return math.degrees(np.arctan2(im, re))
+        re, im = re + b * cos(t), im + b * sin(t)
+    return math.degrees(math.atan2(im, re))

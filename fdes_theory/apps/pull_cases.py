@@ -20,6 +20,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import FDESValueError
+from ..sim.geometry import hypot
 from ..sim.planner import plan, thin
 from ..sim.world import Map, MovingObstacle, box
 
@@ -50,7 +51,7 @@ def _crossing(a, b, frac, amplitude, speed, delay=0.0):
     """An obstacle going back and forth across the segment a→b at fraction ``frac``."""
     a, b = np.asarray(a[:2], float), np.asarray(b[:2], float)
     p = a + frac * (b - a)
-    d = (b - a) / np.hypot(*(b - a))
+    d = (b - a) / hypot(*(b - a))
     n = np.array([-d[1], d[0]])
     ends = (tuple(p + amplitude * n), tuple(p - amplitude * n))
     return MovingObstacle(box(0, 0, 400, 400), ends, speed, mode="pingpong",
@@ -63,7 +64,7 @@ def _route(known: Map, box_xy: tuple, goal: tuple) -> np.ndarray:
     # In an open room the plan is one straight leg; subgoals every SUBGOAL_SPACING_MM
     # along it keep "distance to the nearest subgoal" (z11) in its range, as in §3.2.
     pts = np.vstack([box_xy, r])
-    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    along = np.concatenate([[0.0], np.cumsum(hypot(*np.diff(pts, axis=0).T))])
     s = np.arange(SUBGOAL_SPACING_MM, along[-1], SUBGOAL_SPACING_MM)
     dense = np.column_stack([np.interp(s, along, pts[:, 0]), np.interp(s, along, pts[:, 1])])
     out = np.vstack([dense, r[-1:]]) if len(dense) else r[-1:].copy()

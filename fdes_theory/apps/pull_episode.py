@@ -26,7 +26,7 @@ import numpy as np
 
 from ..behavior import initial_state
 from ..errors import FDESValueError
-from ..sim.geometry import rotate
+from ..sim.geometry import hypot, libm, rotate
 from ..sim.planner import Subgoals
 from ..sim.pulling import PullingWorld, box_sonars, correlate
 from ..sim.robot import RobotSpec
@@ -75,8 +75,13 @@ class Percept:
 
 
 def _ahead(est, bearing_deg, dist):
-    a = np.radians(est[2] + bearing_deg)
-    return np.array(est[:2]) + dist * np.array([np.cos(a), np.sin(a)])
+    a = math.radians(est[2] + bearing_deg)
+    return np.array(est[:2]) + dist * np.array([math.cos(a), math.sin(a)])
+
+
+def _towards(est, xy) -> float:
+    """World-frame direction (degrees) from the estimate's position to ``xy``, by math."""
+    return math.degrees(math.atan2(float(xy[1]) - est[1], float(xy[0]) - est[0]))
 
 
 def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: bool,
@@ -89,7 +94,7 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
     box_seen = anchor_seen = False
     obstacle = ranges.copy()
     if not anchored:
-        aim = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
+        aim = pl.wrap(_towards(est, tracker.box_xy) - est[2])
         aim = aim + SEARCH_PAN_DEG[tracker.lost % len(SEARCH_PAN_DEG)]   # search when lost
         s = world.look(float(aim))
         tracker.lost = 0 if s.centroid is not None else tracker.lost + 1
@@ -107,10 +112,11 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
                 anchor_seen = True
                 tracker.anchor_xy = _ahead(est, s.anchor, tracker.anchor_range + front)
                 tracker.anchor_time = world.time_s
-        bearing = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
+        bearing = pl.wrap(_towards(est, tracker.box_xy) - est[2])
         if s.extent is None:   # not in view: the extent of the remembered box
-            dist = max(float(np.hypot(*(tracker.box_xy - est[:2]))), 1.0)
-            extent = float(np.degrees(np.arcsin(min(1.0, np.hypot(half_box, half_box) / dist))))
+            dist = max(hypot(*(tracker.box_xy - est[:2])), 1.0)
+            corner = math.sqrt(half_box * half_box + half_box * half_box)
+            extent = math.degrees(math.asin(min(1.0, corner / dist)))
         else:
             bearing, extent = s.centroid, s.extent
         mask = box_sonars(spec, float(bearing), extent)
@@ -119,8 +125,9 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
         mount = np.asarray(spec.sonar_mounts, dtype=float)
         a = np.radians(est[2] + mount[:, 2])
         echo = (np.array(est[:2]) + rotate(mount[:, :2], est[2])
-                + ranges[:, None] * np.stack([np.cos(a), np.sin(a)], axis=-1))
-        inside = np.hypot(*(echo - tracker.box_xy).T) <= np.hypot(half_box, half_box) + 150.0
+                + ranges[:, None] * np.stack([libm(math.cos, a), libm(math.sin, a)], axis=-1))
+        corner = math.sqrt(half_box * half_box + half_box * half_box)
+        inside = hypot(*(echo - tracker.box_xy).T) <= corner + 150.0
         mask |= inside & (ranges < max_r)
         obstacle[mask] = max_r          # readings classified as the box (§6.5, Case II)
     recent = (tracker.anchor_xy is not None
@@ -129,7 +136,7 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
     angles, force = pl.schemas(est, subgoal, tracker.box_xy,
                                tracker.anchor_xy if recent else None, points,
                                anchored=anchored)
-    z = pl.readings(angles, force, subgoal_mm=float(np.hypot(*(np.asarray(subgoal) - est[:2]))),
+    z = pl.readings(angles, force, subgoal_mm=hypot(*(np.asarray(subgoal) - est[:2])),
                     anchor_mm=tracker.anchor_range if recent else max_r,
                     object_mm=tracker.box_range, obstacle_mm=float(obstacle.min()),
                     anchor_seen=recent, anchored=anchored)
@@ -140,8 +147,10 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
 
 def heading_of(beta, angles) -> float | None:
     """∠ of Σ β_i V_i (unit vectors), degrees; None when every β is 0."""
-    z = (np.asarray(beta, float) * np.exp(1j * np.radians(angles))).sum()
-    return None if abs(z) < 1e-12 else float(np.degrees(np.angle(z)))
+    re = im = 0.0            # Σ β_i (cos, sin)(θ_i) in order, by math (no SIMD code)
+    for b, a in zip(np.asarray(beta, float).tolist(), np.radians(angles).tolist(), strict=True):
+        re, im = re + b * math.cos(a), im + b * math.sin(a)
+    return None if math.sqrt(re * re + im * im) < 1e-12 else math.degrees(math.atan2(im, re))
 
 
 @dataclass(frozen=True)
@@ -262,7 +271,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
                          camera=camera)
     goals = Subgoals(r, params.near_goal_pix * pl.PIX_MM)
     est0 = world.odometry()
-    d0 = float(np.hypot(*(np.asarray(scenario.box_pose[:2]) - est0[:2])))
+    d0 = hypot(*(np.asarray(scenario.box_pose[:2]) - est0[:2]))
     tracker = Tracker(np.asarray(scenario.box_pose[:2], float),
                       d0 - world.robot.length_mm / 2 - world.box.length_mm / 2)
     memory = ctl.start()
@@ -296,7 +305,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
         v, omega = pl.velocity_command(0.0 if heading is None else heading - est[2], params)
         ep.t_p.append(t_p)
         world.step(v, omega, t_p)
-    box_to_goal = float(np.hypot(*(np.asarray(world.box_pose[:2]) - scenario.goal)))
+    box_to_goal = hypot(*(np.asarray(world.box_pose[:2]) - scenario.goal))
     ep.metrics = {"case": scenario.name, "method": method, "seed": int(seed),
                   "anchoring_attempted": attempted, "anchoring_success": world.anchored,
                   "anchoring_cycles": anchor_cycles, "anchoring_time_s": anchor_time,

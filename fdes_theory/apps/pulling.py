@@ -18,6 +18,7 @@ functions. Those thresholds are printed in pixels of the thesis's map images;
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,7 @@ import numpy as np
 from ..behavior import Behavior, DecisionTree, Modulator, SensorFDES, decide
 from ..errors import FDESValueError
 from ..membership import partition
+from ..sim.geometry import hypot
 from ..structure import reach_structure
 
 __all__ = [
@@ -164,7 +166,7 @@ def decomposition(params: PullParams = CH6) -> DecisionTree:
 
 def _heading(frm, to) -> float:
     d = np.asarray(to, float) - np.asarray(frm, float)
-    return float(np.degrees(np.arctan2(d[1], d[0])))
+    return math.degrees(math.atan2(float(d[1]), float(d[0])))
 
 
 def _closer(candidates, reference) -> float:
@@ -197,14 +199,15 @@ def schemas(pose, subgoal, box_xy, anchor_xy, obstacle_points, *, anchored: bool
     v4 = _closer(wrap([v5 + 90.0, v5 - 90.0]), th if anchor_xy is None else v3)
     pts = np.asarray(obstacle_points, dtype=float).reshape(-1, 2)
     d = np.array([x, y]) - pts
-    r = np.hypot(d[:, 0], d[:, 1]) if len(pts) else np.zeros(0)
+    r = hypot(d[:, 0], d[:, 1]) if len(pts) else np.zeros(0)
     keep = r > 0
     force = None
     target = v1 if anchored else v5
     v6 = float(wrap(th))
     if keep.any():
-        f = (d[keep] / r[keep, None] ** 3).sum(axis=0)
-        force = float(np.degrees(np.arctan2(f[1], f[0])))
+        rk = r[keep]
+        f = (d[keep] / (rk * rk * rk)[:, None]).sum(axis=0)   # |r − o|³ by products
+        force = math.degrees(math.atan2(float(f[1]), float(f[0])))
         v6 = _closer(wrap([force + 90.0, force - 90.0]), target)
     return np.array([v1, v3, v3, v4, v5, v6]), force
 

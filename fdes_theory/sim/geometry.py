@@ -7,10 +7,14 @@ arrays whose last axis is (x, y); every function broadcasts over the others.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = [
     "distance_to_segments",
+    "hypot",
+    "libm",
     "is_convex",
     "outline_segments",
     "point_segment_distance",
@@ -35,16 +39,51 @@ def wrap_deg(angle):
     return float(out) if out.ndim == 0 else out
 
 
+def hypot(x, y):
+    """√(x² + y²) element-wise, from + ×, and √, each correctly rounded.
+
+    The same bits on every CPU: numpy's own ``np.hypot`` runs SIMD code that numpy
+    picks by CPU (SVML on AVX-512), whose last bits differ from one CPU to another.
+    (No guard against overflow: distances here are in mm.)
+
+    Examples
+    --------
+    >>> hypot(3.0, 4.0), hypot([5.0, 8.0], [12.0, 15.0]).tolist()
+    (5.0, [13.0, 17.0])
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    out = np.sqrt(x * x + y * y)
+    return float(out) if out.ndim == 0 else out
+
+
+def libm(f, *arrays) -> np.ndarray:
+    """``f``, a function of the :mod:`math` module, applied element-wise (broadcast).
+
+    The C library's result for every element, whatever SIMD code numpy would pick
+    for its own ufunc on this CPU (use it for numpy's transcendental functions where a
+    result feeds a trajectory).
+
+    Examples
+    --------
+    >>> libm(math.atan2, [1.0, 0.0], [0.0, -1.0]).tolist() == [math.pi / 2, math.pi]
+    True
+    """
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays))
+    shape = arrays[0].shape
+    return np.array(list(map(f, *(a.ravel().tolist() for a in arrays))),
+                    dtype=float).reshape(shape)
+
+
 def rotate(points, angle_deg: float) -> np.ndarray:
-    """Rotate points counter-clockwise about the origin.
+    """Rotate points counter-clockwise about the origin (by one angle, in math).
 
     Examples
     --------
     >>> rotate([1.0, 0.0], 90).round(12)
     array([0., 1.])
     """
-    a = np.radians(angle_deg)
-    c, s = np.cos(a), np.sin(a)
+    a = math.radians(float(angle_deg))
+    c, s = math.cos(a), math.sin(a)
     p = np.asarray(points, dtype=float)
     return np.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], axis=-1)
 
@@ -139,7 +178,7 @@ def point_segment_distance(p, a, b):
     ab = b - a
     den = (ab * ab).sum(-1)
     t = np.clip(((p - a) * ab).sum(-1) / np.where(den > 0, den, 1.0), 0.0, 1.0)
-    return np.hypot(*np.moveaxis(p - (a + t[..., None] * ab), -1, 0))
+    return hypot(*np.moveaxis(p - (a + t[..., None] * ab), -1, 0))
 
 
 def segment_distance(p0, p1, q0, q1):

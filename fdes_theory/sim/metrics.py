@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import FDESTypeError, FDESValueError
 from . import _checks
+from .geometry import hypot
 
 __all__ = ["delta_v", "episode_metrics", "mean_radius_of_curvature", "radii_of_curvature"]
 
@@ -51,9 +52,10 @@ def radii_of_curvature(positions) -> np.ndarray:
     d = np.diff(p, axis=0)              # Δp(k), k = 2 … K
     dd = np.diff(d, axis=0)             # Δ²p(k), k = 3 … K
     d = d[1:]
-    num = np.hypot(d[:, 0], d[:, 1]) ** 3
+    length = hypot(d[:, 0], d[:, 1])
+    num = length * length * length          # |Δp|³ by products (np.power is SIMD code)
     cross = np.abs(d[:, 0] * dd[:, 1] - d[:, 1] * dd[:, 0])
-    scale = np.hypot(d[:, 0], d[:, 1]) * np.hypot(dd[:, 0], dd[:, 1])
+    scale = length * hypot(dd[:, 0], dd[:, 1])
     ok = (num > 0) & (cross > STRAIGHT_RAD * scale)
     return np.where(ok, num / np.where(ok, cross, 1.0), np.nan)
 
@@ -127,7 +129,7 @@ def episode_metrics(positions, omega_deg_s, t_p_s, clearance_mm, collisions: int
     time_s = _checks.real(time_s, "time_s", low=0)
     return {
         "D_obs_mm": float(c.mean()),
-        "D_tra_mm": float(np.hypot(*np.diff(p, axis=0).T).sum()),
+        "D_tra_mm": float(hypot(*np.diff(p, axis=0).T).sum()),
         "t_nav_ms": 1000.0 * time_s,
         "COL": col,
         "dv_deg_s2": delta_v(w, t),

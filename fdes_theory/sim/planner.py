@@ -30,7 +30,7 @@ from scipy.spatial import Voronoi
 
 from ..errors import FDESTypeError, FDESValueError
 from . import _checks
-from .geometry import distance_to_segments, segment_distance
+from .geometry import distance_to_segments, hypot, segment_distance
 from .world import Map
 
 __all__ = ["Subgoals", "plan", "roadmap", "segment_clearance", "shortcut", "static_clearance",
@@ -82,7 +82,7 @@ def segment_clearance(map: Map, a, b, *, chunk: int = 2048) -> np.ndarray:
 def _boundary_points(segments: np.ndarray, spacing: float) -> np.ndarray:
     pts = []
     for a, b in segments:
-        n = max(1, int(np.ceil(np.hypot(*(b - a)) / spacing)))
+        n = max(1, int(np.ceil(hypot(*(b - a)) / spacing)))
         pts.append(a + (np.arange(n) / n)[:, None] * (b - a))
     return np.unique(np.concatenate(pts).round(6), axis=0)
 
@@ -129,7 +129,7 @@ def roadmap(map: Map, clearance_mm: float, *, spacing_mm: float = 100.0) -> nx.G
     for i, j in ridges.tolist():
         g.add_node(i, pos=(float(v[i, 0]), float(v[i, 1])))
         g.add_node(j, pos=(float(v[j, 0]), float(v[j, 1])))
-        g.add_edge(i, j, weight=float(np.hypot(*(v[i] - v[j]))))
+        g.add_edge(i, j, weight=float(hypot(*(v[i] - v[j]))))
     return g
 
 
@@ -180,7 +180,7 @@ def plan(map: Map, start_xy, goal_xy, clearance_mm: float, *, spacing_mm: float 
     linked = {}
     for name, p in ends.items():
         need = min(clearance, own[name]) - 1e-9
-        dist = np.hypot(*(pos - p).T)
+        dist = hypot(*(pos - p).T)
         visible = segment_clearance(map, np.broadcast_to(p, pos.shape), pos) >= need
         chosen = [k for k in np.argsort(dist, kind="stable") if visible[k]][:_LINKS]
         g.add_node(name, pos=tuple(p.tolist()))
@@ -189,10 +189,10 @@ def plan(map: Map, start_xy, goal_xy, clearance_mm: float, *, spacing_mm: float 
         linked[name] = bool(chosen)
     s, t = ends["start_xy"], ends["goal_xy"]
     if segment_clearance(map, s, t)[0] >= min(clearance, own["start_xy"], own["goal_xy"]) - 1e-9:
-        g.add_edge("start_xy", "goal_xy", weight=float(np.hypot(*(t - s))))
+        g.add_edge("start_xy", "goal_xy", weight=float(hypot(*(t - s))))
 
     def euclid(u, w):
-        return float(np.hypot(*np.subtract(g.nodes[u]["pos"], g.nodes[w]["pos"])))
+        return float(hypot(*np.subtract(g.nodes[u]["pos"], g.nodes[w]["pos"])))
 
     try:
         path = nx.astar_path(g, "start_xy", "goal_xy", heuristic=euclid, weight="weight")
@@ -306,7 +306,7 @@ class Subgoals:
         else:
             p = np.array(_checks.point(position, "position"))
         route, k = self._route, self._next
-        near = np.hypot(*(route[k:] - p).T) <= self.radius_mm
+        near = hypot(*(route[k:] - p).T) <= self.radius_mm
         if near.any():
             k = self._next = k + int(np.flatnonzero(near)[-1]) + 1
         last = len(route) - 1               # current(), without its checks
@@ -330,7 +330,7 @@ def thin(route, spacing_mm: float) -> np.ndarray:
     """
     r = _checks.array(route, "route", (None, 2))
     spacing = _checks.real(spacing_mm, "spacing_mm", low=0, strict_low=True)
-    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(r, axis=0).T))])
+    along = np.concatenate([[0.0], np.cumsum(hypot(*np.diff(r, axis=0).T))])
     kept, last = [], 0.0
     for k in range(len(r) - 1):
         if along[k] - last >= spacing:

@@ -39,6 +39,7 @@ False
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -195,7 +196,7 @@ class PullingWorld(World):
                                  "obstacle or the robot")
         size = (spec.length_mm, spec.width_mm)
         body = pymunk.Body(spec.mass_kg, pymunk.moment_for_box(spec.mass_kg, size))
-        body.position, body.angle = (bx, by), np.radians(bth)
+        body.position, body.angle = (bx, by), math.radians(bth)
         shape = pymunk.Poly.create_box(body, size)
         shape.collision_type, shape.friction, shape.elasticity = BOX, 0.5, 0.0
         friction = spec.floor_mu * spec.mass_kg * _GRAVITY_MM_S2
@@ -223,7 +224,7 @@ class PullingWorld(World):
     def box_pose(self) -> tuple[float, float, float]:
         """True pose of the box ``(x_mm, y_mm, theta_deg)``."""
         b = self._box_body
-        return float(b.position.x), float(b.position.y), wrap_deg(np.degrees(b.angle))
+        return float(b.position.x), float(b.position.y), wrap_deg(math.degrees(b.angle))
 
     @property
     def anchor_point(self) -> np.ndarray:
@@ -255,12 +256,14 @@ class PullingWorld(World):
         the tape.
         """
         x, y, th = self.pose
-        front = np.array([x, y]) + self.robot.length_mm / 2 * np.array(
-            [np.cos(np.radians(th)), np.sin(np.radians(th))])
-        n = np.radians(self.anchor_normal_deg)
-        normal, tangent = np.array([np.cos(n), np.sin(n)]), np.array([-np.sin(n), np.cos(n)])
-        d = front - self.anchor_point
-        return (float(d @ normal), float(d @ tangent),
+        a = math.radians(th)                  # scalars in math: the same bits on every CPU
+        half = self.robot.length_mm / 2
+        fx, fy = x + half * math.cos(a), y + half * math.sin(a)
+        n = math.radians(self.anchor_normal_deg)
+        c, s = math.cos(n), math.sin(n)
+        ax, ay = self.anchor_point.tolist()
+        dx, dy = fx - ax, fy - ay
+        return (dx * c + dy * s, dx * -s + dy * c,
                 abs(wrap_deg(th - (self.anchor_normal_deg + 180.0))))
 
     def try_fasten(self) -> bool:
@@ -269,7 +272,7 @@ class PullingWorld(World):
             return True
         gap, offset, misalign = self.fastening_gap()
         spec = self.box
-        corner = gap - self.robot.width_mm / 2 * np.sin(np.radians(min(misalign, 90.0)))
+        corner = gap - self.robot.width_mm / 2 * math.sin(math.radians(min(misalign, 90.0)))
         if (gap >= -10.0 and corner <= spec.fasten_mm and abs(offset) <= spec.anchor_width_mm / 2
                 and misalign <= spec.fasten_deg):  # the front's nearest corner meets the tape
             rope = pymunk.SlideJoint(self.body, self._box_body, (0, 0), self._anchor_local,
@@ -300,12 +303,14 @@ class PullingWorld(World):
         centroid = np.array(self.box_pose[:2])
         anchor = self.anchor_point
         seen_c = self._visible(eye, th, centroid, inside_box=True)
-        n = np.radians(self.anchor_normal_deg)
-        to_eye = eye - anchor
-        facing = (to_eye @ np.array([np.cos(n), np.sin(n)])
-                  > np.hypot(*to_eye) * np.cos(np.radians(cam.anchor_view_deg)))
+        n = math.radians(self.anchor_normal_deg)
+        tx, ty = (eye - anchor).tolist()
+        facing = (tx * math.cos(n) + ty * math.sin(n)
+                  > math.hypot(tx, ty) * math.cos(math.radians(cam.anchor_view_deg)))
         seen_a = facing and self._visible(eye, th, anchor, inside_box=False)
-        bearing = lambda p: wrap_deg(np.degrees(np.arctan2(*(p - eye)[::-1])) - th)  # noqa: E731
+
+        def bearing(p):
+            return wrap_deg(math.degrees(math.atan2(float(p[1]) - y, float(p[0]) - x)) - th)
         extent = None
         if seen_c:
             corners = [self._box_body.local_to_world(v) for v in self._box_shape.get_vertices()]
@@ -325,10 +330,10 @@ class PullingWorld(World):
     def _visible(self, eye, heading, target, *, inside_box) -> bool:
         cam = self.camera
         d = target - eye
-        dist = float(np.hypot(*d))
+        dist = math.hypot(float(d[0]), float(d[1]))
         if dist > cam.range_mm or self.anchored:
             return False
-        bearing = wrap_deg(np.degrees(np.arctan2(d[1], d[0])) - heading)
+        bearing = wrap_deg(math.degrees(math.atan2(float(d[1]), float(d[0]))) - heading)
         if abs(wrap_deg(bearing - self._pan)) > cam.fov_deg / 2:
             return False
         end = target if inside_box else target - d / max(dist, 1e-9) * 2.0

@@ -32,7 +32,9 @@ import pymunk
 from ..errors import FDESTypeError, FDESValueError
 from . import _checks
 from .geometry import (
+    hypot,
     is_convex,
+    libm,
     outline_segments,
     points_in_polygon,
     rotate,
@@ -120,7 +122,7 @@ class Polygon:
         if len(pts) < 3:
             raise FDESValueError(f"points: expected at least 3 vertices, got {len(pts)}")
         object.__setattr__(self, "points", tuple((float(x), float(y)) for x, y in pts))
-        gaps = np.hypot(*(np.roll(pts, -1, axis=0) - pts).T)
+        gaps = hypot(*(np.roll(pts, -1, axis=0) - pts).T)
         if gaps.min() <= 1e-6 * np.ptp(pts, axis=0).max():
             k = int(gaps.argmin())
             raise FDESValueError(f"points: vertices {k} and {(k + 1) % len(pts)} coincide")
@@ -246,7 +248,7 @@ def _path(waypoints, mode: str):
     p = np.asarray(waypoints, dtype=float)
     if mode == "loop":
         p = np.vstack([p, p[:1]])
-    seg = np.hypot(*np.diff(p, axis=0).T)
+    seg = hypot(*np.diff(p, axis=0).T)
     out = p, seg, np.cumsum(seg)
     for a in out:
         a.flags.writeable = False
@@ -387,7 +389,7 @@ def _point_distances(px, py, ax, ay, abx, aby, den):
     px, py = px[:, :, None], py[:, :, None]
     ax, ay, abx, aby, den = (v[:, None, :] for v in (ax, ay, abx, aby, den))
     t = np.minimum(np.maximum(((px - ax) * abx + (py - ay) * aby) / den, 0.0), 1.0)  # clip
-    return np.hypot(px - (ax + t * abx), py - (ay + t * aby))
+    return hypot(px - (ax + t * abx), py - (ay + t * aby))
 
 
 def _inside(qx, qy, ax, ay):
@@ -572,12 +574,12 @@ class World:
         spec = self.robot
         size = (spec.length_mm, spec.width_mm)
         body = pymunk.Body(spec.mass_kg, pymunk.moment_for_box(spec.mass_kg, size))
-        body.position, body.angle = (x, y), np.radians(theta)
+        body.position, body.angle = (x, y), math.radians(theta)
         shape = pymunk.Poly.create_box(body, size)
         shape.collision_type, shape.friction, shape.elasticity = ROBOT, 0.5, 0.0
         shape.filter = pymunk.ShapeFilter(group=_ROBOT_GROUP)
         control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        control.position, control.angle = (x, y), np.radians(theta)
+        control.position, control.angle = (x, y), math.radians(theta)
         pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
         pivot.max_bias = 0.0                          # match velocities only
         pivot.max_force = spec.mass_kg * 1e5          # ≈ 10 g: a new speed within a few ms
@@ -890,8 +892,8 @@ class World:
     def _clearances(self, p, mov) -> np.ndarray:
         """clearances() of one block of poses (P, 3), moving origins (P, n, 2)."""
         x, y = p[:, :1], p[:, 1:2]
-        a = np.radians(p[:, 2:])
-        c, s = np.cos(a), np.sin(a)
+        a = np.radians(p[:, 2:])                      # x·(π/180), as math.radians
+        c, s = libm(math.cos, a), libm(math.sin, a)
         lx, ly = self._body_local                     # body_corners: rotate, then shift
         cx, cy = c * lx - s * ly + x, s * lx + c * ly + y
         body = _outline(cx, cy)

@@ -139,7 +139,10 @@ def test_step_and_pose_without_the_direct_chipmunk_calls_are_the_same(monkeypatc
 
 def test_a_scripted_run_gives_the_numbers_it_gave_before_the_quick_paths():
     """Recorded with the straightforward code (before World.clearances and the direct
-    chipmunk calls): a moving obstacle, a U-shape, noise on; to the last digit."""
+    chipmunk calls): a moving obstacle, a U-shape, noise on; to the last digit. The
+    vectorised ray cast (sim.raycast) kept every number; the echo points, now the sonar
+    axes' unit vectors turned by the heading instead of cos/sin of the summed angle,
+    moved in the last digit of their sum (5835776.911769258 before)."""
     lab = Map(obstacles=(box(4500, 6000, 1500, 400), u_shape(2000, 3000, 1500, 1200, 150, 0)),
               moving=(MovingObstacle(box(0, 0, 400, 400), ((6500, 2000), (6500, 9000)), 300,
                                      "pingpong"),))
@@ -156,7 +159,7 @@ def test_a_scripted_run_gives_the_numbers_it_gave_before_the_quick_paths():
     assert w.odometry() == (4348.351220994658, 2663.399191628811, 122.17051518029898)
     assert float(np.sum(sonar)) == 2622838.8930011354
     assert float(np.sum(clear)) == 91734.6417852012
-    assert float(np.sum(pts)) == 5835776.911769258
+    assert float(np.sum(pts)) == 5835776.911769259
 
 
 @pytest.mark.parametrize("mode", ["loop", "pingpong"])
