@@ -22,7 +22,12 @@ UFUNCS = ("sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "hypot",
           "log2", "log10", "log1p", "logaddexp", "logaddexp2", "power", "float_power", "cbrt",
           "matmul", "vecdot", "matvec", "vecmat")
 FUNCTIONS = ("dot", "vdot", "inner", "outer", "tensordot", "einsum", "kron", "angle", "convolve",
-             "correlate", "cov", "corrcoef", "polyfit", "unwrap", "sinc", "i0", "interp")
+             "correlate", "cov", "corrcoef", "polyfit", "unwrap", "sinc", "i0")
+# Not listed, and why: + − × ÷, sqrt, abs, maximum, minimum, floor, mod, clip and the
+# comparisons are correctly rounded (or exact) in every SIMD variant; sum and mean reduce
+# in an order fixed by numpy's source (its pairwise sum), not by the CPU; np.interp, the
+# random generators and scipy.ndimage are plain C compiled for the baseline CPU (no
+# runtime dispatch), whose + − × ÷ give the same bits everywhere.
 LINALG = ("norm", "solve", "lstsq", "inv", "pinv", "det", "eig", "eigh", "svd", "qr",
           "cholesky", "matrix_power", "multi_dot", "vector_norm", "matrix_norm", "vecdot")
 
@@ -42,7 +47,9 @@ def _targets():
 
 def _wrap(f, label, log):
     def recorder(*args, **kwargs):
-        if not log["busy"]:
+        exact = all(isinstance(a, int | np.integer) or (isinstance(a, np.ndarray)
+                    and a.dtype.kind in "iub") for a in args)   # integer arithmetic is exact
+        if not log["busy"] and not (exact and label == "np.dot"):
             stack = traceback.extract_stack(limit=8)[:-1]
             log["calls"].append((label, [f"{fr.filename.split('/')[-1]}:{fr.lineno} {fr.name}"
                                          for fr in stack]))
