@@ -1,0 +1,94 @@
+"""The vectorised ray cast against chipmunk's own segment queries, on random scenes."""
+
+import math
+
+import numpy as np
+import pymunk
+import pytest
+
+from fdes_theory.sim import raycast
+from fdes_theory.sim.raycast import Planes, first_hits, first_hits_numpy
+from fdes_theory.sim.world import Map, MovingObstacle, World, box, u_shape
+
+
+def random_map(rng) -> Map:
+    obstacles = []
+    for _ in range(rng.integers(1, 6)):
+        cx, cy = rng.uniform(1500, 7500), rng.uniform(1500, 10500)
+        if rng.random() < 0.3:
+            obstacles.append(u_shape(cx, cy, 1400, 1000, 150, rng.uniform(-180, 180)))
+        else:
+            obstacles.append(box(cx, cy, *rng.uniform(200, 1500, 2), rng.uniform(-180, 180)))
+    moving = (MovingObstacle(box(0, 0, 400, 300), ((800, 800), (800, 11000)), 250.0,
+                             "pingpong"),)
+    return Map(obstacles=tuple(obstacles), moving=moving)
+
+
+def random_rays(rng, n):
+    a = rng.uniform([-300, -300], [9300, 12300], (n, 2)).T        # some start in a wall
+    b = a + rng.uniform(-7000, 7000, (2, n))
+    return a, b
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_same_hits_as_chipmunk_to_the_last_bit(seed):
+    """Walls, boxes, U-shapes (triangulated by the world), a moving obstacle somewhere
+    along its path: the same hit or miss and the same alpha, bit for bit (the static and
+    translated planes are chipmunk's numbers, the query the same operations)."""
+    rng = np.random.default_rng(seed)
+    w = World(random_map(rng), (8500, 300, 0), seed=0)
+    w.step(0.0, 0.0, rng.uniform(0.1, 20.0))          # the moving obstacle moves on
+    a, b = random_rays(rng, 4000)
+    a, b = a.reshape(2, 40, 100), b.reshape(2, 40, 100)
+    ours = w._first_hits(a, b)
+    ref = w._first_hits_chipmunk(a, b)
+    assert np.isfinite(ref).any() and np.isinf(ref).any() and (ref == 0).any()
+    assert np.array_equal(np.isinf(ours), np.isinf(ref))
+    assert np.array_equal(ours, ref)
+
+
+def test_a_rotated_body_within_a_tolerance_and_the_robots_group_is_ignored():
+    """A box on a dynamic body turned by an arbitrary angle (as Chapter 6's box): its world
+    vertices come from the body's transform as chipmunk computes it, but chipmunk caches
+    them at the last step, so alphas may differ in the last bits; reach 5020 mm × 1e-12."""
+    rng = np.random.default_rng(7)
+    w = World(Map(), (1000, 1000, 0), seed=0)
+    body = pymunk.Body(5.0, pymunk.moment_for_box(5.0, (600, 400)))
+    body.position, body.angle = (4500, 6000), 0.7123
+    shape = pymunk.Poly.create_box(body, (600, 400))
+    w.space.add(body, shape)
+    w.space.step(0.01)
+    a, b = random_rays(rng, 3000)
+    ours, ref = w._first_hits(a, b), w._first_hits_chipmunk(a, b)
+    assert np.array_equal(np.isinf(ours), np.isinf(ref))
+    hit = np.isfinite(ref)
+    assert np.abs(ours[hit] - ref[hit]).max() <= 1e-12
+    shape.filter = pymunk.ShapeFilter(group=w._query_filter.group)   # joins the robot
+    ours, ref = w._first_hits(a, b), w._first_hits_chipmunk(a, b)
+    assert np.array_equal(ours, ref)
+
+
+def test_numpy_and_compiled_forms_give_the_same_bits():
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(3)
+    w = World(random_map(rng), (8500, 300, 0), seed=0)
+    planes = w._scene_planes()
+    a, b = random_rays(rng, 5000)
+    compiled = first_hits(planes, a[0], a[1], b[0], b[1])
+    assert raycast._KERNEL[0] is not None
+    assert np.array_equal(compiled, first_hits_numpy(planes, a[0], a[1], b[0], b[1]))
+    saved = list(raycast._KERNEL), list(raycast._SONAR)
+    try:
+        x, y, th = 4000.0, 3000.0, 0.3
+        args = (planes, x, y, math.cos(th), math.sin(th), w._rays, 20.0, 5000.0)
+        fast = raycast.sonar_ranges(*args)
+        raycast._KERNEL[:] = [None]
+        assert np.array_equal(fast, raycast.sonar_ranges(*args))
+    finally:
+        raycast._KERNEL[:], raycast._SONAR[:] = saved
+
+
+def test_no_polygon_no_hit():
+    empty = Planes.join()
+    assert first_hits_numpy(empty, np.zeros(3), np.zeros(3), np.ones(3), np.ones(3)).tolist() \
+        == [math.inf] * 3
