@@ -17,7 +17,10 @@ Cases (medians of repeated timings; nothing here is asserted by the tests):
   feature FDESs per object (Fig. 7.5 structures), several objects;
 - ``batch``: F_ij steps per second of :class:`fdes_theory.batch.BatchFDES`
   stepping many automata at once, on one core;
-- ``episode``: one Chapter 5 episode (Case I, FDES coordinator, seed 0, 300 s robot time).
+- ``episode``: one Chapter 5 episode (Case I, FDES coordinator, seed 0, 300 s robot time):
+  its wall time, and its CPU time per decision cycle (``episode_us_per_cycle``) against
+  the same world's physics alone with the logged commands replayed
+  (``physics_us_per_cycle``), their ratio, and the sonar alone.
 
 Each timed variant is first checked to give the same decision as ``decide``.
 """
@@ -242,9 +245,19 @@ def bench_batch(*, repeat, n: int = 3, n_events: int | None = None, automata: in
 
 
 def bench_episode(*, repeat) -> dict:
-    """Wall time of one Chapter 5 episode (Case I, FDES, seed 0, 300 s robot time; 20 s
-    under ``FDES_QUICK=1``, as the tests set it), s."""
+    """One Chapter 5 episode (Case I, FDES, seed 0, 300 s robot time; 20 s under
+    ``FDES_QUICK=1``, as the tests set it): wall time (s), and CPU time per decision cycle
+    of the whole episode, of its physics alone and of its sonar alone (µs).
+
+    The physics alone is the same world stepped with the episode's logged wheel commands
+    replayed (``World.step``: the same physics steps, no sensing, no decision); the
+    replay must retrace the episode's poses exactly. The sonar alone is a fresh world's
+    sonar read at each cycle's logged pose estimate. CPU times (``process_time``): other
+    work on the machine slows the wall clock, not these."""
+    from fdes_theory.apps.cases import case
     from fdes_theory.apps.nav_episode import max_time_s, run
+    from fdes_theory.sim.robot import _checked_pose
+    from fdes_theory.sim.world import World
 
     times, cpu, ep = [], [], None
     for _ in range(repeat):
@@ -252,10 +265,35 @@ def bench_episode(*, repeat) -> dict:
         ep = run(5, 1, "fdes", 0, time_limit_s=max_time_s())
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
+    scenario, n = case(5, 1), len(ep.time_s)
+    commands = list(zip(ep.v, ep.omega, ep.t_p, strict=True))
+
+    def physics():
+        world = World(scenario.world, scenario.start, seed=0)
+        c = time.process_time()
+        for v, omega, t_p in commands[:-1]:
+            world.step(v, omega, t_p)
+        final = world.pose
+        world.step(*commands[-1])
+        used = time.process_time() - c
+        assert final == ep.pose[-1], "the replayed physics left the episode's trajectory"
+        return used
+
+    def sonar():
+        world = World(scenario.world, scenario.start, seed=0)
+        c = time.process_time()
+        for est in ep.estimate:
+            world._sonar(_checked_pose(est))
+        return time.process_time() - c
+
+    per_cycle = 1e6 / max(n, 1)
+    episode_us = statistics.median(cpu) * per_cycle
+    physics_us = statistics.median(physics() for _ in range(max(repeat, 3))) * per_cycle
+    sonar_us = statistics.median(sonar() for _ in range(max(repeat, 3))) * per_cycle
     return {"episode_s": statistics.median(times), "cpu_s": statistics.median(cpu),
-            "cycles": len(ep.time_s),
-            "robot_time_s": ep.time_s[-1] if ep.time_s else 0.0,
-            "reached": bool(ep.reached)}
+            "cycles": n, "robot_time_s": ep.time_s[-1] if ep.time_s else 0.0,
+            "reached": bool(ep.reached), "episode_us_per_cycle": episode_us,
+            "physics_us_per_cycle": physics_us, "sonar_us_per_cycle": sonar_us}
 
 
 def growth(*, repeat: int = 5, number: int = 50) -> list[dict]:
@@ -287,6 +325,10 @@ def _decide_row(n, m, j, repeat, number):
 
 # --------------------------------------------------------------------------- all
 
+def _rounded(x, digits):
+    return None if x is None else round(x, digits)
+
+
 def run_all(*, quick: bool = False, episode: bool = True) -> dict:
     """Every case; the four headline figures first (medians)."""
     rep, num = (3, 20) if quick else (15, 200)
@@ -316,6 +358,12 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
         "fij_step_naive_us": round(fij["naive_us"], 1),
         "fij_step_batch_single_us": round(fij["batch_single_us"], 2),
         **ch7,
+        "episode_us_per_cycle": _rounded(ep.get("episode_us_per_cycle"), 1),
+        "physics_us_per_cycle": _rounded(ep.get("physics_us_per_cycle"), 1),
+        "episode_to_physics_ratio": (None if not ep.get("physics_us_per_cycle") else
+                                     round(ep["episode_us_per_cycle"]
+                                           / ep["physics_us_per_cycle"], 2)),
+        "sonar_us_per_cycle": _rounded(ep.get("sonar_us_per_cycle"), 1),
         "episode_cpu_s": None if ep.get("cpu_s") is None else round(ep["cpu_s"], 3),
         "episode_cycles": ep.get("cycles"),
         "episode_robot_time_s": ep.get("robot_time_s"),

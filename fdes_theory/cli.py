@@ -14,7 +14,9 @@ runs every case and coordinator of Table 5.1 over T seeded trials, on W local
 processes or a Dask cluster (the same table either way).
 
 ``bench [--json] [--quick]`` times one decision cycle, the naive baseline, the
-batched engine and one episode (medians; the suite is benchmarks/suite.py of the source tree).
+batched engine and one episode (medians; the suite is benchmarks/suite.py of the source tree),
+with the episode's CPU time per decision cycle against its physics alone
+(``episode_us_per_cycle``, ``physics_us_per_cycle`` and their ratio).
 
 ``degrade --fault KIND --levels L... [--case N] [--trials T]`` runs seeded Chapter 5
 episodes of every coordinator under a sensor fault and summarises success and collisions.

@@ -11,7 +11,8 @@ that carries its own seed. :func:`sweep` runs them
 
 and returns the results in task order, so the result does not depend on
 where or in which order the tasks ran: the same tasks give the same list,
-whatever the number of workers. Progress is shown on stderr.
+whatever the number of workers. A tqdm progress bar shows how far it is (on stderr,
+or as a widget in Jupyter).
 
 "The same numbers" holds between machines with the same :func:`fingerprint`:
 numpy runs its transcendental functions in SIMD code chosen by the CPU, and
@@ -29,7 +30,6 @@ import hashlib
 import math
 import os
 import sys
-import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -75,27 +75,38 @@ def default_workers() -> int:
 
 
 class _Progress:
-    """``label: done/total`` on stderr: rewritten in place on a terminal, else every ~10 %."""
+    """A tqdm progress bar of ``total`` tasks, ``label: done/total tasks |bar| time``.
+
+    :mod:`tqdm.auto` draws a widget in Jupyter and a bar on a terminal (or any stream,
+    ``stderr`` by default); closed, it leaves its last state on a line of its own.
+    Disabled (or with no task) it draws nothing.
+    """
 
     def __init__(self, total: int, label: str, enabled: bool, stream=None):
-        self.total, self.label, self.enabled = total, label, enabled and total > 0
-        self.stream = sys.stderr if stream is None else stream
-        self.tty = getattr(self.stream, "isatty", lambda: False)()
-        self.done, self.start, self.shown = 0, time.monotonic(), -1
+        from tqdm.auto import tqdm
+
+        self.total, self.label, self.done = total, label, 0
+        self.enabled = enabled and total > 0
+        self.bar = tqdm(total=total, desc=label, unit="task", disable=not self.enabled,
+                        file=sys.stderr if stream is None else stream, leave=True,
+                        dynamic_ncols=True,
+                        bar_format="{desc}: {n_fmt}/{total_fmt} tasks |{bar}| "
+                                   "{elapsed}<{remaining}")
 
     def update(self, k: int = 1):
         self.done += k
-        if not self.enabled:
-            return
-        tenth = self.done * 10 // self.total
-        if self.tty or tenth != self.shown or self.done == self.total:
-            self.shown = tenth
-            elapsed = time.monotonic() - self.start
-            end = "" if self.tty and self.done < self.total else "\n"
-            start = "\r" if self.tty else ""
-            self.stream.write(f"{start}{self.label}: {self.done}/{self.total} tasks, "
-                              f"{elapsed:.1f} s{end}")
-            self.stream.flush()
+        self.bar.update(k)
+        if self.done >= self.total:
+            self.close()
+
+    def close(self):
+        self.bar.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
@@ -121,7 +132,8 @@ def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
         The address of a running Dask distributed scheduler, such as
         ``"tcp://10.0.0.5:8786"``: the tasks run on that cluster.
     progress
-        Show ``label: done/total tasks`` on stderr.
+        Show a progress bar (tqdm: ``label: done/total tasks``, elapsed and remaining
+        time) on stderr, or as a widget in Jupyter; ``False``: nothing.
 
     Returns
     -------
@@ -142,22 +154,23 @@ def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
         if not isinstance(scheduler, str) or "://" not in scheduler:
             raise FDESValueError(f"scheduler: expected a Dask scheduler address such as "
                                  f"'tcp://host:8786', got {scheduler!r}")
-        return _dask(func, tasks, scheduler, _Progress(len(tasks), label, progress))
+        with _Progress(len(tasks), label, progress) as bar:
+            return _dask(func, tasks, scheduler, bar)
     workers = default_workers() if workers is None else count(workers, "workers", least=1)
-    bar = _Progress(len(tasks), label, progress)
-    if workers == 1 or len(tasks) <= 1:
-        out = []
-        for t in tasks:
-            out.append(func(t))
-            bar.update()
-        return out
-    results = [None] * len(tasks)
-    with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
-        futures = {pool.submit(func, t): k for k, t in enumerate(tasks)}
-        for f in as_completed(futures):
-            results[futures[f]] = f.result()
-            bar.update()
-    return results
+    with _Progress(len(tasks), label, progress) as bar:
+        if workers == 1 or len(tasks) <= 1:
+            out = []
+            for t in tasks:
+                out.append(func(t))
+                bar.update()
+            return out
+        results = [None] * len(tasks)
+        with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
+            futures = {pool.submit(func, t): k for k, t in enumerate(tasks)}
+            for f in as_completed(futures):
+                results[futures[f]] = f.result()
+                bar.update()
+        return results
 
 
 def _dask(func, tasks, address, bar) -> list:

@@ -390,3 +390,17 @@ def test_localize_command_prints_a_summary_and_refuses_to_overwrite(tmp_path, ca
 ])
 def test_localize_bad_arguments(argv, pattern, capsys):
     assert_one_error_line(*call(argv, capsys), pattern)
+
+
+def test_bench_reports_the_episode_against_its_physics_alone(monkeypatch, capsys):
+    # timings: only their kind and their consistency are checked (FDES_QUICK: a 20 s episode)
+    import json
+
+    from fdes_theory.cli import main
+
+    monkeypatch.setenv("FDES_QUICK", "1")
+    assert main(["bench", "--json", "--quick"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    episode, physics = doc["episode_us_per_cycle"], doc["physics_us_per_cycle"]
+    assert episode > physics > 0 and doc["sonar_us_per_cycle"] > 0
+    assert abs(doc["episode_to_physics_ratio"] - episode / physics) < 0.05

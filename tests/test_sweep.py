@@ -49,13 +49,19 @@ def test_progress_on_stderr(capsys):
     assert capsys.readouterr().err == ""
 
 
-def test_progress_lines_when_not_a_terminal():
+def test_progress_is_a_bar_that_ends_on_its_last_state():
     out = io.StringIO()
     bar = _Progress(100, "p", True, stream=out)
     for _ in range(100):
         bar.update()
-    lines = out.getvalue().splitlines()
-    assert len(lines) == 11 and lines[-1].startswith("p: 100/100 tasks")  # 0 %, 10 %, ..., 100 %
+    text = out.getvalue()
+    last = text.replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith("p: 100/100 tasks |") and text.endswith("\n")
+    quiet = io.StringIO()
+    bar = _Progress(5, "q", False, stream=quiet)
+    for _ in range(5):
+        bar.update()
+    assert quiet.getvalue() == ""
 
 
 @pytest.mark.parametrize("kwargs, error, message", [

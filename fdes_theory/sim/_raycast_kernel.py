@@ -73,3 +73,30 @@ def sonar(data, x, y, c, s, mx, my, ux, uy, back, reach, max_range, out):  # pra
             if r < least:
                 least = r
         out[i] = max_range if max_range < least else least
+
+
+@njit(cache=True, nogil=True)
+def sonar_cycle(data, x, y, c, s, mx, my, ux, uy, back, reach, max_range,
+                gauss, u, sd, p_spurious, p_dropout, dead,
+                ex, ey, ce, se, hx, hy, ranges, points):  # pragma: no cover - compiled
+    """One sonar reading of the World: :func:`sonar`, then robot.corrupt_ranges on the
+    given draws, then robot._echo_points seen from (ex, ey) heading (ce, se); the same
+    operations in the same order as those numpy forms (numpy's clip and maximum written
+    out as comparisons). Returns how many echo points it wrote."""
+    sonar(data, x, y, c, s, mx, my, ux, uy, back, reach, max_range, ranges)
+    k = 0
+    for i in range(ranges.shape[0]):
+        r = ranges[i]
+        out = r + sd * gauss[i] if r < max_range else r
+        if u[0, i] < p_spurious:
+            out = u[1, i] * (out if out >= 0.0 or out != out else 0.0)   # np.clip(out, 0, None)
+        if u[2, i] < p_dropout or dead[i]:
+            out = max_range
+        out = out if out > 0.0 or out != out else 0.0                   # np.clip(out, 0, R)
+        out = out if out < max_range or out != out else max_range
+        ranges[i] = out
+        if out < max_range:
+            points[k, 0] = (ce * mx[i, 0] - se * my[i, 0] + ex) + out * (ce * hx[i] - se * hy[i])
+            points[k, 1] = (se * mx[i, 0] + ce * my[i, 0] + ey) + out * (se * hx[i] + ce * hy[i])
+            k += 1
+    return k

@@ -186,7 +186,15 @@ def sonar_ranges(planes: Planes, x, y, c, s, rays, back, max_range) -> np.ndarra
 
 
 _KERNEL = []  # [the compiled kernel, or None] once looked up
-_SONAR = []   # [the compiled sonar_ranges] with it
+_SONAR = []   # [the compiled sonar_ranges, and a whole World sonar reading] with it
+
+
+def sonar_cycle_kernel():
+    """The compiled whole sonar reading (cast, noise, echo points) or None: see
+    :meth:`fdes_theory.sim.world.World._sonar`."""
+    if not _KERNEL:
+        _load_kernel()
+    return _SONAR[1] if _KERNEL[0] is not None else None
 
 
 def _load_kernel():
@@ -194,9 +202,9 @@ def _load_kernel():
     kernel = sonar = None
     if os.environ.get("FDES_NUMBA", "1") != "0":
         try:
-            from ._raycast_kernel import kernel, sonar
+            from ._raycast_kernel import kernel, sonar, sonar_cycle
         except ImportError:  # numba is an optional extra
-            kernel = sonar = None
+            kernel = sonar = sonar_cycle = None
     _KERNEL[:] = [kernel]
-    _SONAR[:] = [sonar]
+    _SONAR[:] = [sonar, sonar_cycle]
     return kernel

@@ -42,7 +42,7 @@ from .geometry import (
     signed_area,
     triangulate,
 )
-from .raycast import Planes, first_hits, sonar_ranges, transformed
+from .raycast import Planes, first_hits, sonar_cycle_kernel, sonar_ranges, transformed
 from .robot import (
     RobotSpec,
     _checked_pose,
@@ -533,6 +533,8 @@ class World:
         m, spread = _ray_layout(robot)
         self._ray_layout = m[:, 0, None], m[:, 1, None], m[:, 2, None], spread, m
         self._rays = _sonar_rays_local(robot)
+        self._dead = np.zeros(robot.n_sonars, dtype=bool)      # the compiled sonar's mask
+        self._dead[list(robot.dead_sonars)] = True
         # static geometry for clearances(), rows of length 1 that broadcast over poses
         outlines = [np.asarray(o.points) for o in map.obstacles]
         self._static_outlines = [(p[None, :, 0], p[None, :, 1]) for p in outlines]
@@ -787,8 +789,22 @@ class World:
         spec = self.robot
         x, y, theta = self.pose
         a = math.radians(theta)
-        true = sonar_ranges(self._scene_planes(), x, y, math.cos(a), math.sin(a),
-                            self._rays, _RAY_BACKOFF_MM, spec.sonar_range_mm)
+        c, s = math.cos(a), math.sin(a)
+        kernel = sonar_cycle_kernel()
+        if kernel is not None:   # the same numbers as below, in one compiled call
+            rng, n = self._rng["sonar"], spec.n_sonars
+            gauss, u = rng.standard_normal(n), rng.random((3, n))   # corrupt_ranges' draws
+            p = (x, y, theta) if pose is None else pose
+            e = math.radians(p[2])
+            ranges, points = np.empty(n), np.empty((n, 2))
+            mx, my, ux, uy, hx, hy = self._rays
+            k = kernel(self._scene_planes().data, x, y, c, s, mx, my, ux, uy, _RAY_BACKOFF_MM,
+                       spec.sonar_range_mm + _RAY_BACKOFF_MM, spec.sonar_range_mm, gauss, u,
+                       spec.range_sd_mm, spec.spurious_prob, spec.dropout_prob, self._dead,
+                       p[0], p[1], math.cos(e), math.sin(e), hx, hy, ranges, points)
+            return ranges, (None if pose is None else points[:k])
+        true = sonar_ranges(self._scene_planes(), x, y, c, s, self._rays, _RAY_BACKOFF_MM,
+                            spec.sonar_range_mm)
         ranges = corrupt_ranges(spec, true, self._rng["sonar"])
         if pose is None:
             return ranges, None
