@@ -288,9 +288,11 @@ def _degrade(args) -> int:
                                                     scheduler=args.scheduler, label="degrade"))
     rows = summarise(trials)
     if args.json:
-        from .sweep import fingerprint  # stored with a study: where its digits hold
+        from .sweep import fingerprint, reproducibility_key  # where the study's digits hold
 
-        print(json.dumps({"trials": trials, "rows": rows, "fingerprint": fingerprint()}))
+        print(json.dumps({"trials": trials, "rows": rows,
+                          "reproducibility_key": reproducibility_key(),
+                          "fingerprint": fingerprint()}))
     else:
         print("level  coordinator  reached  success_rate  collisions_mean")
         for r in rows:

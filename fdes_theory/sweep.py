@@ -14,9 +14,12 @@ where or in which order the tasks ran: the same tasks give the same list,
 whatever the number of workers. A tqdm progress bar shows how far it is (on stderr,
 or as a widget in Jupyter).
 
-"The same numbers" holds between machines with the same :func:`fingerprint`:
-numpy runs its transcendental functions in SIMD code chosen by the CPU, and
-those agree with other CPUs' results only to the last bit or so.
+"The same numbers" holds across machines too, wherever :func:`reproducibility_key`
+agrees: the simulation loops use none of numpy's CPU-dispatched functions (its SIMD
+sin, arctan2, hypot, ... whose last bits differ between CPUs, see :func:`fingerprint`),
+so a seeded study re-runs bit for bit on any x86-64 CPU with AVX2 and FMA, AVX-512 or
+not, given the same locked numpy, scipy, pymunk and networkx and the same C library
+(``tests/sim/test_cpu_independence.py``).
 
 Examples
 --------
@@ -35,19 +38,19 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from .errors import FDESTypeError, FDESValueError, count
 
-__all__ = ["default_workers", "fingerprint", "sweep"]
+__all__ = ["default_workers", "fingerprint", "reproducibility_key", "sweep"]
 
 CONNECT_TIMEOUT = "10s"   # how long to wait for a Dask scheduler
 
 
 def fingerprint() -> str:
-    """A digest of this machine's floating point: numpy's and libm's transcendental
-    functions on a fixed sample of inputs.
+    """A digest of this machine's numpy floating point: its SIMD transcendental functions
+    (and libm's) on a fixed sample of inputs.
 
-    Seeded runs give the same numbers to the last digit on machines with the same
-    fingerprint. numpy picks SIMD code by CPU (AVX-512 or not, for example), and the
-    physics engine calls the C library's functions; both may differ elsewhere in the
-    last bit, and a long trajectory then drifts apart in its last digits.
+    It changes with the CPU features numpy dispatches to (AVX-512 or not, for example).
+    Seeded simulations no longer depend on it: their loops call none of these numpy
+    functions (see :func:`reproducibility_key`, which is what a stored study records).
+    It stays as a diagnostic of the machine.
 
     Examples
     --------
@@ -63,6 +66,44 @@ def fingerprint() -> str:
     libm = [f(v) for v in x[:256].tolist() for f in (math.sin, math.cos, math.atan)]
     digest = hashlib.sha256(b"".join(p.tobytes() for p in parts))
     digest.update(np.array(libm).tobytes())
+    return digest.hexdigest()[:16]
+
+
+def reproducibility_key() -> str:
+    """A digest of what a seeded run's numbers depend on; equal keys, equal numbers.
+
+    The machine's architecture, Python's minor version, the versions of numpy (its random
+    generators), scipy, pymunk (chipmunk) and networkx, and the C library's ``math``
+    functions on a fixed sample (glibc picks FMA code for them on CPUs with AVX2 and FMA,
+    and chipmunk calls them too). Not numpy's SIMD code: the simulation does not use it,
+    so two x86-64 machines with and without AVX-512 and the locked packages share a key.
+    A stored study records it (``degrade --json``), and the book re-runs stored trials
+    expecting identical results wherever the key matches.
+
+    Examples
+    --------
+    >>> len(reproducibility_key()), reproducibility_key() == reproducibility_key()
+    (16, True)
+    """
+    import importlib.metadata as md
+    import platform
+    import random
+    import struct
+
+    def version(name):
+        try:
+            return md.version(name)
+        except md.PackageNotFoundError:  # pragma: no cover - not installed
+            return "-"
+
+    parts = [platform.machine(), "{}.{}".format(*sys.version_info[:2]),
+             *(f"{n} {version(n)}" for n in ("numpy", "scipy", "pymunk", "networkx"))]
+    xs = [random.Random(20061215).uniform(-50.0, 50.0) for _ in range(4096)]
+    values = [f(x) for x in xs for f in (math.sin, math.cos, math.atan, math.exp)]
+    values += [math.atan2(a, b) for a, b in zip(xs, xs[::-1], strict=True)]
+    values += [math.log(abs(x) + 1.0) for x in xs] + [math.asin(x / 50.0) for x in xs]
+    digest = hashlib.sha256("|".join(parts).encode())
+    digest.update(struct.pack(f"{len(values)}d", *values))
     return digest.hexdigest()[:16]
 
 

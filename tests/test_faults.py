@@ -111,9 +111,31 @@ def test_degrade_command_prints_trials_and_rows(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert len(doc["trials"]) == 2 * 4 and len(doc["rows"]) == 2 * 4
     assert {r["level"] for r in doc["rows"]} == {0.0, 0.5}
-    from fdes_theory.sweep import fingerprint
+    from fdes_theory.sweep import reproducibility_key
 
-    assert doc["fingerprint"] == fingerprint()   # where the study's last digits hold
+    # where the study's last digits hold: any x86-64 CPU (AVX-512 or not) with this key
+    assert doc["reproducibility_key"] == reproducibility_key()
+
+
+def test_the_reproducibility_key_ignores_numpys_simd_code():
+    # the simulation uses none of numpy's CPU-dispatched functions, so switching numpy's
+    # SIMD targets off leaves the key (and, tests/sim/test_cpu_independence.py, the
+    # trajectories) unchanged
+    import os
+    import subprocess
+    import sys
+
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    from fdes_theory.sweep import reproducibility_key
+
+    off = [t for t in __cpu_dispatch__ if __cpu_features__.get(t)]
+    if not off:
+        pytest.skip("numpy dispatches nothing beyond its baseline on this CPU")
+    code = "from fdes_theory.sweep import reproducibility_key; print(reproducibility_key())"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=dict(os.environ, NPY_DISABLE_CPU_FEATURES=" ".join(off)))
+    assert run.stdout.strip() == reproducibility_key()
 
 
 @pytest.mark.parametrize("argv, field", [

@@ -8,7 +8,13 @@
 - :mod:`~fdes_theory.sim.metrics`: the navigation measures of §5.5;
 - :mod:`~fdes_theory.sim.pulling`: Chapter 6's box, anchor, tow rope and
   bearing camera (:class:`~fdes_theory.sim.pulling.PullingWorld`);
+- :mod:`~fdes_theory.sim.raycast`: every sonar ray of a cycle cast at once
+  (chipmunk's polygon query, vectorised or compiled);
 - :mod:`~fdes_theory.sim.geometry`: the plane geometry underneath.
+
+Nothing in a simulation loop calls numpy's CPU-dispatched functions (its SIMD sin,
+arctan2, hypot, power, dot, ...): the same seed gives the same trajectory on any
+x86-64 CPU with AVX2 and FMA (``tests/sim/test_cpu_independence.py``).
 
 Units: millimetres, seconds, degrees.
 """

@@ -306,7 +306,7 @@ class PullingWorld(World):
         n = math.radians(self.anchor_normal_deg)
         tx, ty = (eye - anchor).tolist()
         facing = (tx * math.cos(n) + ty * math.sin(n)
-                  > math.hypot(tx, ty) * math.cos(math.radians(cam.anchor_view_deg)))
+                  > math.sqrt(tx * tx + ty * ty) * math.cos(math.radians(cam.anchor_view_deg)))
         seen_a = facing and self._visible(eye, th, anchor, inside_box=False)
 
         def bearing(p):
@@ -330,7 +330,8 @@ class PullingWorld(World):
     def _visible(self, eye, heading, target, *, inside_box) -> bool:
         cam = self.camera
         d = target - eye
-        dist = math.hypot(float(d[0]), float(d[1]))
+        dx, dy = float(d[0]), float(d[1])
+        dist = math.sqrt(dx * dx + dy * dy)
         if dist > cam.range_mm or self.anchored:
             return False
         bearing = wrap_deg(math.degrees(math.atan2(float(d[1]), float(d[0]))) - heading)

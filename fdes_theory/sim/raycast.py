@@ -70,7 +70,7 @@ class Planes:
         m = max((len(p) for p in polys), default=1)
         data = np.zeros((len(polys), m, _FIELDS))
         for k, v in enumerate(polys):
-            rows = [_plane(v[i - 1], v[i], None) for i in range(len(v))]
+            rows = [_plane(v[i - 1], v[i]) for i in range(len(v))]
             rows += [rows[-1]] * (m - len(v))
             data[k] = rows
         return Planes(data, np.array([len(p) for p in polys], dtype=np.int64))
@@ -87,7 +87,7 @@ class Planes:
         return Planes(np.concatenate(data), np.concatenate([p.counts for p in parts]))
 
 
-def _plane(a, b, _):
+def _plane(a, b):
     """Edge a → b as chipmunk stores it: n = normalize(rperp(b − a)), v0 = b."""
     dx, dy = float(b[0]) - float(a[0]), float(b[1]) - float(a[1])
     rx, ry = dy, -dx                                   # cpvrperp

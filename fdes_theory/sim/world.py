@@ -544,7 +544,7 @@ class World:
         self._static_vertices = vertices[None, :, 0], vertices[None, :, 1]
         hl, hw = robot.length_mm / 2, robot.width_mm / 2     # body_corners' local corners
         self._body_local = np.array([hl, hl, -hl, -hl]), np.array([-hw, hw, hw, -hw])
-        self._body_radius = math.hypot(hl, hw)               # every body point is this near
+        self._body_radius = math.sqrt(hl * hl + hw * hw)     # every body point is this near
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:

@@ -31,10 +31,10 @@ import sys
 from pathlib import Path
 
 import pytest
-
-import fdes_theory
 from dispatch import recorded
 from trajectories import STORE, digest, episodes
+
+import fdes_theory
 
 HERE = Path(__file__).resolve().parent
 STORED = json.loads(STORE.read_text())
@@ -76,7 +76,8 @@ def test_episode_calls_no_dispatch_dependent_function_and_gives_its_stored_diges
         log = run()
     bad = [(label, stack) for label, stack in calls
            if not any(label == a and any(f.startswith(b) for f in stack) for a, b in ALLOWED)]
-    assert not bad, "\n".join(f"{label}: {' <- '.join(reversed(stack))}" for label, stack in bad[:5])
+    assert not bad, "\n".join(f"{label}: {' <- '.join(reversed(stack))}"
+                               for label, stack in bad[:5])
     assert digest(log) == STORED[name]
 
 
