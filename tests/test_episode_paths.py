@@ -2,8 +2,11 @@
 
 Every quick form (one batched numpy call where there were several, plain floats where
 numpy handled one number, a pruned search) must give the same numbers to the last bit;
-these tests compare them on random situations with exact equality.
+these tests compare them on random situations with exact equality. The references use
+only operations whose results do not depend on the CPU (no numpy SIMD transcendentals).
 """
+
+import math
 
 import numpy as np
 import pytest
@@ -11,25 +14,28 @@ import pytest
 from fdes_theory.apps import navigation as nav
 from fdes_theory.apps.cases import case
 from fdes_theory.sim import world as world_mod
+from fdes_theory.sim.geometry import hypot, libm
 from fdes_theory.sim.world import World
 
 
 def _schemas_reference(pose, nearest, second, points):
-    """schemas() and the subgoal distances as the package first computed them (§5.2)."""
+    """schemas() and the subgoal distances in numpy arrays (§5.2), with the operations
+    that give the same bits on every CPU: atan2 by the C library (geometry.libm),
+    distances √(dx² + dy²), |r − o|³ as a product, the force summed in order (cumsum)."""
     x, y, th = pose
     goals = np.array([second, nearest], dtype=float) - (x, y)
-    v1, v2 = np.degrees(np.arctan2(goals[:, 1], goals[:, 0])).tolist()
+    v1, v2 = np.degrees(libm(math.atan2, goals[:, 1], goals[:, 0])).tolist()
     dist = np.array([nearest, second], dtype=float) - (x, y)
-    d1, d2 = np.hypot(dist[:, 0], dist[:, 1]).tolist()
+    d1, d2 = hypot(dist[:, 0], dist[:, 1]).tolist()
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return (v1, v2, float(nav.wrap(th))), d1, d2
     d = (x, y) - pts
-    r = np.hypot(d[:, 0], d[:, 1])
+    r = hypot(d[:, 0], d[:, 1])
     if not r.all():
         d, r = d[r > 0], r[r > 0]
-    force = (d / r[:, None] ** 3).sum(axis=0)
-    away = np.degrees(np.arctan2(force[1], force[0]))
+    force = np.cumsum(np.vstack([np.zeros(2), d / (r * r * r)[:, None]]), axis=0)[-1]  # 0 + …
+    away = math.degrees(math.atan2(force[1], force[0]))
     normals = nav.wrap(np.array([away + 90.0, away - 90.0]))
     v3 = normals[np.argmin(np.abs(nav.wrap(normals - th)))]
     return (v1, v2, float(v3)), d1, d2
@@ -57,9 +63,11 @@ def test_heading_and_oc_in_floats():
     for _ in range(2000):
         beta = rng.uniform(0, 1, 3) * (rng.random(3) < 0.8)
         angles = tuple(rng.uniform(-180, 180, 3).tolist())
-        if beta.any():  # eq. 5.1 in numpy's complex numbers
-            z = (beta * np.exp(1j * np.radians(angles))).sum()
-            assert nav.heading(beta, nav.Schemas(*angles)) == float(np.degrees(np.angle(z)))
+        if beta.any():  # eq. 5.1 in numpy arrays: cos, sin and atan2 of the C library
+            t = np.radians(angles)
+            re = np.cumsum(beta * libm(math.cos, t))[-1]
+            im = np.cumsum(beta * libm(math.sin, t))[-1]
+            assert nav.heading(beta, nav.Schemas(*angles)) == math.degrees(math.atan2(im, re))
         o, c = rng.uniform(0, 1, (2, 3))
 
         class D:  # the two fields _oc reads
