@@ -111,13 +111,14 @@ def test_digests_are_the_same_without_the_compiled_kernels():
 
 # --------------------------------------------------------------------------- the source
 
-LOOP_MODULES = sorted([*PACKAGE.glob("sim/*.py"), *PACKAGE.glob("apps/*.py"),
-                       *(PACKAGE / m for m in ("vision.py", "art2.py", "membership.py",
-                                              "fis.py", "algebra.py", "automaton.py",
-                                              "behavior.py", "fastpath.py", "_kernel.py",
-                                              "structure.py"))])
-# integer arithmetic: the operation count of §4.4.1
-ALLOWED_POW = {("behavior.py", "operation_count")}
+# every module a simulation loop may run (the engine's included, whatever its files are
+# called); not the ones that only explain, plot, teach or enumerate
+NOT_IN_LOOPS = {"infer.py", "plotting.py", "classroom.py", "cli.py", "textbook.py",
+                "taxonomy.py", "strategies.py", "explain.py", "model.py", "crisp.py",
+                "__main__.py"}
+LOOP_MODULES = sorted(p for p in PACKAGE.rglob("*.py") if p.name not in NOT_IN_LOOPS)
+# integer arithmetic: the operation count of §4.4.1, (2M + J)·N³
+ALLOWED_POW = {"operation_count"}
 
 
 def _offences(path: Path):
@@ -133,7 +134,7 @@ def _offences(path: Path):
             yield f"{path.name}:{node.lineno} {name}: @ (BLAS)"
         elif (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow)
               and not (isinstance(node.right, ast.Constant) and node.right.value == 2)
-              and (path.name, name) not in ALLOWED_POW):
+              and name not in ALLOWED_POW):
             yield f"{path.name}:{node.lineno} {name}: ** (np.power on arrays)"
         elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
               and node.func.attr == "dot"):
