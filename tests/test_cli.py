@@ -403,4 +403,5 @@ def test_bench_reports_the_episode_against_its_physics_alone(monkeypatch, capsys
     doc = json.loads(capsys.readouterr().out)
     episode, physics = doc["episode_us_per_cycle"], doc["physics_us_per_cycle"]
     assert episode > physics > 0 and doc["sonar_us_per_cycle"] > 0
-    assert abs(doc["episode_to_physics_ratio"] - episode / physics) < 0.05
+    # (the ratio is of the unrounded figures)
+    assert abs(doc["episode_to_physics_ratio"] / (episode / physics) - 1) < 0.01

@@ -199,7 +199,7 @@ def sonar_cycle_kernel():
 
 def _load_kernel():
     """The compiled cast, or None without numba (or with ``FDES_NUMBA=0``)."""
-    kernel = sonar = None
+    kernel = sonar = sonar_cycle = None
     if os.environ.get("FDES_NUMBA", "1") != "0":
         try:
             from ._raycast_kernel import kernel, sonar, sonar_cycle
