@@ -133,13 +133,31 @@ def first_hits(planes: Planes, ax, ay, bx, by) -> np.ndarray:
 
 
 def first_hits_numpy(planes: Planes, ax, ay, bx, by) -> np.ndarray:
-    """:func:`first_hits` in numpy calls: rays (K,) × polygons (S) × edges (M) at once."""
+    """:func:`first_hits` in numpy calls: rays (K,) × edges at once.
+
+    Only the edges that face some ray's start take part: an edge whose line has every
+    start behind it by more than 1 mm (``v0·n − c·n > radius + 1`` for the starts' bounding
+    circle, centre c) can neither be crossed from its front (``d ≥ 0``) nor show a start
+    outside its polygon, so dropping it changes no answer, and the edges left keep their
+    order (the last valid edge of a polygon is the same edge). A polygon left without edges
+    has every start inside it: every ray hits it at 0.
+    """
     shape = np.shape(ax)
-    ax, ay, bx, by = (np.asarray(v, dtype=float).reshape(-1, 1, 1) for v in (ax, ay, bx, by))
+    ax, ay, bx, by = (np.asarray(v, dtype=float).reshape(-1) for v in (ax, ay, bx, by))
     d = planes.data
-    if d.shape[0] == 0:
+    if d.shape[0] == 0 or ax.size == 0:
         return np.full(shape, np.inf)
-    nx, ny, v0n, dmin, dmax, vx, vy = (d[..., f] for f in range(_FIELDS))
+    cols, owner, starts = _flat(planes)              # (7, S·M) columns, each edge's polygon
+    cx, cy = (ax.min() + ax.max()) / 2, (ay.min() + ay.max()) / 2
+    ex, ey = ax - cx, ay - cy
+    radius = float(np.sqrt((ex * ex + ey * ey).max()))
+    keep = cols[0] * cx + cols[1] * cy - cols[2] >= -(radius + 1.0)
+    if not np.logical_or.reduceat(keep, starts).all():
+        return np.zeros(shape)                    # every start inside some polygon
+    owner = owner[keep]
+    first = np.flatnonzero(owner != np.concatenate(([-1], owner[:-1])))  # polygons' first
+    nx, ny, v0n, dmin, dmax, vx, vy = cols[:, keep]
+    ax, ay, bx, by = (v[:, None] for v in (ax, ay, bx, by))
     with np.errstate(all="ignore"):   # t overflows (and p is NaN) on edges it never uses
         an = ax * nx + ay * ny
         dd = an - v0n
@@ -150,14 +168,24 @@ def first_hits_numpy(planes: Planes, ax, ay, bx, by) -> np.ndarray:
         dt = nx * py - ny * px
     valid = (dd >= 0.0) & (t >= 0.0) & (t <= 1.0) & (dmin <= dt) & (dt <= dmax)
     # the polygon's alpha: its last valid edge (chipmunk overwrites the answer per edge)
-    m = d.shape[1]
-    last = (m - 1) - np.argmax(valid[..., ::-1], axis=-1)              # (K, S)
-    t_last = np.take_along_axis(t, last[..., None], axis=-1)[..., 0]
-    alpha = np.where(valid.any(axis=-1), t_last, np.inf)
-    outside = (nx * (ax - vx) + ny * (ay - vy) > 0.0).any(axis=-1)     # cpPolyShapePointQuery
-    alpha = np.where(outside, alpha, 0.0)
-    best = alpha.min(axis=-1)
+    last = np.maximum.reduceat(np.where(valid, np.arange(len(owner)), -1), first, axis=1)
+    t_last = t[np.arange(len(t))[:, None], np.maximum(last, 0)]
+    alpha = np.where(last >= 0, t_last, np.inf)                       # (K, polygons)
+    outside = np.logical_or.reduceat(nx * (ax - vx) + ny * (ay - vy) > 0.0, first, axis=1)
+    best = np.where(outside, alpha, 0.0).min(axis=1)                  # cpPolyShapePointQuery
     return np.where(best < 1.0, best, np.inf).reshape(shape)
+
+
+def _flat(planes: Planes):
+    """The planes as columns (7, S·M), each edge's polygon and each polygon's first edge
+    (worked out once per Planes)."""
+    cached = planes.__dict__.get("_flat")
+    if cached is None:
+        s, m = planes.data.shape[:2]
+        cached = (np.ascontiguousarray(planes.data.reshape(-1, _FIELDS).T),
+                  np.repeat(np.arange(s), m), np.arange(s) * m)
+        object.__setattr__(planes, "_flat", cached)
+    return cached
 
 
 def sonar_ranges(planes: Planes, x, y, c, s, rays, back, max_range) -> np.ndarray:
