@@ -6,9 +6,10 @@ whether it is the default reconstruction (``"default"``). Its result for each
 setting is whatever the claims that read it need, usually a list of episode
 rows. :func:`save` writes the study as JSON beside the package
 (``fdes_theory/data/studies/NAME.json``) with the code version and the
-machine fingerprint that made it; :func:`load` reads it back; the claims
-register (:mod:`fdes_theory.claims`) judges its claims on it; a book page
-re-runs a sample of the settings (:func:`rerun`) and checks the stored numbers.
+reproducibility key (:func:`fdes_theory.sweep.reproducibility_key`) that made it;
+:func:`load` reads it back; the claims register (:mod:`fdes_theory.claims`) judges
+its claims on it; a book page re-runs a sample of the settings (:func:`rerun`) and
+checks the stored numbers.
 
 Each study has runners registered in :data:`RUNNERS` (imported only when
 needed): ``run(**options)`` returns ``{"design": str, "settings": [...],
@@ -111,11 +112,12 @@ def save(name: str, *, design: str, settings: list, results: list, folder=None,
     if len(defaults) != 1:
         raise FDESValueError(f"settings: expected exactly one default setting, got "
                              f"{len(defaults)}")
-    from .sweep import fingerprint
+    from .sweep import reproducibility_key
 
     doc = {"name": name, "design": design,
            "created": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d"),
-           "code": code_version(), "fingerprint": fingerprint(), **(meta or {}),
+           "code": code_version(), "reproducibility_key": reproducibility_key(),
+           **(meta or {}),
            "settings": _clean(settings), "results": _clean(results)}
     path = _path(name, folder)
     path.parent.mkdir(parents=True, exist_ok=True)
