@@ -39,6 +39,7 @@ import itertools
 import numpy as np
 
 from ..errors import FDESValueError
+from ..sim.geometry import hypot
 from . import nav_episode as _ne
 from .cases import LAB, LabParams, ch5_case
 from .nav_episode import Ch5Controller, run_episode
@@ -235,9 +236,9 @@ def radius_slope(episodes, *, n: int = 25) -> float:
     for ep in episodes:
         a = ep.arrays()
         est, true = np.asarray(a["estimate"])[:, :2], np.asarray(a["pose"])[:, :2]
-        step = np.hypot(*np.diff(est, axis=0).T)
+        step = hypot(*np.diff(est, axis=0).T)
         d.append(np.concatenate([[0.0], np.cumsum(step)]))
-        e.append(np.hypot(*(est - true).T))
+        e.append(hypot(*(est - true).T))
     d, e = np.concatenate(d), np.concatenate(e)
     idx = np.linspace(0, len(d) - 1, n).round().astype(int)
     x, y = d[idx], e[idx]
@@ -289,7 +290,7 @@ def route_clearance(n: int, *, lab: LabParams = LAB, step_mm: float = 20.0) -> f
     c = ch5_case(n, lab)
     pts = np.vstack([c.start[:2], route(c.known, lab)])
     seg = np.diff(pts, axis=0)
-    length = np.hypot(*seg.T)
+    length = hypot(*seg.T)
     samples = [pts[k] + t[:, None] * seg[k]
                for k in range(len(seg))
                for t in [np.arange(0.0, 1.0, step_mm / length[k])]]

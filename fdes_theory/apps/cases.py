@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import FDESValueError
+from ..sim.geometry import hypot
 from ..sim.planner import plan, thin
 from ..sim.world import Map, MovingObstacle, Polygon, box, u_shape
 
@@ -154,12 +155,12 @@ def _along(r, frac, start, *, midway=False):
     be reached)."""
     pts = np.vstack([start[:2], r])
     seg = np.diff(pts, axis=0)
-    length = np.hypot(*seg.T)
+    length = hypot(*seg.T)
     s = frac * length.sum()
     k = int(np.searchsorted(np.cumsum(length), s))
     k = min(k, len(seg) - 1)
     t = 0.5 if midway else (s - (np.cumsum(length)[k] - length[k])) / length[k]
-    return pts[k] + t * seg[k], float(np.degrees(np.arctan2(*seg[k][::-1])))
+    return pts[k] + t * seg[k], math.degrees(math.atan2(float(seg[k][1]), float(seg[k][0])))
 
 
 def _unit(deg):

@@ -11,6 +11,7 @@ trajectory to the last digit.
 from __future__ import annotations
 
 import functools
+import math
 import os
 from dataclasses import dataclass, field
 
@@ -124,7 +125,7 @@ class Ch3Controller:
         args = (est[:2], est[2], nearest, second, points)
         weights = fs.METHODS[CH3_CONTROLLERS[self.name]](*args, params=self.params)
         v = (weights[:, None] * fs.motor_schemas(*args)).sum(axis=0)
-        heading = None if not v.any() else float(np.degrees(np.arctan2(v[1], v[0])))
+        heading = None if not v.any() else math.degrees(math.atan2(float(v[1]), float(v[0])))
         return heading, 1.0, None, weights, -1
 
 
@@ -254,7 +255,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         est = world.odometry() if pose is None else pose(world, goals)
         if slope:       # §5.8: the radius of uncertainty grows with the distance travelled
             if last is not None:
-                travelled += float(np.hypot(est[0] - last[0], est[1] - last[1]))
+                dx, dy = est[0] - last[0], est[1] - last[1]
+                travelled += math.sqrt(dx * dx + dy * dy)
             last = est
             goals.radius_mm = radius0 + slope * travelled
         nearest, second = goals.update(est[:2])

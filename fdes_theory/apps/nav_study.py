@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from ..errors import FDESValueError
+from ..sim.geometry import hypot
 from . import navigation as nav
 from .cases import ch5_case
 from .nav_episode import Ch5Controller, run_episode
@@ -150,7 +151,7 @@ def _moving_speeds(ep) -> dict:
     scenario = ch5_case(MOVING)
     mover = scenario.world.moving[0]
     where = np.array([mover.position_at(t) for t in a["time_s"]])
-    d = np.hypot(*(a["pose"][:, :2] - where).T)
+    d = hypot(*(a["pose"][:, :2] - where).T)
     near, far = d < 1500.0, d > 2500.0
     mean = lambda x, m: float(np.mean(x[m])) if m.any() else math.nan  # noqa: E731
     return {"oc_near": mean(a["oc"], near), "oc_far": mean(a["oc"], far),
@@ -249,21 +250,21 @@ def calibration_study(seeds=range(10), *, search_seeds=(0, 1, 2), radius_seeds=r
 
 def matches(stored_rows, new_rows, stored: dict, *, rtol: float = 0.02) -> tuple[bool, str]:
     """Whether re-run rows match the stored ones: to the last digit when this machine's
-    floating point is the study's (:func:`fdes_theory.sweep.fingerprint`), else every
-    number within ``rtol`` (booleans, counts and names exactly).
+    reproducibility key is the study's (:func:`fdes_theory.sweep.reproducibility_key`),
+    else every number within ``rtol`` (booleans, counts and names exactly).
 
     Examples
     --------
-    >>> from fdes_theory.sweep import fingerprint
-    >>> matches([{"a": 1.0}], [{"a": 1.0}], {"fingerprint": fingerprint()})
+    >>> from fdes_theory.sweep import reproducibility_key
+    >>> matches([{"a": 1.0}], [{"a": 1.0}], {"reproducibility_key": reproducibility_key()})
     (True, 'identical to the last digit (same floating point)')
     """
     from .. import studies
-    from ..sweep import fingerprint
+    from ..sweep import reproducibility_key
 
     a = studies._restore(studies._clean(list(stored_rows)))
     b = studies._restore(studies._clean(list(new_rows)))
-    if stored.get("fingerprint") == fingerprint():
+    if stored.get("reproducibility_key", stored.get("fingerprint")) == reproducibility_key():
         ok = _equal(a, b)
         return ok, ("identical to the last digit (same floating point)" if ok else
                     "DIFFERENT from the stored numbers on the same floating point")
