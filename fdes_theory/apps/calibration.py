@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 
 import numpy as np
 
@@ -242,7 +243,8 @@ def radius_slope(episodes, *, n: int = 25) -> float:
     d, e = np.concatenate(d), np.concatenate(e)
     idx = np.linspace(0, len(d) - 1, n).round().astype(int)
     x, y = d[idx], e[idx]
-    return float((x @ y) / (x @ x)) if x @ x > 0 else 0.0
+    xy, xx = math.fsum((x * y).tolist()), math.fsum((x * x).tolist())   # no BLAS
+    return xy / xx if xx > 0 else 0.0
 
 
 def from_rows(rows) -> dict:
