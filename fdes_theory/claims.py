@@ -26,6 +26,7 @@ Examples
 from __future__ import annotations
 
 import decimal
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -93,7 +94,7 @@ def _agree(printed, recomputed) -> bool:
     """Whether every printed number is the recomputed one rounded to its printed digits."""
     p = np.ravel(np.asarray(printed, dtype=float))
     r = np.ravel(np.asarray(recomputed, dtype=float))
-    tol = np.array([0.5 * 10.0 ** -_decimals(x) for x in np.ravel(printed)]) + 1e-12
+    tol = np.array([0.5 * math.pow(10.0, -_decimals(x)) for x in np.ravel(printed)]) + 1e-12
     return p.shape == r.shape and bool((np.abs(p - r) <= tol).all())
 
 
