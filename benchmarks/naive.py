@@ -126,7 +126,7 @@ def decide(mod, state, readings, angles):
             per_event, nxt = fdes_step(s, events, f.degrees)
             obs.append(None if f.L is None else observability(per_event, f.L))
             ctl.append(None if f.W is None else controllability(s, nxt, f.W))
-            outs.append(normalize(nxt) if mod.normalize else nxt)
+            outs.append(normalize(nxt) if mod.rescale == "per_sensor" else nxt)
         sensors.append(np.array(outs))
         sens_obs.append(obs)
         sens_ctl.append(ctl)
@@ -156,7 +156,7 @@ def decide(mod, state, readings, angles):
             poss[0] = predicted[i].max()
         per_event, nxt = fdes_step(s, events_of(b, poss))
         executed.append(nxt)
-        kept = normalize(nxt) if mod.normalize else nxt
+        kept = normalize(nxt) if mod.rescale != "none" else nxt
         obs.append(None if b.L is None else observability(per_event, b.L))
         ctl.append(None if b.W is None else controllability(s, kept, b.W))
     beta = [defuzzify(x) if (mod.cooperate or i == winner) else 0.0

@@ -8,10 +8,10 @@ Cases (medians of repeated timings; nothing here is asserted by the tests):
   the package's general step, the batched engine per automaton, the naive loops;
 - ``decision_cycle``: one Chapter 5 decision cycle (§5.3: M = 3, J = 9, N = 3;
   prediction, Arbiter, action execution, O and C) by :func:`fdes_theory.behavior.decide`
-  (the packed path of :mod:`fdes_theory.fastpath`: compiled with numba when installed),
-  by the same packed path in numpy calls, by the previous batched path
-  (``behavior._decide_checked``, decide() before the packed path), by the naive
-  baseline (``benchmarks/naive.py``) and by the plain-Python oracle of the tests
+  (the packed form of :mod:`fdes_theory.packed`: compiled with numba when installed),
+  by the same packed form in numpy calls, by the reference cycle that defines it
+  (``decide(..., form="reference")``, behaviour by behaviour), by the naive baseline
+  (``benchmarks/naive.py``) and by the plain-Python oracle of the tests
   (``tests/reference.py``);
 - ``ch7_model``: a Chapter 7-like model built from the core, N = 5 states, six
   feature FDESs per object (Fig. 7.5 structures), several objects;
@@ -43,14 +43,13 @@ for path in (HERE.parent, HERE.parent / "tests", HERE):
 import naive  # noqa: E402  (benchmarks/naive.py)
 import reference  # noqa: E402  (tests/reference.py)
 
-from fdes_theory import fastpath  # noqa: E402
+from fdes_theory import packed  # noqa: E402
 from fdes_theory.automaton import event_next_states  # noqa: E402
 from fdes_theory.batch import BatchFDES  # noqa: E402
 from fdes_theory.behavior import (  # noqa: E402
     Behavior,
     Modulator,
     SensorFDES,
-    _decide_checked,
     decide,
     initial_state,
     operation_count,
@@ -86,19 +85,23 @@ def _same_decision(d, r) -> None:
 
 
 class _numpy_packed_path:
-    """Within: decide()'s packed path in numpy calls even where numba is installed."""
+    """Within: decide()'s packed form in numpy calls even where numba is installed."""
 
     def __enter__(self):
-        self.saved = list(fastpath._KERNEL)
-        fastpath._KERNEL[:] = [None]
+        self.saved = list(packed._KERNEL)
+        packed._KERNEL[:] = [None]
 
     def __exit__(self, *exc):
-        fastpath._KERNEL[:] = self.saved
+        packed._KERNEL[:] = self.saved
 
 
 def compiled() -> bool:
     """Whether decide() runs the packed cycle compiled (numba installed, FDES_NUMBA ≠ 0)."""
-    return (fastpath._KERNEL[0] if fastpath._KERNEL else fastpath._load_kernel()) is not None
+    return (packed._KERNEL[0] if packed._KERNEL else packed._load_kernel()) is not None
+
+
+def _reference_cycle(mod, state, readings, angles):
+    return decide(mod, state, readings, angles, form="reference")
 
 
 def _numbers(x) -> list:
@@ -191,10 +194,11 @@ def bench_decide(mod, readings, angles, *, repeat, number, baselines=("naive",),
     d = decide(mod, state, readings, angles)
     out = {"decide_us": median_us(lambda: decide(mod, state, readings, angles),
                                   repeat=repeat, number=number, stat=stat)}
-    if "previous" in baselines:
-        _same_bits(d, _decide_checked(mod, state, readings, angles))
-        out["previous_us"] = median_us(lambda: _decide_checked(mod, state, readings, angles),
-                                       repeat=repeat, number=number, stat=stat)
+    if "forms" in baselines:
+        _same_bits(d, _reference_cycle(mod, state, readings, angles))
+        out["reference_cycle_us"] = median_us(
+            lambda: _reference_cycle(mod, state, readings, angles), repeat=repeat,
+            number=max(1, number // 10), stat=stat)
         with _numpy_packed_path():
             _same_bits(d, decide(mod, state, readings, angles))
             out["packed_numpy_us"] = median_us(lambda: decide(mod, state, readings, angles),
@@ -291,7 +295,7 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
     """Every case; the four headline figures first (medians)."""
     rep, num = (3, 20) if quick else (15, 200)
     ch5 = bench_decide(ch5_modulator(), CH5_READINGS, CH5_ANGLES, repeat=rep, number=num,
-                       baselines=("naive", "reference", "previous"))
+                       baselines=("naive", "reference", "forms"))
     fij = bench_fij_step(repeat=rep, number=num)
     steps = bench_batch(repeat=3 if quick else 7)
     ch7 = {}
@@ -307,8 +311,8 @@ def run_all(*, quick: bool = False, episode: bool = True) -> dict:
         "batch_fdes_steps_per_s": float(f"{steps:.4g}"),
         "episode_s": None if ep["episode_s"] is None else round(ep["episode_s"], 3),
         "speedup_vs_naive": round(ch5["naive_us"] / ch5["decide_us"], 1),
-        "previous_decision_cycle_us": round(ch5["previous_us"], 2),
-        "speedup_vs_previous": round(ch5["previous_us"] / ch5["decide_us"], 2),
+        "reference_cycle_us": round(ch5["reference_cycle_us"], 1),
+        "speedup_vs_reference_cycle": round(ch5["reference_cycle_us"] / ch5["decide_us"], 1),
         "packed_numpy_decision_cycle_us": round(ch5["packed_numpy_us"], 2),
         "compiled": compiled(),
         "reference_decision_cycle_us": round(ch5["reference_us"], 1),

@@ -1,6 +1,8 @@
 """Behaviours, the Arbiter and the FDES behaviour modulator (§4.2–4.4).
 
-One decision cycle (Fig. 4.4) is the pure function :func:`decide`:
+One decision cycle (Fig. 4.4) is the pure function :func:`decide`. It is
+*defined* by this module's reference cycle, written as §4.4 reads, behaviour
+by behaviour and sensor by sensor, for exact (sympy) and float input alike:
 
 1. **Prediction** – every sensor FDES F_ij turns its reading z_ij into event
    possibilities f_ij^e(z_ij) (eq. 4.11) and steps (eq. 4.8); the outputs
@@ -13,39 +15,52 @@ One decision cycle (Fig. 4.4) is the pure function :func:`decide`:
 
 The DES coordinator (Remark 1) and pure arbitration (Remark 2) are the same
 modulator with ``crisp=True`` and ``cooperate=False``: see :func:`des` and
-:func:`arbitration`.
+:func:`arbitration`. The readings the thesis leaves open are options of
+:class:`Modulator`: ``combine`` (eq. 4.13), ``carry`` (which F_i vector the
+next cycle starts from), ``rescale`` (how the kept states are rescaled) and
+``step1_ties`` (exact ties in Step 1).
 
-:func:`decide` has two paths with the same results. The general one
-(``_decide_general``) follows the figure behaviour by behaviour and sensor by
-sensor, and computes exactly with sympy input. Float input takes a batched
-fast path (``_decide_float``, about ten times quicker): the Modulator stacks
-its constant arrays once, and every F_ij, then every F_i, steps at once. Float
-modulators whose behaviours have equally many sensors (every model of the
-thesis) take the packed path of :mod:`fdes_theory.fastpath` first, another four
-times quicker with numba installed; all paths give the same numbers.
+Two forms compute the cycle, with the same numbers to the last bit:
+
+- the **reference** (``decide(..., form="reference")``), in this module: every
+  input, exact or float; it defines the cycle;
+- the **packed** fast form of :mod:`fdes_theory.packed` for float models: all
+  J + M automata of a modulator stepped at once on one packed layout, compiled
+  by numba (:mod:`fdes_theory._packed_kernel`) where it is installed and
+  ``FDES_NUMBA`` is not ``0``, in numpy calls otherwise. It covers every model
+  shape (it pads unequal sensor counts and event counts, and calls membership
+  functions other than PiecewiseLinear one by one); :func:`decide` takes it
+  for float input and runs the reference for anything else.
+
+The tests check the packed form against the reference bit for bit.
 """
 
 from __future__ import annotations
 
+import functools
+import inspect
 import math
-from dataclasses import dataclass, field, replace
+import warnings
+from dataclasses import KW_ONLY, dataclass, field, fields, replace
 
 import numpy as np
-import sympy
 
-from .algebra import fuzzy_or, max_product, max_product_form, unobservable
-from .automaton import controllability, normalize, observability, observable_events
+from . import packed
+from .algebra import max_product, max_product_form
+from .automaton import _one_minus_ratio, controllability, normalize, observable_events
 from .errors import (
     FDESTypeError,
+    FDESUnderflowError,
     FDESValueError,
     boolean,
+    choice,
     fuzzy_array,
     is_sequence,
     real_array,
     real_number,
     sequence,
 )
-from .membership import PiecewiseLinear, _memberships
+from .membership import _memberships
 from .membership import crisp as crisp_possibilities
 from .structure import _as_patterns, event_matrices
 
@@ -54,6 +69,7 @@ __all__ = [
     "Decision",
     "DecisionTree",
     "Modulator",
+    "ModulatorState",
     "SensorFDES",
     "arbitrate",
     "arbitration",
@@ -66,6 +82,10 @@ __all__ = [
     "operation_count",
     "weighted_action",
 ]
+
+CARRY = ("executed", "predicted")
+RESCALE = ("per_sensor", "per_behavior", "none")
+STEP1_TIES = ("lower", "higher")
 
 
 def _optional_matrix(m, name, n):
@@ -201,18 +221,79 @@ class Modulator:
         The DES coordinator of Remark 1: crisp memberships and crisp events.
     cooperate
         ``False`` is behaviour arbitration (Remark 2): only B̂ acts.
-    normalize
-        Rescale every state vector the modulator keeps to a largest component
-        of 1 after each cycle (:func:`~fdes_theory.automaton.normalize`). The
-        thesis is silent; without it the max-product multiplies possibilities
-        below 1 at every cycle and the F_i states decay to zero within a few
-        dozen cycles. β, O and the Arbiter's choice do not depend on the scale.
+    carry : {"executed", "predicted"}, keyword-only
+        Which F_i vector the next cycle starts from. ``"executed"``: the
+        Action-execution state ṡ̃_i, after the Arbiter's events (the default
+        for now). ``"predicted"``: the Prediction-stage ṡ_i (§7.3's lookup
+        table stores the output states ṡ_i(k − 1), and the notation list
+        indexes ṡ_i(k) by decision cycle). The F_ij always carry their
+        outputs ṡ_ij. O and C describe the Action-execution step either way.
+    rescale : {"per_sensor", "per_behavior", "none"}, keyword-only
+        How the state vectors are rescaled after each cycle; the thesis is
+        silent. Without rescaling the max-product multiplies possibilities
+        below 1 at every cycle, and F_i's events take their possibilities from
+        the already shrinking F_ij states, so the states decay and, within a
+        few dozen to a few hundred cycles, underflow.
+
+        - ``"per_sensor"`` (the default for now): every F_ij output ṡ_ij is
+          divided by its own largest component before eq. 4.13 combines them,
+          and every kept F_i state by its own (an all-zero vector stays zero).
+        - ``"per_behavior"``: all F_ij outputs of one behaviour are divided by
+          one common factor, their joint maximum, so that eq. 4.13 sees the
+          outputs in the same relative scales as the unrescaled algebra; the
+          kept F_i state by its own maximum.
+        - ``"none"``: the thesis's algebra literally. When a vector of a
+          behaviour (an output ṡ_ij, ṡ_i or ṡ̃_i) is non-zero but its largest
+          component falls below 2⁻⁵¹¹ (≈ 1.5·10⁻¹⁵⁴, where its squares in
+          eq. 4.9 and its products with another such number leave the normal
+          range of floats), :func:`decide` raises
+          :class:`~fdes_theory.errors.FDESUnderflowError` naming the
+          behaviour, rather than let it become zero silently. Use
+          ``"per_behavior"``, which equals ``"none"`` up to a positive factor
+          per automaton (exactly so in exact arithmetic, up to rounding in
+          floats), or exact (sympy) input, which never underflows. (A vector
+          could still jump to exactly zero in one cycle only if every term of
+          its max-product had a factor below 2⁻⁵¹¹: a possibility, a degree
+          of observability, or a component far below its vector's maximum.)
+
+        What does and does not depend on the scale: β (eq. 4.16), Step 1's
+        argmax and O (eq. 4.9) of an automaton are invariant to a positive
+        factor on that automaton's states, and so are the crisp events of
+        Remark 1. But the eq. 4.13 mean adds the F_ij outputs of one behaviour,
+        so rescaling each F_ij by its own factor (``"per_sensor"``) changes the
+        relative weights in γ_i, hence ṡ_i, the Arbiter's choice, ṡ̃_i and β;
+        ``"per_behavior"`` and ``"none"`` give the same γ_i up to one factor,
+        and the same choices. ``combine="max"`` is affected in the same way.
+        C (eq. 4.10) is not scale-invariant at all: it is computed on the
+        kept, rescaled state vectors (for F_i: ṡ̃_i rescaled as it would be
+        kept; for F_ij: the output before rescaling).
+    step1_ties : {"lower", "higher"}, keyword-only
+        Step 1 groups each behaviour by the state where its predicted vector
+        is largest; on an exact tie between states, ``"lower"`` (the default)
+        takes the lower state, ``"higher"`` the higher one.
+    normalize : bool, keyword-only, deprecated
+        The former flag: ``True`` is ``rescale="per_sensor"``, ``False`` is
+        ``rescale="none"`` (which now raises on underflow instead of letting
+        the states decay to zero silently). It warns, and is not a field:
+        ``Modulator.normalize`` reads ``rescale != "none"``, also warning.
 
     Notes
     -----
-    A modulator is immutable: it stacks the constant arrays of its F_ij and
-    F_i once, when it is built, for the fast path of :func:`decide` (so
+    A modulator is immutable: it packs the constant arrays of its F_ij and
+    F_i once, when it is built, for the packed form of :func:`decide` (so
     arrays changed in place afterwards are not seen; build a new one).
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> from fdes_theory.textbook import example_modulator
+    >>> mod = replace(example_modulator(), carry="predicted", rescale="per_behavior")
+    >>> mod.carry, mod.rescale, mod.step1_ties
+    ('predicted', 'per_behavior', 'lower')
+    >>> replace(mod, carry="kept")
+    Traceback (most recent call last):
+    ...
+    fdes_theory.errors.FDESValueError: carry: expected 'executed' or 'predicted', got 'kept'
     """
 
     behaviors: tuple
@@ -220,7 +301,10 @@ class Modulator:
     combine: str = "mean"
     crisp: bool = False
     cooperate: bool = True
-    normalize: bool = True
+    _: KW_ONLY
+    carry: str = "executed"
+    rescale: str = "per_sensor"
+    step1_ties: str = "lower"
 
     def __post_init__(self):
         bs = sequence(self.behaviors, "behaviors", "one or more Behavior",
@@ -233,20 +317,58 @@ class Modulator:
         prios = [b.priority for b in bs]
         if len(set(prios)) != len(prios):
             raise FDESValueError(f"behaviors: priorities must be distinct, got {prios}")
-        if self.combine not in ("mean", "max"):
-            raise FDESValueError(f"combine: expected 'mean' or 'max', got {self.combine!r}")
+        choice(self.combine, "combine", ("mean", "max"))
         boolean(self.crisp, "crisp")
         boolean(self.cooperate, "cooperate")
-        boolean(self.normalize, "normalize")
+        choice(self.carry, "carry", CARRY)
+        choice(self.rescale, "rescale", RESCALE)
+        choice(self.step1_ties, "step1_ties", STEP1_TIES)
         object.__setattr__(self, "behaviors", bs)
         object.__setattr__(self, "delta", _delta(self.delta, len(bs)))
-        stacked = _stack(bs)
-        object.__setattr__(self, "_stacked", stacked)  # not a field: no repr, no ==
-        object.__setattr__(self, "_layout", fastpath.layout(bs, stacked, self.delta))
+        object.__setattr__(self, "_layout", packed.layout(  # not a field: no repr, no ==
+            bs, self.delta, crisp=self.crisp, combine=self.combine, cooperate=self.cooperate,
+            carry=self.carry, rescale=self.rescale, step1_ties=self.step1_ties))
 
     @property
     def priorities(self) -> np.ndarray:
         return np.array([b.priority for b in self.behaviors])
+
+
+def _with_normalize(init):
+    """The dataclass's ``__init__``, also taking the deprecated ``normalize`` keyword (not a
+    field, so that ``dataclasses.replace`` never passes it back)."""
+
+    @functools.wraps(init)
+    def __init__(self, *args, normalize=None, **kwargs):
+        if normalize is not None:
+            boolean(normalize, "normalize")
+            mapped = "per_sensor" if normalize else "none"
+            rescale = kwargs.get("rescale", "per_sensor")
+            if rescale not in ("per_sensor", mapped):
+                raise FDESValueError(f"normalize: a deprecated alias of rescale, given "
+                                     f"normalize={normalize!r} with rescale={rescale!r}; "
+                                     f"give rescale alone")
+            warnings.warn(f"Modulator(normalize={normalize!r}) is deprecated: use "
+                          f"rescale={mapped!r}", DeprecationWarning, stacklevel=2)
+            kwargs["rescale"] = mapped
+        init(self, *args, **kwargs)
+
+    sig = inspect.signature(init)
+    __init__.__signature__ = sig.replace(parameters=[
+        *sig.parameters.values(),
+        inspect.Parameter("normalize", inspect.Parameter.KEYWORD_ONLY, default=None)])
+    return __init__
+
+
+def _normalize_flag(self) -> bool:
+    """Deprecated: ``rescale != "none"`` (see :class:`Modulator`)."""
+    warnings.warn("Modulator.normalize is deprecated: read Modulator.rescale",
+                  DeprecationWarning, stacklevel=2)
+    return self.rescale != "none"
+
+
+Modulator.__init__ = _with_normalize(Modulator.__init__)
+Modulator.normalize = property(_normalize_flag)
 
 
 def _delta(delta, m):
@@ -318,8 +440,24 @@ def initial_state(modulator: Modulator) -> ModulatorState:
     return ModulatorState(sensors, behaviors)
 
 
+def _in_order_sum(x, axis: int = -1):
+    """The sum along ``axis`` in index order, ((x₀ + x₁) + x₂) + …: numpy's own order for
+    up to seven terms, and the packed form's for any number (numpy adds eight or more
+    pairwise along a contiguous axis)."""
+    k = x.shape[axis]
+    if k <= 7:
+        return x.sum(axis=axis)
+    parts = np.moveaxis(x, axis, 0)
+    total = parts[0] + parts[1]
+    for part in parts[2:]:
+        total = total + part
+    return total
+
+
 def combine_outputs(outputs, how: str = "mean"):
     """γ_i from the F_ij outputs (eq. 4.13): element-wise mean (default) or max over j.
+
+    The mean adds the outputs in the order of j, then divides by J_i.
 
     Examples
     --------
@@ -328,7 +466,7 @@ def combine_outputs(outputs, how: str = "mean"):
     >>> combine_outputs(np.array([[0.09, 0.3, 0.42], [0.08, 0.72, 0.1]])).round(6)
     array([0.085, 0.51 , 0.26 ])
     """
-    return outputs.max(axis=-2) if how == "max" else outputs.sum(axis=-2) / outputs.shape[-2]
+    return outputs.max(axis=-2) if how == "max" else _in_order_sum(outputs, -2) / outputs.shape[-2]
 
 
 def deactivating_events(structure, predicted):
@@ -353,14 +491,15 @@ def deactivating_events(structure, predicted):
     return event_matrices(p, poss)
 
 
-def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True):
+def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True, step1_ties="lower"):
     """Steps 1–4 of the Arbiter: the winner B̂ and the mask of its cooperative behaviours.
 
     Step 1 puts each behaviour in the state where its predicted vector is
-    largest (ties: the lower state). Step 2 takes the highest such state,
-    Step 3 the highest-priority behaviour in it, Step 4 every behaviour whose
-    action angle lies within δ of the winner's (angles compared on the circle,
-    so 359° and 1° are 2° apart).
+    largest (an exact tie: the lower state, or with ``step1_ties="higher"``
+    the higher one). Step 2 takes the highest such state, Step 3 the
+    highest-priority behaviour in it, Step 4 every behaviour whose action angle
+    lies within δ of the winner's (angles compared on the circle, so 359° and
+    1° are 2° apart).
 
     Examples
     --------
@@ -370,6 +509,14 @@ def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True):
     >>> win, coop = arbitrate(s, [1, 2, 3], [25, 65, 60], 5)
     >>> int(win), coop.tolist()
     (1, [False, True, True])
+
+    A tie in Step 1: B₃'s prediction is as large in states 2 and 3.
+
+    >>> s[2] = [0.1, 0.72, 0.72]
+    >>> int(arbitrate(s, [1, 2, 3], [25, 65, 60], 5)[0])
+    1
+    >>> int(arbitrate(s, [1, 2, 3], [25, 65, 60], 5, step1_ties="higher")[0])
+    2
     """
     predicted = fuzzy_array(predicted, "predicted", ndim=2)
     m = predicted.shape[0]
@@ -378,12 +525,23 @@ def arbitrate(predicted, priorities, angles, delta=0.0, *, cooperate=True):
     if prios.shape != (m,) or len(set(prios.tolist())) != m:
         raise FDESValueError(f"priorities: expected {what}, got {np.asarray(priorities).tolist()}")
     return _arbitrate(predicted, prios, _angles(angles, m), _delta(delta, m),
-                      boolean(cooperate, "cooperate"))
+                      boolean(cooperate, "cooperate"),
+                      choice(step1_ties, "step1_ties", STEP1_TIES) == "higher")
 
 
-def _arbitrate(predicted, prios, angles, delta, cooperate):  # arbitrate() on checked input
+def _levels(predicted, higher: bool) -> list:
+    """Step 1: the state where each row of ``predicted`` is largest (ties: the lower
+    state, or the higher one)."""
+    if higher:
+        n = predicted.shape[-1]
+        return (n - 1 - predicted[..., ::-1].argmax(axis=-1)).tolist()
+    return predicted.argmax(axis=-1).tolist()
+
+
+def _arbitrate(predicted, prios, angles, delta, cooperate, higher=False):
+    """arbitrate() on checked input."""
     # A handful of behaviours: plain Python on short lists, with numpy's float arithmetic.
-    level = predicted.argmax(axis=-1).tolist()                         # Step 1
+    level = _levels(predicted, higher)                                 # Step 1
     top = max(level)                                                   # Step 2
     prio = prios.tolist()
     winner = max((i for i, k in enumerate(level) if k == top), key=prio.__getitem__)  # Step 3
@@ -400,9 +558,9 @@ def _arbitrate(predicted, prios, angles, delta, cooperate):  # arbitrate() on ch
 def defuzzify(state):
     """The modulating factor β (eq. 4.16): the centroid of the state on the levels 0…1.
 
-    ``β = Σ_n μ_n (n − 1)/(N − 1) / Σ_n μ_n``. An all-zero state gives β = 0
-    (no activity); with N = 1 the single state counts as full activity, so a
-    non-zero state gives β = 1.
+    ``β = Σ_n μ_n (n − 1)/(N − 1) / Σ_n μ_n``, both sums taken in the order of
+    n. An all-zero state gives β = 0 (no activity); with N = 1 the single
+    state counts as full activity, so a non-zero state gives β = 1.
 
     Examples
     --------
@@ -417,11 +575,11 @@ def defuzzify(state):
     """
     state = fuzzy_array(state, "state")
     n = state.shape[-1]
-    total = state.sum(axis=-1)
+    total = _in_order_sum(state)
     levels = np.ones(1) if n == 1 else np.arange(n) / (n - 1)
     if state.dtype == object:
         levels = np.array([_exact_level(k, n) for k in range(n)], dtype=object)
-    weighted = (state * levels).sum(axis=-1)
+    weighted = _in_order_sum(state * levels)
     if np.ndim(total) == 0:
         return weighted / total if total != 0 else 0 * total
     out = np.zeros_like(total)
@@ -488,11 +646,8 @@ class Decision:
     sensor_controllability: tuple | None = field(default=None)
 
 
-def _check_inputs(modulator, state, readings) -> bool:
-    """decide()'s modulator, state and readings (short lists: checked one by one).
-
-    Returns whether every reading is a float (the common case, checked quickly).
-    """
+def _check_inputs(modulator, state, readings) -> None:
+    """decide()'s modulator, state and readings (short lists: checked one by one)."""
     _check_modulator(modulator)
     bs = modulator.behaviors
     m, n = len(bs), bs[0].n_states
@@ -500,28 +655,28 @@ def _check_inputs(modulator, state, readings) -> bool:
         raise FDESTypeError(f"state: expected a ModulatorState (from initial_state or the "
                             f"previous Decision), got {type(state).__name__}")
     want = [(len(b.sensors), n) for b in bs]
-    got = [np.shape(s) for s in state.sensors]
+    got = [np.shape(s) for s in state.sensors] if is_sequence(state.sensors) else None
     if got != want or np.shape(state.behaviors) != (m, n):
         raise FDESValueError(f"state: expected the state of this modulator (sensor states of "
                              f"shapes {want}, behaviour states {(m, n)}), got {got} and "
                              f"{np.shape(state.behaviors)}")
+    for i, s in enumerate(state.sensors):
+        fuzzy_array(s, f"state.sensors[{i}]")
+    fuzzy_array(state.behaviors, "state.behaviors")
     if not (isinstance(readings, list | tuple) or is_sequence(readings)):
         raise FDESTypeError(f"readings: expected one list per behaviour ({m}), "
                             f"got {type(readings).__name__}")
     if len(readings) != m:
         raise FDESValueError(f"readings: expected one list per behaviour ({m}), "
                              f"got {len(readings)}")
-    floats = True
     for i, (b, z) in enumerate(zip(bs, readings, strict=True)):
         if _finite_floats(z, len(b.sensors)):
             continue  # the common case, checked without the general helpers
-        floats = False
         if not is_sequence(z) or len(z) != len(b.sensors) or any(map(is_sequence, z)):
             raise FDESValueError(f"readings[{i}]: expected {len(b.sensors)} readings for "
                                  f"{b.name!r}, got {z!r}")
         for j, v in enumerate(z):
             real_number(v, f"readings[{i}][{j}]", "a finite reading")
-    return floats
 
 
 def _finite_floats(z, k):
@@ -530,24 +685,10 @@ def _finite_floats(z, k):
             and all(isinstance(v, float) and math.isfinite(v) for v in z))
 
 
-def _sensor_step(sensor: SensorFDES, state, z, crisp: bool):
-    poss = _memberships(sensor.mfs, z)
-    if crisp:
-        poss = crisp_possibilities(poss)
-    events = event_matrices(sensor.structure, poss)
-    if sensor.degrees is not None:
-        events = observable_events(events, sensor.degrees)
-    per_event = max_product(state[None, :], events)
-    return per_event, per_event.max(axis=0)
 
 
-def _behavior_events(b: Behavior, gamma, crisp: bool):
-    if crisp:  # eq. 4.17: only the most possible event fires, with possibility 1
-        gamma = crisp_possibilities(gamma)
-    return event_matrices(b.structure, gamma)
-
-
-def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Decision:
+def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
+           form: str = "auto") -> Decision:
     """One decision cycle of the modulator (§4.4, Fig. 4.4).
 
     Parameters
@@ -560,10 +701,17 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     angles
         The heading ∠A_i of each behaviour's action, in degrees (Step 4);
         combine the actions with :func:`weighted_action` and ``Decision.beta``.
+    form : {"auto", "reference"}, keyword-only
+        ``"auto"`` runs float models, states and readings in the packed form
+        of :mod:`fdes_theory.packed` and everything else (exact input, input
+        that needs checking) in the reference cycle; ``"reference"`` always
+        runs the reference. Both give the same numbers.
 
-    Float models, states and readings take a batched fast path; exact (sympy)
-    input, and anything the fast path does not cover, the general one. Both
-    give the same numbers.
+    Raises
+    ------
+    FDESUnderflowError
+        With ``rescale="none"``, when a vector of a behaviour nears underflow
+        (see :class:`Modulator`).
 
     Examples
     --------
@@ -572,378 +720,204 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles) -> Dec
     >>> d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90])
     >>> d.winner, d.beta.round(3).tolist()
     (2, [0.489, 0.489, 0.502])
+    >>> r = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90], form="reference")
+    >>> bool((r.beta == d.beta).all())
+    True
     """
-    if isinstance(modulator, Modulator):
-        fast = fastpath.decide(modulator, state, readings, angles)
-        if fast is not None:
-            return fast
-    return _decide_checked(modulator, state, readings, angles)
+    if form == "auto":
+        lay = getattr(modulator, "_layout", None) if type(modulator) is Modulator else None
+        if lay is not None and type(state) is ModulatorState:
+            s = packed.pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"),
+                            check=False)
+            if s is not None:
+                raw = packed.cycle(lay, s, readings, angles)
+                if raw is not None:
+                    return _packed_decision(lay, raw)
+    elif form != "reference":
+        choice(form, "form", ("auto", "reference"))
+    _check_inputs(modulator, state, readings)
+    return _reference_cycle(modulator, state, readings,
+                            _angles(angles, len(modulator.behaviors)))
 
 
-def _decide_checked(modulator, state, readings, angles) -> Decision:
-    """:func:`decide` without the packed path: the full checks, then the batched path
-    (:func:`_decide_float`) or the general one. The benchmarks time it as the previous
-    fast path."""
-    floats = _check_inputs(modulator, state, readings)
-    angles = _angles(angles, len(modulator.behaviors))
-    states = _float_states(modulator, state, readings, floats)
-    if states is not None:
-        return _decide_float(modulator, states, readings, angles)
-    return _decide_general(modulator, state, readings, angles)
+# --- The reference cycle ------------------------------------------------------------------
 
 
-def _decide_general(modulator, state, readings, angles) -> Decision:
-    """:func:`decide` on checked input, behaviour by behaviour and sensor by sensor.
+def _sensor_step(sensor: SensorFDES, state, z, crisp: bool):
+    """F_ij on its reading: the per-event next states ṡ^e (E, N) and ṡ_ij (N,).
 
-    Works for every input, exact (sympy) as well as float; it is the
-    definition that :func:`_decide_float` batches.
+    f_ij^e(z_ij) (eq. 4.11; crisp under Remark 1), the events α_ij^e, weighted by
+    d_e when given (eq. 4.6–4.8), and the max-product step (eq. 4.4–4.5).
     """
-    new_sensors, outputs, gammas, predicted, per_event_f = [], [], [], [], []
-    sens_obs, sens_ctl = [], []
-    for b, s_ij, z in zip(modulator.behaviors, state.sensors, readings, strict=True):
-        steps = [_sensor_step(f, s, zj, modulator.crisp)
-                 for f, s, zj in zip(b.sensors, s_ij, z, strict=True)]
-        out = np.stack([nxt for _, nxt in steps])
-        if modulator.normalize:
-            out = normalize(out)
-        new_sensors.append(out)
+    poss = _memberships(sensor.mfs, z)
+    if crisp:
+        poss = crisp_possibilities(poss)
+    events = event_matrices(sensor.structure, poss)
+    if sensor.degrees is not None:
+        events = observable_events(events, sensor.degrees)
+    per_event = max_product(state[None, :], events)
+    return per_event, per_event.max(axis=0)
+
+
+def _behavior_events(b: Behavior, gamma, crisp: bool):
+    """The events α_i^e of F_i from γ_i (eq. 4.12); under Remark 1 only the most possible
+    event fires, with possibility 1 (eq. 4.17)."""
+    if crisp:
+        gamma = crisp_possibilities(gamma)
+    return event_matrices(b.structure, gamma)
+
+
+def _rescale_outputs(outputs, how: str):
+    """The F_ij outputs ṡ_ij (J_i, N) of one behaviour as F_i receives and keeps them
+    (``Modulator.rescale``): each by its own largest component, all by their joint
+    largest component, or as they are. Zero stays zero; exact stays exact."""
+    if how == "per_sensor":
+        return normalize(outputs)
+    if how == "per_behavior":
+        return normalize(outputs.reshape(1, -1)).reshape(outputs.shape)
+    return outputs
+
+
+def _observability(per_event, L):
+    """O of eq. 4.9 from the per-event next states (E, N), the sums taken in the order of
+    the events (as :func:`~fdes_theory.automaton.observability`, which lets numpy add)."""
+    num = _in_order_sum(max_product_form(per_event, L, per_event))
+    den = _in_order_sum(max_product_form(per_event, np.ones_like(L), per_event))
+    return _one_minus_ratio(num, den)
+
+
+def _check_underflow(modulator, outputs, predicted, executed):
+    """``rescale="none"``: raise if a vector of a behaviour is non-zero but below
+    :data:`fdes_theory.packed.UNDERFLOW` (exact input never underflows)."""
+    for i, b in enumerate(modulator.behaviors):
+        for what, x in (("an output ṡ_ij of its sensors", outputs[i]),
+                        ("its prediction ṡ_i", predicted[i]),
+                        ("its executed state ṡ̃_i", executed[i])):
+            if x.dtype == object:
+                continue
+            top = x.max(axis=-1)
+            if ((top > 0) & (top < packed.UNDERFLOW)).any():
+                raise FDESUnderflowError(
+                    f"rescale='none': behaviour {b.name!r} (behaviors[{i}]) has decayed to "
+                    f"{float(top[top > 0].min()):.3g} in {what}, below 2**-511, where the "
+                    f"thesis's unrescaled algebra underflows in floating point; use "
+                    f"rescale='per_behavior', which equals 'none' up to a positive factor per "
+                    f"automaton (the same beta, O and Arbiter's choices), or exact input")
+
+
+def _reference_cycle(modulator: Modulator, state, readings, angles) -> Decision:
+    """One decision cycle as §4.4 describes it, behaviour by behaviour, on checked input.
+
+    Works for every input, exact (sympy) as well as float; it defines :func:`decide`,
+    whose packed form (:mod:`fdes_theory.packed`) gives the same numbers.
+    """
+    mod, bs = modulator, modulator.behaviors
+
+    # 1. Prediction: the desired models of the FDESs estimate ṡ_i from Z_i (Fig. 4.4).
+    sensor_steps, outputs, gamma, own, predicted = [], [], [], [], []
+    for b, s_ij, z_i, s_i in zip(bs, state.sensors, readings, state.behaviors, strict=True):
+        steps = [_sensor_step(f, s, z, mod.crisp)                      # eq. 4.11, 4.8, 4.5
+                 for f, s, z in zip(b.sensors, s_ij, z_i, strict=True)]
+        out = _rescale_outputs(np.stack([nxt for _, nxt in steps]), mod.rescale)
+        g = combine_outputs(out, mod.combine)                          # eq. 4.13
+        events = _behavior_events(b, g, mod.crisp)                     # eq. 4.12 (4.17)
+        sensor_steps.append(steps)
         outputs.append(out)
-        sens_obs.append([None if f.L is None else observability(pe, f.L)
-                         for f, (pe, _) in zip(b.sensors, steps, strict=True)])
-        sens_ctl.append([None if f.W is None else controllability(s, nxt, f.W)
-                         for f, s, (_, nxt) in zip(b.sensors, s_ij, steps, strict=True)])
-        gammas.append(combine_outputs(out, modulator.combine))
-    gamma = np.stack(gammas)
-    for b, s_i, g in zip(modulator.behaviors, state.behaviors, gamma, strict=True):
-        predicted.append(max_product(s_i, _behavior_events(b, g, modulator.crisp)).max(axis=0))
-    predicted = np.stack(predicted)
-    winner, coop = _arbitrate(predicted, modulator.priorities, angles, modulator.delta,
-                              modulator.cooperate)
-    executed = []
-    for i, (b, s_i, g) in enumerate(zip(modulator.behaviors, state.behaviors, gamma,
-                                        strict=True)):
-        ev = (_behavior_events(b, g, modulator.crisp) if coop[i]
-              else deactivating_events(b.structure, predicted[i]))
-        pe = max_product(s_i[None, :], ev)
-        per_event_f.append(pe)
-        executed.append(pe.max(axis=0))
-    executed = np.stack(executed)
-    kept = normalize(executed) if modulator.normalize else executed
+        gamma.append(g)
+        own.append(events)
+        predicted.append(max_product(s_i, events).max(axis=0))         # ṡ_i (eq. 4.4–4.5)
+    gamma, predicted = np.stack(gamma), np.stack(predicted)
+
+    # 2. Control: the Arbiter. Steps 1–4 find B̂ and [B̂]; Step 5 keeps the events of
+    # [B̂] (Theorem 1) and gives the others deactivating events (eq. 4.14–4.15).
+    winner, coop = _arbitrate(predicted, mod.priorities, angles, mod.delta, mod.cooperate,
+                              mod.step1_ties == "higher")
+    chosen = [own[i] if coop[i] else deactivating_events(b.structure, predicted[i])
+              for i, b in enumerate(bs)]
+
+    # 3. Action execution: F_i steps on Σ̃_i from the same s_i; ṡ̃_i gives β_i (eq. 4.16).
+    per_event = [max_product(s_i[None, :], ev)
+                 for s_i, ev in zip(state.behaviors, chosen, strict=True)]
+    executed = np.stack([pe.max(axis=0) for pe in per_event])
     beta = defuzzify(executed)
-    if not modulator.cooperate:
+    if not mod.cooperate:                                              # Remark 2
         beta = np.where(np.arange(len(beta)) == winner, beta, 0 * beta)
-    bs = modulator.behaviors
+
+    # What the next cycle starts from (Modulator.carry, Modulator.rescale).
+    if mod.rescale == "none":
+        raw = [np.stack([nxt for _, nxt in steps]) for steps in sensor_steps]
+        _check_underflow(mod, raw, predicted, executed)
+        scaled = executed
+        kept = predicted if mod.carry == "predicted" else executed
+    else:
+        scaled = normalize(executed)
+        kept = normalize(predicted) if mod.carry == "predicted" else scaled
+
+    # O (eq. 4.9) of every F_ij on its step and of every F_i on its executed step; C
+    # (eq. 4.10) of every F_ij on its output before rescaling, of every F_i on ṡ̃_i
+    # rescaled as it would be kept.
+    sens_obs = tuple([None if f.L is None else _observability(pe, f.L)
+                      for f, (pe, _) in zip(b.sensors, steps, strict=True)]
+                     for b, steps in zip(bs, sensor_steps, strict=True))
+    sens_ctl = tuple([None if f.W is None else controllability(s, nxt, f.W)
+                      for f, s, (_, nxt) in zip(b.sensors, s_ij, steps, strict=True)]
+                     for b, s_ij, steps in zip(bs, state.sensors, sensor_steps, strict=True))
     obs = (None if any(b.L is None for b in bs) else
-           np.stack([observability(pe, b.L) for pe, b in zip(per_event_f, bs, strict=True)]))
+           np.stack([_observability(pe, b.L) for pe, b in zip(per_event, bs, strict=True)]))
     ctl = (None if any(b.W is None for b in bs) else
            np.stack([controllability(s, x, b.W)
-                     for s, x, b in zip(state.behaviors, kept, bs, strict=True)]))
-    return Decision(ModulatorState(tuple(new_sensors), kept), tuple(outputs), gamma,
-                    predicted, int(winner), coop, executed, beta, obs, ctl,
-                    tuple(sens_obs), tuple(sens_ctl))
+                     for s, x, b in zip(state.behaviors, scaled, bs, strict=True)]))
+    outputs = tuple(outputs)
+    return Decision(ModulatorState(outputs, kept), outputs, gamma, predicted, int(winner),
+                    coop, executed, beta, obs, ctl, sens_obs, sens_ctl)
 
 
-# --- The float fast path of decide() -------------------------------------------------------
-#
-# _decide_float() computes what _decide_general() computes, in a few dozen numpy calls
-# instead of several hundred: all F_ij of all behaviours step at once, as one stack of
-# J = Σ J_i automata, then all F_i at once, as a stack of M. What does not change between
-# cycles (patterns, d_e, L, W, the breakpoints of the membership functions) is stacked
-# once, when the Modulator is built (_stack). The results are the same numbers, not
-# merely close ones (up to the sign of a zero): the fast path does the same float
-# operations, and where it rearranges a formula (marked "exactly"), the rearranged form
-# rounds to the same value, for states and possibilities in [0, 1].
+# --- The packed form's results as a Decision ------------------------------------------------
 
 
-@dataclass(frozen=True)
-class _PiecewiseTable:
-    """Every membership function f_ij^e (all PiecewiseLinear) as a table of segments.
-
-    Arrays of shape (J, E, K + 1), K = the most breakpoints of any function. A
-    function with breakpoints x_0 … x_{k−1} has k + 1 segments: segment 0 before
-    x_0 and segment k after x_{k−1} are flat; segment s in between starts at
-    x_{s−1}. Unused segments start at +inf, so no reading falls in them.
-    """
-
-    edges: np.ndarray
-    """Where each segment starts: −inf, then x_0 … x_{k−1}."""
-    starts: np.ndarray
-    """The x each segment's line is measured from: x_0, then x_0 … x_{k−1}."""
-    heights: np.ndarray
-    """The value there: y_0, then y_0 … y_{k−1}."""
-    slopes: np.ndarray
-    """(y_s − y_{s−1}) / (x_s − x_{s−1}) in segment s (as np.interp computes it), 0 if flat."""
-    before: np.ndarray
-    """(J, E): the flat index of row (j, e)'s segment 0, minus 1, for take()."""
-
-
-@dataclass(frozen=True)
-class _Stacked:
-    """A float modulator's constant arrays, stacked for :func:`_decide_float`.
-
-    The J axis runs over every F_ij of every behaviour in order (F_11 … F_1J₁,
-    F_21 …); behaviour i's sensors are ``sensors[slices[i]]``. Every F_ij has
-    E = N events, like every F_i, so L and W stack all J + M automata: the
-    F_ij first, then the F_i. Patterns are stored as 0/1 floats.
-    """
-
-    sensors: tuple
-    """The F_ij, flat, in J order."""
-    slices: tuple
-    per_behavior: int | None
-    """J_i when every behaviour has as many sensors, else None."""
-    observed: np.ndarray
-    """(J, N, N, N): d_e·P_e, the structure P of each F_ij event times its degree of
-    observability d_e (1 where not given)."""
-    unobserved: np.ndarray | None
-    """(J, N, N, N): (1 − d_e)·I; None (and the next) when no F_ij has degrees."""
-    unobserved_paths: np.ndarray | None
-    """(J, N, N, N): (1 − d_e)·R_e, R_e where P_e's paths lead (unobservable(P_e) > 0)."""
-    memberships: _PiecewiseTable | None
-    """All f_ij^e, or None: then they are called one by one."""
-    behavior_patterns: np.ndarray
-    """(M, N, N, N): the structure of each F_i."""
-    L: np.ndarray | None
-    """(J + M, E, N, N): every L (once per event), zero where an automaton has none;
-    None if none has."""
-    W: np.ndarray | None
-    """(J + M, N, N): every W, zero where an automaton has none; None if none has."""
-    sensor_has_L: tuple
-    """J bools: which F_ij have an L (the observability of the others is None)."""
-    sensor_has_W: tuple
-    behaviors_have_L: bool
-    """Whether every F_i has an L (else Decision.observability is None)."""
-    behaviors_have_W: bool
-    priorities: np.ndarray
-    first_event: np.ndarray
-    """(N,) bool, True for event 1 only: the deactivating events (eq. 4.14–4.15)."""
-    levels: np.ndarray
-    """(N,): the activity level of each state, for β (eq. 4.16)."""
+def _packed_decision(lay: packed.Layout, raw: packed.Raw) -> Decision:
+    """The Decision of a packed cycle; its memory is views of the packed (N, A) array, so
+    the next cycle reads it without copying."""
+    n, m, per, counts = lay.n, lay.m, lay.per, lay.counts
+    j = m * per
+    new = raw.memory
+    views = new[:, :j].reshape(n, per, m).transpose(2, 1, 0)        # (M, per, N)
+    sensors = (tuple(views) if lay.equal_counts
+               else tuple(v[:k] for v, k in zip(views, counts, strict=True)))
+    memory = _new(ModulatorState, (sensors, new[:, j:].T))
+    memory.__dict__["_packed"] = (new, (n, m, per, counts))
+    o, c = raw.observability, raw.controllability
+    return _new(Decision, (
+        memory, sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,
+        raw.executed.T, raw.beta,
+        None if o is None or not lay.behaviors_have_L else o[j:],
+        None if c is None or not lay.behaviors_have_W else c[j:],
+        _nones(counts) if o is None else _per_behavior(list(o), lay.has_L, lay),
+        _nones(counts) if c is None else _per_behavior(list(c), lay.has_W, lay)))
 
 
-def _stack(behaviors) -> _Stacked | None:
-    """The constant arrays of a modulator, or None when :func:`_decide_float` does not apply.
-
-    It does not apply to exact models (sympy d_e, L or W) nor to models with
-    an F_ij whose number of events E differs from N (every model of the thesis
-    has E = N); both take :func:`_decide_general`.
-    """
-    sensors = tuple(f for b in behaviors for f in b.sensors)
-    automata = [*sensors, *behaviors]
-    if any(x is not None and x.dtype == object
-           for x in [*(f.degrees for f in sensors), *(g.L for g in automata),
-                     *(g.W for g in automata)]):
-        return None
-    n = behaviors[0].n_states
-    if any(f.structure.shape[0] != n for f in sensors):
-        return None
-    counts = [len(b.sensors) for b in behaviors]
-    ends = np.cumsum(counts).tolist()
-    patterns = np.stack([f.structure for f in sensors]).astype(float)
-    paths = (unobservable(patterns) > 0).astype(float)
-    degrees = np.stack([np.ones(n) if f.degrees is None else f.degrees for f in sensors])
-    d = degrees[..., None, None]
-    weighted = any(f.degrees is not None for f in sensors)
-    L = _stack_optional([g.L for g in automata])
-    return _Stacked(
-        sensors=sensors,
-        slices=tuple(slice(a, b) for a, b in zip([0, *ends], ends, strict=False)),
-        per_behavior=counts[0] if len(set(counts)) == 1 else None,
-        observed=d * patterns,
-        unobserved=(1 - d) * np.eye(n) if weighted else None,
-        unobserved_paths=(1 - d) * paths if weighted else None,
-        memberships=_piecewise_table(sensors),
-        behavior_patterns=np.stack([b.structure for b in behaviors]).astype(float),
-        L=None if L is None else np.repeat(L[:, None], n, axis=1),  # the same for every event
-        W=_stack_optional([g.W for g in automata]),
-        sensor_has_L=tuple(f.L is not None for f in sensors),
-        sensor_has_W=tuple(f.W is not None for f in sensors),
-        behaviors_have_L=all(b.L is not None for b in behaviors),
-        behaviors_have_W=all(b.W is not None for b in behaviors),
-        priorities=np.array([b.priority for b in behaviors]),
-        first_event=np.arange(n) == 0,
-        levels=np.ones(1) if n == 1 else np.arange(n) / (n - 1),  # as defuzzify()
-    )
+_FIELDS = {cls: tuple(f.name for f in fields(cls)) for cls in (Decision, ModulatorState)}
 
 
-def _stack_optional(matrices):
-    """Stack N×N matrices, zeros for the missing (None) ones; None if all are missing."""
-    present = [m for m in matrices if m is not None]
-    if not present:
-        return None
-    zero = np.zeros_like(present[0])
-    return np.stack([zero if m is None else m for m in matrices])
+def _new(cls, values):
+    """``cls(*values)`` for these frozen dataclasses (no __post_init__), without the
+    per-field ``object.__setattr__`` of a frozen dataclass's __init__."""
+    obj = object.__new__(cls)
+    obj.__dict__.update(zip(_FIELDS[cls], values, strict=True))
+    return obj
 
 
-def _piecewise_table(sensors) -> _PiecewiseTable | None:
-    """The membership functions of all F_ij as one table, or None.
-
-    None unless every function is a PiecewiseLinear whose segments have finite
-    slopes (breakpoints less than ~1e-308 apart do not): the functions are then
-    called one by one.
-    """
-    mfs = [f.mfs for f in sensors]
-    if not all(type(mf) is PiecewiseLinear for row in mfs for mf in row):
-        return None
-    # the breakpoints as PiecewiseLinear.__call__ converts them for np.interp
-    points = [[(np.asarray(mf.xs, float), np.asarray(mf.ys, float)) for mf in row]
-              for row in mfs]
-    shape = (len(mfs), len(mfs[0]), 1 + max(len(x) for row in points for x, _ in row))
-    edges, starts = np.full(shape, np.inf), np.zeros(shape)
-    heights, slopes = np.zeros(shape), np.zeros(shape)
-    with np.errstate(over="ignore"):
-        for j, row in enumerate(points):
-            for e, (x, y) in enumerate(row):
-                k = len(x)
-                edges[j, e, :k + 1] = -np.inf, *x
-                starts[j, e, :k + 1] = x[0], *x
-                heights[j, e, :k + 1] = y[0], *y
-                slopes[j, e, 1:k] = (y[1:] - y[:-1]) / (x[1:] - x[:-1])
-    if not np.isfinite(slopes).all():
-        return None
-    before = np.arange(shape[0] * shape[1]).reshape(shape[:2]) * shape[2] - 1
-    return _PiecewiseTable(edges, starts, heights, slopes, before)
+def _nones(counts):
+    return tuple([None] * k for k in counts)
 
 
-def _interp(table: _PiecewiseTable, z):
-    """f_ij^e(z_j) for every sensor j and event e: ``np.interp`` on each row of ``table``.
-
-    In segment s a reading takes ``slopes[s] · (z − starts[s]) + heights[s]``,
-    np.interp's arithmetic: the line between two breakpoints, their value on
-    a breakpoint, and the end value beyond the ends (where the slope is 0; a
-    reading so far out that z − x overflows gives NaN, see the caller).
-    """
-    z = z[:, None]                                                     # (J, 1)
-    at = table.before + (table.edges <= z[..., None]).sum(axis=-1)     # (J, E): the segments
-    slope, start, height = (table.slopes.take(at), table.starts.take(at),
-                            table.heights.take(at))
-    return slope * (z - start) + height
-
-
-def _float_states(modulator, state, readings, floats=False):
-    """The states of all F_ij and F_i, stacked (J + M, N), if :func:`_decide_float` applies.
-
-    It applies to a float model (see :func:`_stack`), float states in [0, 1]
-    (as :func:`initial_state` and :func:`decide` make them) and readings that
-    are not sympy numbers (``floats``: all are known to be floats). Otherwise
-    this returns None and :func:`_decide_general` runs, which also handles
-    states out of range as it always did.
-    """
-    if (getattr(modulator, "_stacked", None) is None
-            or not (_is_float(state.behaviors) and all(map(_is_float, state.sensors)))
-            or (not floats and any(isinstance(v, sympy.Basic) for z in readings for v in z))):
-        return None
-    states = np.concatenate([*state.sensors, state.behaviors])
-    return states if 0 <= states.min() and states.max() <= 1 else None  # NaN fails too
-
-
-def _is_float(a):
-    return isinstance(a, np.ndarray) and a.dtype == np.float64
-
-
-def _sensor_possibilities(stacked: _Stacked, readings):
-    """(J, E): f_ij^e(z_ij) of eq. 4.11 for every F_ij, checked as event_matrices() does."""
-    z = [v for zi in readings for v in zi]
-    if stacked.memberships is not None:
-        poss = _interp(stacked.memberships, np.array(z, dtype=float))
-        if 0 <= poss.min() and poss.max() <= 1:  # NaN fails, as may rounding by a hair
-            return poss
-    # one by one, as _decide_general() does: this also reports values out of [0, 1]
-    return np.stack([fuzzy_array(_memberships(f.mfs, zj), "possibilities", ndim=1)
-                     for f, zj in zip(stacked.sensors, z, strict=True)])
-
-
-def _ratio(num, den):
-    """num / den (broadcast), 0 where den = 0, for den ≥ 0: the zero-safe divisions of
-    normalize(), defuzzify() and observability(), with the same numbers."""
-    if den.all():
-        return num / den
-    return np.divide(num, den, out=np.zeros_like(num), where=den != 0)
-
-
-def _normalize(states):
-    """:func:`~fdes_theory.automaton.normalize` of float states ≥ 0: the same numbers."""
-    return _ratio(states, states.max(axis=-1, keepdims=True))
-
-
-def _sensor_events(stacked: _Stacked, poss):
-    """(J, E, N, N): the events of every F_ij (eq. 4.11–4.12), observability-weighted (eq. 4.8).
-
-    An event with possibility c and pattern P is α = c·P. Its max-min powers
-    only ever pick c or 0, so its unobservable form (eq. 4.6) is ᾱ = I ∪ c·R,
-    with R where P's paths lead, and eq. 4.8's d·α ∪ (1 − d)·ᾱ is
-    c·(d·P) ∪ (1 − d)·I ∪ c·((1 − d)·R): observable_events() with ᾱ in closed
-    form and the constant factors multiplied once, exactly (P and R are 0 or 1).
-    """
-    c = poss[..., None, None]
-    if stacked.unobserved is None:
-        return c * stacked.observed
-    return fuzzy_or(c * stacked.observed, stacked.unobserved, c * stacked.unobserved_paths)
-
-
-def _decide_float(modulator: Modulator, states, readings, angles) -> Decision:
-    """:func:`decide` on checked float input: :func:`_decide_general` batched.
-
-    ``states`` stacks the states of all F_ij and then all F_i (from
-    :func:`_float_states`). Shapes: J sensor FDESs F_ij in all (behaviour by
-    behaviour), M behaviours F_i, N states and N events each.
-    """
-    c: _Stacked = modulator._stacked
-    crisp = crisp_possibilities if modulator.crisp else (lambda p: p)
-    j, m, n = len(c.sensors), len(c.slices), states.shape[1]
-
-    # 1. Prediction. Every F_ij steps on the events of its reading (eq. 4.11, 4.8, 4.4);
-    # the same max-product takes every F_i through its patterns P: its events are
-    # possibilities times P, and s ∘ (c·P) = c·(s ∘ P) exactly, so s_i ∘ P serves both
-    # its prediction and its execution.
-    events = _sensor_events(c, crisp(_sensor_possibilities(c, readings)))  # (J, N, N, N)
-    steps = max_product(states[:, None, :], np.concatenate([events, c.behavior_patterns]))
-    per_event_ij, reach_i = steps[:j], steps[j:]                       # (J, N, N), (M, N, N)
-    next_ij = per_event_ij.max(axis=1)                                 # (J, N), eq. 4.5
-    outputs = _normalize(next_ij) if modulator.normalize else next_ij
-    # ... their outputs combine into the events of F_i (eq. 4.13; the same sums either way) ...
-    if c.per_behavior is not None:
-        gamma = combine_outputs(outputs.reshape(m, c.per_behavior, n), modulator.combine)
-    else:
-        gamma = np.stack([combine_outputs(outputs[sl], modulator.combine) for sl in c.slices])
-    # ... and every F_i predicts its next state.
-    own = crisp(gamma)                                                 # (M, N), eq. 4.17
-    predicted = (own[:, :, None] * reach_i).max(axis=1)                # (M, N)
-
-    # 2. Control: the Arbiter; the F_i outside [B̂] get deactivating events (eq. 4.14–4.15).
-    winner, coop = _arbitrate(predicted, c.priorities, angles, modulator.delta,
-                              modulator.cooperate)
-    deactivating = np.where(c.first_event, predicted.max(axis=1, keepdims=True),
-                            predicted.min(axis=1, keepdims=True))
-    chosen = np.where(coop[:, None], own, deactivating)                # (M, N)
-
-    # 3. Action execution.
-    per_event_i = chosen[:, :, None] * reach_i                         # (M, N, N)
-    executed = per_event_i.max(axis=1)                                 # (M, N)
-    kept = _normalize(executed) if modulator.normalize else executed
-    beta = _ratio((executed * c.levels).sum(axis=-1), executed.sum(axis=-1))  # eq. 4.16
-    if not modulator.cooperate:
-        beta = np.where(np.arange(m) == winner, beta, 0 * beta)
-
-    # Observability and controllability (eq. 4.9, 4.10) of all J + M automata at once:
-    # every F_ij on its step, every F_i on its executed step.
-    obs_ij, ctl_ij, obs, ctl = [None] * j, [None] * j, None, None
-    if c.L is not None:
-        x = np.concatenate([per_event_ij, per_event_i])                # (J + M, N, N)
-        num = max_product_form(x, c.L, x).sum(axis=-1)                 # Σ_e x∘L∘xᵀ
-        den = np.square(x.max(axis=-1)).sum(axis=-1)                   # Σ_e x∘1∘xᵀ, exactly
-        o = 1 - _ratio(num, den)                                       # O = 1 where den = 0
-        obs_ij = [v if has else None for v, has in zip(o[:j], c.sensor_has_L, strict=True)]
-        obs = o[j:] if c.behaviors_have_L else None
-    if c.W is not None:
-        x = 1 - max_product_form(states, c.W, np.concatenate([next_ij, kept]))
-        ctl_ij = [v if has else None for v, has in zip(x[:j], c.sensor_has_W, strict=True)]
-        ctl = x[j:] if c.behaviors_have_W else None
-
-    sensors = tuple(outputs[sl] for sl in c.slices)
-    return Decision(ModulatorState(sensors, kept), sensors, gamma, predicted, int(winner),
-                    coop, executed, beta, obs, ctl,
-                    tuple(obs_ij[sl] for sl in c.slices), tuple(ctl_ij[sl] for sl in c.slices))
+def _per_behavior(values, has, lay: packed.Layout):
+    """The sensors' ``values`` (sensor-major columns) per behaviour, None where the
+    automaton has no L (or W)."""
+    if has is True:
+        return lay.by_behavior(values)
+    return tuple([values[c] if h else None for c, h in zip(cols, flags, strict=True)]
+                 for cols, flags in zip(lay.sensor_columns, has, strict=True))
 
 
 def operation_count(modulator: Modulator, *, formula: bool = False) -> int:
@@ -1016,6 +990,3 @@ class DecisionTree:
                 return (self.name, *sub[0]), sub[1]
             return (self.name, label), child
         return None
-
-
-from . import fastpath  # noqa: E402  (it builds on the classes above)

@@ -8,7 +8,11 @@ value of the right type but the wrong shape or range :class:`FDESValueError`.
 - :func:`fuzzy_array`: possibilities in [0, 1] (states, events, L, W, ...);
 - :func:`real_array`, :func:`real_number`: finite real numbers (readings, angles);
 - :func:`count`, :func:`boolean`, :func:`sequence`: whole numbers, flags, and
-  non-empty lists of objects such as membership functions or behaviours.
+  non-empty lists of objects such as membership functions or behaviours;
+- :func:`choice`: one of a few named options (a modulator's ``rescale``, ...).
+
+:class:`FDESUnderflowError` is not about input: the thesis's unrescaled algebra
+(``Modulator(rescale="none")``) has left the range of floating point.
 """
 
 from __future__ import annotations
@@ -24,8 +28,10 @@ import sympy
 __all__ = [
     "FDESError",
     "FDESTypeError",
+    "FDESUnderflowError",
     "FDESValueError",
     "boolean",
+    "choice",
     "count",
     "exact",
     "fuzzy_array",
@@ -51,6 +57,15 @@ class FDESValueError(FDESError, ValueError):
 
 class FDESTypeError(FDESError, TypeError):
     """A value has the wrong type (a string where numbers were expected, ...)."""
+
+
+class FDESUnderflowError(FDESError, ArithmeticError):
+    """Numbers of an FDES computation decayed to where floating point loses them.
+
+    Raised by a modulator with ``rescale="none"`` (the thesis's algebra taken
+    literally), whose state vectors shrink at every cycle; the message names
+    the behaviour.
+    """
 
 
 def is_exact(x) -> bool:
@@ -310,6 +325,25 @@ def boolean(value, name: str) -> bool:
     if not isinstance(value, bool | np.bool_):
         raise FDESTypeError(f"{name}: expected True or False, got {value!r}")
     return bool(value)
+
+
+def choice(value, name: str, options: tuple) -> str:
+    """``value`` if it is one of the strings ``options``, or raise naming ``name``.
+
+    Examples
+    --------
+    >>> choice("max", "combine", ("mean", "max"))
+    'max'
+    >>> choice("min", "combine", ("mean", "max"))
+    Traceback (most recent call last):
+    ...
+    fdes_theory.errors.FDESValueError: combine: expected 'mean' or 'max', got 'min'
+    """
+    if isinstance(value, str) and value in options:
+        return value
+    *head, last = [repr(o) for o in options]
+    want = f"{', '.join(head)} or {last}" if head else last
+    raise FDESValueError(f"{name}: expected {want}, got {value!r}")
 
 
 def is_sequence(value) -> bool:

@@ -27,10 +27,11 @@ import networkx as nx
 import numpy as np
 
 from .algebra import unobservable
-from .automaton import _check_model, normalize
+from .automaton import _check_model
 from .behavior import (
     Decision,
     _behavior_events,
+    _rescale_outputs,
     combine_outputs,
     deactivating_events,
     decide,
@@ -81,6 +82,14 @@ class Term:
 def _argmax(values):
     """Index of the first largest entry of a flat list (works for sympy numbers too)."""
     return max(range(len(values)), key=values.__getitem__)
+
+
+def _level(values, modulator) -> int:
+    """Step 1's state of a prediction: its first largest entry, or its last under
+    ``step1_ties="higher"``."""
+    if modulator.step1_ties == "higher":
+        return len(values) - 1 - _argmax(values[::-1])
+    return _argmax(values)
 
 
 def explain_next_state(state, events, degrees=None) -> tuple:
@@ -170,7 +179,7 @@ class SensorExplanation:
     terms: tuple
     """The maximising term of each component of F_ij's next state (eq. 4.8)."""
     output: np.ndarray
-    """ṡ_ij as F_i receives it (normalised when the modulator normalises)."""
+    """ṡ_ij as F_i receives it (rescaled as ``Modulator.rescale`` says)."""
 
 
 @dataclass(frozen=True)
@@ -188,7 +197,7 @@ class BehaviorExplanation:
     predicted: np.ndarray
     predicted_terms: tuple
     level: int
-    """Step 1: the state where ṡ_i is largest (ties: the lower state)."""
+    """Step 1: the state where ṡ_i is largest (ties: as ``Modulator.step1_ties``)."""
     cooperative: bool
     """In [B̂] (Step 4): it keeps its own events (Theorem 1)."""
     angle_gap_deg: float
@@ -294,9 +303,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
                            dtype=s.dtype if s.dtype == object else float)
             sensors.append((z, poss, terms))
             nexts.append(nxt)
-        out = np.stack(nexts)
-        if modulator.normalize:
-            out = normalize(out)
+        out = _rescale_outputs(np.stack(nexts), modulator.rescale)
         gamma = combine_outputs(out, modulator.combine)
         source = tuple(_argmax(out[:, e].tolist()) for e in range(out.shape[1]))
         own = _behavior_events(b, gamma, crisp)
@@ -315,7 +322,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
             b.name, b.priority,
             tuple(SensorExplanation(z, p, t, o)
                   for (z, p, t), o in zip(sensors, out, strict=True)),
-            gamma, source, predicted, p_terms, _argmax(predicted.tolist()), coop,
+            gamma, source, predicted, p_terms, _level(predicted.tolist(), modulator), coop,
             float(_angle_gap(angles[i], angles[d.winner])), executed, x_terms, beta))
     levels = [b.level for b in behaviors]
     top = max(levels)

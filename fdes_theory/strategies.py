@@ -140,33 +140,101 @@ def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = Fa
 
 @st.composite
 def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors: int = 3,
-               crisp: bool = False, cooperate: bool = True):
+               crisp: bool = False, cooperate: bool = True, min_states: int = 2,
+               options: bool = False, gaps: bool = False, zero_states: bool = False,
+               sensor_events: bool = False, sensor_measures: bool = False):
     """Behaviour modulators (§4.4) over reach structures, with partition MFs on [0, 1].
 
     Each F_ij uses the N triangles of :func:`~fdes_theory.membership.partition`,
     in increasing or reversed order (higher readings raise or lower the
-    activity, as in §5.3), random d_e, and random initial states.
-    """
-    from .behavior import Behavior, Modulator, SensorFDES
-    from .membership import partition
+    activity, as in §5.3), random d_e, and random initial states. Each
+    behaviour draws its own number of sensors J_i (1 … ``max_sensors``).
 
-    n = draw(st.integers(2, max_states))
+    The keywords widen what is drawn (all off by default):
+
+    - ``min_states``: the fewest states N (1 is allowed: one state, one event);
+    - ``options``: the modulator's options drawn too: ``combine``, ``carry``,
+      ``rescale`` and ``step1_ties`` (see :class:`~fdes_theory.behavior.Modulator`);
+    - ``gaps``: some F_ij get membership functions with gaps, readings where
+      every possibility is 0;
+    - ``zero_states``: some initial states are all zero;
+    - ``sensor_events``: some F_ij have a number of events E ≠ N (arbitrary
+      structures with 1 … N + 2 events);
+    - ``sensor_measures``: each F_ij may get its own L and W (as in Chapter 5).
+
+    Examples
+    --------
+    >>> from hypothesis import given, settings
+    >>> from fdes_theory import strategies as fst
+    >>> from fdes_theory.behavior import decide, initial_state
+    >>> @settings(max_examples=10, deadline=None)
+    ... @given(fst.modulators(options=True, gaps=True, min_states=1), st.data())
+    ... def test_beta_is_in_0_1(mod, data):
+    ...     z, angles = data.draw(fst.readings(mod))
+    ...     d = decide(mod, initial_state(mod), z, angles)
+    ...     assert ((0 <= d.beta) & (d.beta <= 1)).all()
+    >>> test_beta_is_in_0_1()
+    """
+    from .behavior import CARRY, RESCALE, STEP1_TIES, Behavior, Modulator, SensorFDES
+
+    n = draw(st.integers(min_states, max_states))
     m = draw(st.integers(1, max_behaviors))
     rule = st.builds(reach_structure, st.just(n), down=st.integers(1, n), up=st.integers(1, n))
-    mfs = partition(0.0, 1.0, n)
+
+    def state():
+        if zero_states and draw(st.integers(0, 3)) == 0:
+            return np.zeros(n)
+        return draw(fuzzy_arrays((n,)))
+
     behaviors = []
     for i in range(m):
         sensors = []
         for _ in range(draw(st.integers(1, max_sensors))):
+            g = draw(rule)
+            e = n
+            if sensor_events and draw(st.booleans()):
+                e = draw(st.integers(1, n + 2))
+                g = draw(structures(n_states=n, n_events=e))
+            mfs = _gapped(e) if gaps and draw(st.booleans()) else _covering(e)
             order = mfs if draw(st.booleans()) else mfs[::-1]
-            sensors.append(SensorFDES(draw(rule), order, draw(fuzzy_arrays((n,))),
-                                      degrees=draw(fuzzy_arrays((n,)))))
+            L = W = None
+            if sensor_measures:
+                L = draw(inconsistency_matrices(n)) if draw(st.booleans()) else None
+                W = draw(hnp.arrays(bool, (n, n))).astype(float) if draw(st.booleans()) else None
+            sensors.append(SensorFDES(g, order, state(), degrees=draw(fuzzy_arrays((e,))),
+                                      L=L, W=W))
         g = draw(rule)
-        behaviors.append(Behavior(f"B{i + 1}", i + 1, tuple(sensors), g,
-                                  draw(fuzzy_arrays((n,))), L=draw(inconsistency_matrices(n)),
+        behaviors.append(Behavior(f"B{i + 1}", i + 1, tuple(sensors), g, state(),
+                                  L=draw(inconsistency_matrices(n)),
                                   W=undesired_transitions(g)))
     delta = draw(st.floats(0, 180))
-    return Modulator(tuple(behaviors), delta=delta, crisp=crisp, cooperate=cooperate)
+    extra = {}
+    if options:
+        extra = {"combine": draw(st.sampled_from(["mean", "max"])),
+                 "carry": draw(st.sampled_from(CARRY)),
+                 "rescale": draw(st.sampled_from(RESCALE)),
+                 "step1_ties": draw(st.sampled_from(STEP1_TIES))}
+    return Modulator(tuple(behaviors), delta=delta, crisp=crisp, cooperate=cooperate, **extra)
+
+
+def _covering(e):
+    """e membership functions covering [0, 1] (a partition; one shoulder if e = 1)."""
+    from .membership import partition, triangle
+
+    return (triangle(0.0, 0.0, 1.0),) if e == 1 else partition(0.0, 1.0, e)
+
+
+def _gapped(e):
+    """e narrow triangles on [0, 1] with gaps between them (shoulders at the ends)."""
+    from .membership import triangle
+
+    if e == 1:
+        return (triangle(0.25, 0.5, 0.75),)
+    step = 1.0 / (e - 1)
+    peaks = [k * step for k in range(e)]
+    half = 0.3 * step
+    return tuple(triangle(p if k == 0 else p - half, p, p if k == e - 1 else p + half)
+                 for k, p in enumerate(peaks))
 
 
 def readings(modulator, *, lo: float = 0.0, hi: float = 1.0):

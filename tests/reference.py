@@ -85,10 +85,13 @@ def decide(mod, state, readings, angles):
                        for a in range(n)] for e in range(len(poss))]
             d = None if f.degrees is None else list(f.degrees)
             out = step(list(s), events, d)[0]
-            if mod.normalize:  # largest possibility rescaled to 1 (zero stays zero)
+            if mod.rescale == "per_sensor":  # largest possibility rescaled to 1 (zero stays 0)
                 top = max(out)
                 out = [v / top for v in out] if top > 0 else out
             outs.append(out)
+        if mod.rescale == "per_behavior":    # one factor for all: their joint largest
+            top = max(v for o in outs for v in o)
+            outs = [[v / top for v in o] if top > 0 else o for o in outs]
         sensor_states.append(outs)
         if mod.combine == "mean":
             gammas.append([sum(o[k] for o in outs) / len(outs) for k in range(n)])
@@ -104,7 +107,8 @@ def decide(mod, state, readings, angles):
 
     predicted = [step(list(s), events_of(b, g))[0]
                  for b, s, g in zip(mod.behaviors, state.behaviors, gammas)]
-    level = [max(range(n), key=lambda k: (p[k], -k)) for p in predicted]  # Step 1
+    ties = -1 if mod.step1_ties == "lower" else 1
+    level = [max(range(n), key=lambda k: (p[k], ties * k)) for p in predicted]  # Step 1
     top = max(level)                                                       # Step 2
     winner = max((i for i in range(m) if level[i] == top),
                  key=lambda i: mod.behaviors[i].priority)                  # Step 3
@@ -124,5 +128,8 @@ def decide(mod, state, readings, angles):
         executed.append(step(list(s), ev)[0])
     beta = [defuzzify(x) if (mod.cooperate or i == winner) else 0
             for i, x in enumerate(executed)]
+    carried = predicted if mod.carry == "predicted" else executed
+    if mod.rescale != "none":
+        carried = [[v / max(x) for v in x] if max(x) > 0 else x for x in carried]
     return dict(sensors=sensor_states, gamma=gammas, predicted=predicted, winner=winner,
-                cooperative=coop, executed=executed, beta=beta)
+                cooperative=coop, executed=executed, beta=beta, carried=carried)

@@ -1,6 +1,7 @@
 """The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
 
 import numpy as np
+import pytest
 import reference as ref
 import sympy
 from hypothesis import assume, given
@@ -8,9 +9,9 @@ from hypothesis import strategies as st
 
 from fdes_theory import strategies as fst
 from fdes_theory.behavior import (
+    CARRY,
     Behavior,
     Modulator,
-    ModulatorState,
     SensorFDES,
     arbitration,
     decide,
@@ -18,6 +19,7 @@ from fdes_theory.behavior import (
     initial_state,
     operation_count,
 )
+from fdes_theory.errors import FDESUnderflowError, FDESValueError
 from fdes_theory.membership import partition
 from fdes_theory.structure import reach_structure, undesired_transitions
 
@@ -38,13 +40,20 @@ def run(mod, data, cycles):
         yield d, z, angles
 
 
-@given(fst.modulators(), st.data(), st.sampled_from(["fdes", "des", "arbitration"]))
+@given(fst.modulators(options=True, min_states=1), st.data(),
+       st.sampled_from(["fdes", "des", "arbitration"]))
 def test_decide_matches_the_loop_model(mod, data, kind):
+    # Every option of the modulator (combine, carry, rescale, step1_ties) against the
+    # plain-Python loops of tests/reference.py.
     mod = {"fdes": mod, "des": des(mod), "arbitration": arbitration(mod)}[kind]
     state = initial_state(mod)
     for _ in range(3):
         z, angles = data.draw(fst.readings(mod))
-        d = decide(mod, state, z, angles)
+        try:
+            d = decide(mod, state, z, angles)
+        except FDESUnderflowError:         # rescale="none" on drawn states near 2**-511
+            assert mod.rescale == "none"
+            return
         r = ref.decide(mod, state, z, angles)
         assert d.winner == r["winner"]
         assert d.cooperative.tolist() == r["cooperative"]
@@ -52,6 +61,8 @@ def test_decide_matches_the_loop_model(mod, data, kind):
         assert np.allclose(d.predicted, r["predicted"], atol=1e-12)
         assert np.allclose(d.executed, r["executed"], atol=1e-12)
         assert np.allclose(d.beta, r["beta"], atol=1e-12)
+        assert np.allclose(d.state.behaviors, r["carried"], atol=1e-12)
+        assert all(np.allclose(a, b, atol=1e-12) for a, b in zip(d.state.sensors, r["sensors"]))
         state = d.state
 
 
@@ -180,19 +191,23 @@ def test_mean_and_max_combination_differ_as_eq_4_13_says():
     assert (top >= mean).all() and (top > mean).any()
 
 
-def test_without_normalisation_the_states_decay_to_zero():
-    # Why Modulator(normalize=True) is the default (a choice the thesis leaves open): the
+def test_without_rescaling_the_states_decay_until_the_cycle_raises():
+    # Why Modulator(rescale="none") is not the default (a choice the thesis leaves open): the
     # max-product multiplies possibilities below 1 every cycle, and F_i's events take their
-    # possibilities from the already shrinking F_ij states, so the decay compounds.
+    # possibilities from the already shrinking F_ij states, so the decay compounds until the
+    # numbers leave floating point; the cycle says so instead of returning zeros.
     from dataclasses import replace
 
     from fdes_theory.textbook import example_modulator
 
-    raw = replace(example_modulator(), normalize=False)
-    state = initial_state(raw)
-    for _ in range(60):
-        state = decide(raw, state, [[0.3, 0.7]] * 3, [0, 10, 90]).state
-    assert state.behaviors.max() < 1e-30
+    raw = replace(example_modulator(), rescale="none")
+    state, tops = initial_state(raw), []
+    with pytest.raises(FDESUnderflowError, match=r"^rescale='none': behaviour 'B\d'.*"
+                                                 r"use rescale='per_behavior'"):
+        for _ in range(60):
+            state = decide(raw, state, [[0.3, 0.7]] * 3, [0, 10, 90]).state
+            tops.append(state.behaviors.max())
+    assert len(tops) > 3 and tops[-1] < 1e-8 * tops[0] and (np.diff(tops) < 0).all()
 
 
 @given(fst.modulators(), st.data())
@@ -203,39 +218,98 @@ def test_normalised_states_keep_a_fully_possible_state(mod, data):
             assert ((top == 0) | np.isclose(top, 1)).all()
 
 
-def numbers(x):
-    """Every number in a Decision field, flat, None as NaN (fields hold arrays, tuples, None)."""
-    if x is None:
-        return [np.nan]
-    if isinstance(x, ModulatorState):
-        return numbers((x.sensors, x.behaviors))
-    if isinstance(x, tuple | list):
-        return [v for item in x for v in numbers(item)]
-    return np.asarray(x, dtype=float).ravel().tolist()
+@given(fst.modulators(), st.data())
+def test_per_behavior_rescaling_keeps_the_joint_maximum_of_each_behaviour(mod, data):
+    # rescale="per_behavior": one factor for all F_ij outputs of a behaviour, their joint
+    # maximum, so their ratios are those of the unrescaled outputs; F_i by its own maximum.
+    from dataclasses import replace
 
-
-@given(fst.modulators(), st.data(), st.sampled_from(["fdes", "des", "arbitration"]),
-       st.sampled_from(["mean", "max"]), st.booleans())
-def test_float_fast_path_gives_the_same_numbers_as_the_general_path(mod, data, kind, combine,
-                                                                     norm):
-    # decide() sends float input through a batched fast path; the behaviour-by-behaviour
-    # general path (the one exact input takes) defines it: every number must be identical.
-    from dataclasses import fields, replace
-
-    from fdes_theory.behavior import Decision, _angles, _decide_general, _float_states
-
-    mod = replace(mod, combine=combine, normalize=norm)
-    mod = {"fdes": mod, "des": des(mod), "arbitration": arbitration(mod)}[kind]
+    mod = replace(mod, rescale="per_behavior")
     state = initial_state(mod)
     for _ in range(3):
-        z, angles = data.draw(fst.readings(mod, lo=-0.5, hi=1.5))
-        assert _float_states(mod, state, z) is not None  # the fast path runs
-        fast = decide(mod, state, z, angles)
-        general = _decide_general(mod, state, z, _angles(angles, len(mod.behaviors)))
-        for f in fields(Decision):
-            a, b = numbers(getattr(fast, f.name)), numbers(getattr(general, f.name))
-            assert np.array_equal(a, b, equal_nan=True), f.name
-        state = fast.state
+        z, angles = data.draw(fst.readings(mod))
+        d = decide(mod, state, z, angles)
+        try:
+            raw = decide(replace(mod, rescale="none"), state, z, angles, form="reference")
+        except FDESUnderflowError:         # drawn states near 2**-511
+            return
+        for out, unscaled in zip(d.sensor_outputs, raw.sensor_outputs, strict=True):
+            top = unscaled.max()
+            assert out.max() in (0.0, 1.0)
+            assert np.allclose(out * top, unscaled, rtol=1e-12, atol=0)
+        top = d.state.behaviors.max(axis=1)
+        assert ((top == 0) | (top == 1)).all()
+        state = d.state
+
+
+@given(fst.modulators(), st.data(), st.sampled_from(["executed", "predicted"]))
+def test_carry_chooses_the_vector_the_next_cycle_starts_from(mod, data, carry):
+    # carry="executed": F_i keeps ṡ̃_i (after the Arbiter); "predicted": ṡ_i (Prediction
+    # stage); both rescaled by their own maximum. The F_ij keep their outputs either way, and
+    # O, C and β describe the Action-execution step either way.
+    from dataclasses import replace
+
+    from fdes_theory.automaton import normalize
+
+    mod = replace(mod, carry=carry)
+    other = replace(mod, carry="predicted" if carry == "executed" else "executed")
+    state = initial_state(mod)
+    for _ in range(3):
+        z, angles = data.draw(fst.readings(mod))
+        d, e = decide(mod, state, z, angles), decide(other, state, z, angles)
+        source = d.predicted if carry == "predicted" else d.executed
+        assert (d.state.behaviors == normalize(source)).all()
+        for a, b in zip(d.state.sensors, e.state.sensors, strict=True):
+            assert (a == b).all()
+        assert (d.beta == e.beta).all() and d.winner == e.winner
+        assert (d.observability == e.observability).all()
+        assert (d.controllability == e.controllability).all()
+        state = d.state
+
+
+def test_carry_predicted_lets_a_deactivated_behaviour_keep_its_level():
+    # Issue 15's mechanism in miniature: B₁ is outside δ of the winner, so its executed state
+    # is pushed towards state 1 (eq. 4.14–4.15); carrying ṡ̃ starts it low next cycle,
+    # carrying ṡ starts it where its own prediction put it.
+    from dataclasses import replace
+
+    from fdes_theory.textbook import example_modulator
+
+    mod = replace(example_modulator(), delta=5.0)
+    z, angles = [[0.9, 0.9], [0.95, 0.95], [0.2, 0.2]], [90.0, 0.0, 0.0]
+    d = {c: decide(replace(mod, carry=c), initial_state(mod), z, angles) for c in CARRY}
+    i = 0
+    assert not d["executed"].cooperative[i]
+    assert d["executed"].state.behaviors[i].argmax() < d["predicted"].state.behaviors[i].argmax()
+
+
+def test_normalize_is_a_deprecated_alias_of_rescale():
+    from dataclasses import replace
+
+    from fdes_theory.textbook import example_modulator
+
+    base = example_modulator()
+    with pytest.warns(DeprecationWarning, match="rescale='none'"):
+        off = replace(base, normalize=False)
+    assert off.rescale == "none"
+    with pytest.warns(DeprecationWarning, match="rescale='per_sensor'"):
+        on = Modulator(base.behaviors, delta=15.0, normalize=True)
+    assert on.rescale == "per_sensor" and on.delta == base.delta
+    with pytest.warns(DeprecationWarning, match="Modulator.rescale"):
+        assert on.normalize is True and off.normalize is False
+    with pytest.raises(FDESValueError, match=r"^normalize: a deprecated alias of rescale"):
+        Modulator(base.behaviors, normalize=True, rescale="none")
+    with pytest.raises(TypeError):   # the options are keyword-only
+        Modulator(base.behaviors, 15.0, "mean", False, True, "predicted")
+
+
+def test_step1_ties_follow_the_option():
+    # Step 1 on an exact tie between two states: the lower (default) or the higher one.
+    from fdes_theory.behavior import arbitrate
+
+    p = np.array([[0.1, 0.6, 0.6], [0.2, 0.5, 0.3]])
+    assert int(arbitrate(p, [1, 2], [0, 0])[0]) == 1           # both in state 2: B₂ by priority
+    assert int(arbitrate(p, [1, 2], [0, 0], step1_ties="higher")[0]) == 0   # B₁ alone in 3
 
 
 def test_membership_functions_other_than_piecewise_linear_are_called_one_by_one():

@@ -1,11 +1,11 @@
-"""The decision cycle of :mod:`fdes_theory.fastpath` as one compiled kernel (optional numba).
+"""The packed decision cycle of :mod:`fdes_theory.packed` as one compiled kernel (optional numba).
 
 Imported only when numba is installed (the ``fast`` extra) and ``FDES_NUMBA`` is not
 ``0``; :data:`kernel` is then :func:`cycle` compiled (``cache=True``: compiled once per
 machine, then loaded from ``__pycache__``). It performs the same float operations in the
-same order as the numpy path of :func:`fdes_theory.fastpath.decide` (plain loops,
-no fast-math, so no fused multiply-adds): the results are the same to the last bit,
-which the tests check against the general path.
+same order as the numpy form of :func:`fdes_theory.packed.cycle` (plain loops, no
+fast-math, so no fused multiply-adds): the results are the same to the last bit, which
+the tests check against the reference cycle of :mod:`fdes_theory.behavior`.
 """
 
 from __future__ import annotations
@@ -16,6 +16,9 @@ import numpy as np
 from numba import njit
 
 _TINY = 5e-324
+_UNDERFLOW = 2.0 ** -511     # packed.UNDERFLOW
+# packed.CRISP, MEAN, COOPERATE, CARRY_PREDICTED, TIES_HIGHER, RESCALE_SHIFT
+_CRISP, _MEAN, _COOPERATE, _CARRY_PREDICTED, _TIES_HIGHER, _RESCALE_SHIFT = 1, 2, 4, 8, 16, 5
 
 
 def _pymod(x, y):
@@ -29,37 +32,57 @@ def _pymod(x, y):
     return mod
 
 
-def _crisp(x, n, cols):
-    """In place, each of the first ``cols`` columns of ``x`` (n rows): 1 at its first
+def _crisp(x, rows, cols):
+    """In place, each of the first ``cols`` columns of ``x`` (``rows`` rows): 1 at its first
     largest entry if that is > 0, 0 elsewhere (Remark 1, eq. 4.17)."""
     for a in range(cols):
         best = 0
-        for e in range(1, n):
+        for e in range(1, rows):
             if x[e, a] > x[best, a]:
                 best = e
         top = x[best, a]
-        for e in range(n):
+        for e in range(rows):
             x[e, a] = 1.0 if (e == best and top > 0.0) else 0.0
 
 
-def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, step_q,
-          form_left, form_right, form_matrix, n_terms, any_l, priorities, limits, levels,
-          n, m, per, crisp, normalize, mean, cooperate):
-    """One decision cycle on the packed layout (see :class:`fdes_theory.fastpath.Layout`).
+def _near_underflow(x, rows, first, cols):
+    """Whether a column ``first`` … ``first + cols − 1`` of ``x`` has its largest
+    component in (0, packed.UNDERFLOW)."""
+    for a in range(first, first + cols):
+        top = x[0, a]
+        for t in range(1, rows):
+            if x[t, a] > top:
+                top = x[t, a]
+        if top > 0.0 and top < _UNDERFLOW:
+            return True
+    return False
+
+
+def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss, step_state,
+          step_q, form_left, form_right, form_matrix, n_terms, any_l, priorities, limits,
+          levels, divisors, n, m, per, ev, flags):
+    """One decision cycle on the packed layout (see :class:`fdes_theory.packed.Layout`).
 
     Returns ``(ok, memory, gamma, predicted, executed, beta, coop, winner, O, C)``;
-    ``ok`` is False when a state or a membership value falls outside [0, 1] (the
-    caller then takes the other paths, which handle or report it).
+    ``ok`` is False when a state or a membership value falls outside [0, 1], or under
+    ``rescale="none"`` a vector falls below packed.UNDERFLOW (the caller then runs the
+    reference, which handles or reports it).
     """
+    crisp = (flags & _CRISP) != 0
+    mean = (flags & _MEAN) != 0
+    cooperate = (flags & _COOPERATE) != 0
+    carry_predicted = (flags & _CARRY_PREDICTED) != 0
+    higher = (flags & _TIES_HIGHER) != 0
+    rescale = flags >> _RESCALE_SHIFT
     a_n = z.shape[0]
     j = m * per
-    e1 = n + 1
-    en = n * n
+    e1 = ev + 1
+    en = ev * n
     segments = edges.shape[0]
     empty = np.empty((0, 0))
     fail = (False, empty, empty, empty, empty, np.empty(0), np.zeros(0, dtype=np.bool_), 0,
             np.empty(0), np.empty(0))
-    for t in range(n):  # states in [0, 1] (NaN fails), else the general path
+    for t in range(n):  # states in [0, 1] (NaN fails), else the reference
         for a in range(a_n):
             if not (s[t, a] >= 0.0 and s[t, a] <= 1.0):
                 return fail
@@ -68,7 +91,7 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
     for e in range(e1):
         for a in range(a_n):
             cnt = 0
-            for k in range(edges.shape[0]):
+            for k in range(segments):
                 if edges[k, e, a] <= z[a]:
                     cnt += 1
             at = (e * a_n + a) * segments + cnt - 1
@@ -76,8 +99,10 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
             if not (v >= 0.0 and v <= 1.0):
                 return fail
             poss[e, a] = v
+    for q in range(called.shape[0]):  # the functions called one by one (checked values)
+        poss[called[q, 0], called[q, 1]] = given[q]
     if crisp:  # Remark 1: 1 at the first largest possibility, if any is > 0
-        _crisp(poss, n, j)
+        _crisp(poss, ev, j)
     # the work array: ṡ^e (rows e·N + t), s (E·N + t), ṡ (E·N + N + t)
     work = np.empty((en + 2 * n, a_n))
     rows = step_poss.shape[0]
@@ -93,22 +118,33 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
         for a in range(a_n):
             work[en + t, a] = s[t, a]
             best = work[t, a]
-            for e in range(1, n):
+            for e in range(1, ev):
                 v = work[e * n + t, a]
                 if v > best:
                     best = v
             work[en + n + t, a] = best                      # eq. 4.5
+    # the F_ij outputs, rescaled: per column, per behaviour jointly, or not
     memory = np.empty((n, a_n))
-    for a in range(j):
-        den = 1.0
-        if normalize:
+    den = np.ones(j)
+    if rescale == 0:
+        for a in range(j):
             top = work[en + n, a]
             for t in range(1, n):
                 if work[en + n + t, a] > top:
                     top = work[en + n + t, a]
-            den = top if top > _TINY else _TINY
+            den[a] = top if top > _TINY else _TINY
+    elif rescale == 1:
+        for i in range(m):
+            top = work[en + n, i]
+            for k in range(per):
+                for t in range(n):
+                    if work[en + n + t, k * m + i] > top:
+                        top = work[en + n + t, k * m + i]
+            for k in range(per):
+                den[k * m + i] = top if top > _TINY else _TINY
+    for a in range(j):
         for t in range(n):
-            memory[t, a] = work[en + n + t, a] / den if normalize else work[en + n + t, a]
+            memory[t, a] = work[en + n + t, a] / den[a] if rescale != 2 else work[en + n + t, a]
     # eq. 4.13: γ_i over the sensors of B_i (columns jj·M + i), in order
     gamma = np.empty((n, m))
     for e in range(n):
@@ -120,7 +156,7 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
                     g = g + v
                 elif v > g:
                     g = v
-            gamma[e, i] = g / per if mean else g
+            gamma[e, i] = g / divisors[i] if mean else g
     own = gamma.copy()
     if crisp:  # eq. 4.17
         _crisp(own, n, m)
@@ -139,7 +175,8 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
     for i in range(m):
         best = 0
         for t in range(1, n):
-            if predicted[t, i] > predicted[best, i]:
+            if predicted[t, i] > predicted[best, i] or (
+                    higher and predicted[t, i] == predicted[best, i]):
                 best = t
         level[i] = best
         if best > top_level:
@@ -157,11 +194,11 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
             coop[i] = d <= limits[winner, i] + 1e-9
     # Action execution: [B̂] with its own events, the others with deactivating ones
     executed = np.empty((n, m))
-    ev = np.empty(n)
+    ev_i = np.empty(n)
     for i in range(m):
         if coop[i]:
             for e in range(n):
-                ev[e] = own[e, i]
+                ev_i[e] = own[e, i]
         else:
             hi = predicted[0, i]
             lo = predicted[0, i]
@@ -170,32 +207,43 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
                     hi = predicted[t, i]
                 if predicted[t, i] < lo:
                     lo = predicted[t, i]
-            ev[0] = hi
+            ev_i[0] = hi
             for e in range(1, n):
-                ev[e] = lo
+                ev_i[e] = lo
         for e in range(n):
             for t in range(n):
-                work[e * n + t, j + i] = ev[e] * work[e * n + t, j + i]
+                work[e * n + t, j + i] = ev_i[e] * work[e * n + t, j + i]
         for t in range(n):
             best = work[t, j + i]
             for e in range(1, n):
                 if work[e * n + t, j + i] > best:
                     best = work[e * n + t, j + i]
             executed[t, i] = best
+    if rescale == 2 and (_near_underflow(memory, n, 0, j) or _near_underflow(predicted, n, 0, m)
+                         or _near_underflow(executed, n, 0, m)):
+        return fail  # the reference raises FDESUnderflowError
     beta = np.empty(m)
     for i in range(m):
-        den = 1.0
-        if normalize:
+        den_x = 1.0   # the executed state's divisor, and the kept state's
+        den_k = 1.0
+        if rescale != 2:
             top = executed[0, i]
             for t in range(1, n):
                 if executed[t, i] > top:
                     top = executed[t, i]
-            den = top if top > _TINY else _TINY
+            den_x = top if top > _TINY else _TINY
+            top = predicted[0, i]
+            for t in range(1, n):
+                if predicted[t, i] > top:
+                    top = predicted[t, i]
+            den_k = (top if top > _TINY else _TINY) if carry_predicted else den_x
         total = executed[0, i]
-        weighted = executed[0, i] * 0.0
+        weighted = executed[0, i] * levels[0]
         for t in range(n):
-            memory[t, j + i] = executed[t, i] / den if normalize else executed[t, i]
-            work[en + n + t, j + i] = memory[t, j + i]
+            x = executed[t, i] / den_x if rescale != 2 else executed[t, i]
+            kept = predicted[t, i] if carry_predicted else executed[t, i]
+            memory[t, j + i] = kept / den_k if rescale != 2 else kept
+            work[en + n + t, j + i] = x                     # for C: the rescaled executed state
             if t > 0:
                 total = total + executed[t, i]
                 weighted = weighted + executed[t, i] * levels[t]
@@ -219,15 +267,16 @@ def cycle(z, s, angles, edges, slopes, starts, heights, step_poss, step_state, s
         for a in range(a_n):
             if any_l:
                 num = terms[0, a]
-                den = terms[1, a]
-                for e in range(1, n):
+                den_o = terms[1, a]
+                for e in range(1, ev):
                     num = num + terms[2 * e, a]
-                    den = den + terms[2 * e + 1, a]
-                obs[a] = 1 - num / (den if den > _TINY else _TINY)
+                    den_o = den_o + terms[2 * e + 1, a]
+                obs[a] = 1 - num / (den_o if den_o > _TINY else _TINY)
             ctl[a] = 1 - terms[n_terms - 1, a]
     return True, memory, gamma, predicted, executed, beta, coop, winner, obs, ctl
 
 
 _pymod = njit(inline="always")(_pymod)
 _crisp = njit(inline="always")(_crisp)  # compiled into the kernel, not loaded apart
+_near_underflow = njit(inline="always")(_near_underflow)
 kernel = njit(cache=True)(cycle)
