@@ -125,14 +125,15 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
             work[en + n + t, a] = best                      # eq. 4.5
     # the F_ij outputs, rescaled: per column, per behaviour jointly, or not
     memory = np.empty((n, a_n))
-    den = np.ones(j)
     if rescale == 0:
         for a in range(j):
             top = work[en + n, a]
             for t in range(1, n):
                 if work[en + n + t, a] > top:
                     top = work[en + n + t, a]
-            den[a] = top if top > _TINY else _TINY
+            den = top if top > _TINY else _TINY
+            for t in range(n):
+                memory[t, a] = work[en + n + t, a] / den
     elif rescale == 1:
         for i in range(m):
             top = work[en + n, i]
@@ -140,11 +141,14 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
                 for t in range(n):
                     if work[en + n + t, k * m + i] > top:
                         top = work[en + n + t, k * m + i]
+            den = top if top > _TINY else _TINY
             for k in range(per):
-                den[k * m + i] = top if top > _TINY else _TINY
-    for a in range(j):
-        for t in range(n):
-            memory[t, a] = work[en + n + t, a] / den[a] if rescale != 2 else work[en + n + t, a]
+                for t in range(n):
+                    memory[t, k * m + i] = work[en + n + t, k * m + i] / den
+    else:
+        for a in range(j):
+            for t in range(n):
+                memory[t, a] = work[en + n + t, a]
     # eq. 4.13: γ_i over the sensors of B_i (columns jj·M + i), in order
     gamma = np.empty((n, m))
     for e in range(n):

@@ -623,7 +623,8 @@ class Decision:
     """Everything one decision cycle produced, for plotting and explanation."""
 
     state: ModulatorState
-    """The memory after the cycle (feed it to the next :func:`decide`)."""
+    """The memory after the cycle (feed it to the next :func:`decide`): the F_ij outputs
+    and, per ``Modulator.carry``, ṡ̃_i or ṡ_i, rescaled per ``Modulator.rescale``."""
     sensor_outputs: tuple
     """ṡ_ij for each behaviour, shape (J_i, N)."""
     gamma: np.ndarray
@@ -641,7 +642,8 @@ class Decision:
     observability: np.ndarray | None = None
     """O_i of each F_i on its executed step (None without L)."""
     controllability: np.ndarray | None = None
-    """C_i of each F_i on its executed step (None without W)."""
+    """C_i of each F_i on its executed step, ṡ̃_i rescaled as it would be kept (None
+    without W)."""
     sensor_observability: tuple | None = field(default=None)
     sensor_controllability: tuple | None = field(default=None)
 
@@ -685,8 +687,6 @@ def _finite_floats(z, k):
             and all(isinstance(v, float) and math.isfinite(v) for v in z))
 
 
-
-
 def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
            form: str = "auto") -> Decision:
     """One decision cycle of the modulator (§4.4, Fig. 4.4).
@@ -725,10 +725,10 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
     True
     """
     if form == "auto":
-        lay = getattr(modulator, "_layout", None) if type(modulator) is Modulator else None
+        lay = modulator.__dict__.get("_layout") if type(modulator) is Modulator else None
         if lay is not None and type(state) is ModulatorState:
-            s = packed.pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"),
-                            check=False)
+            s = _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"),
+                      check=False)
             if s is not None:
                 raw = packed.cycle(lay, s, readings, angles)
                 if raw is not None:
@@ -738,6 +738,9 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
     _check_inputs(modulator, state, readings)
     return _reference_cycle(modulator, state, readings,
                             _angles(angles, len(modulator.behaviors)))
+
+
+_pack = packed.pack
 
 
 # --- The reference cycle ------------------------------------------------------------------
@@ -885,7 +888,7 @@ def _packed_decision(lay: packed.Layout, raw: packed.Raw) -> Decision:
     sensors = (tuple(views) if lay.equal_counts
                else tuple(v[:k] for v, k in zip(views, counts, strict=True)))
     memory = _new(ModulatorState, (sensors, new[:, j:].T))
-    memory.__dict__["_packed"] = (new, (n, m, per, counts))
+    memory.__dict__["_packed"] = (new, lay.key)
     o, c = raw.observability, raw.controllability
     return _new(Decision, (
         memory, sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,

@@ -221,6 +221,16 @@ class Layout:
                 self.events, self.flags)
 
     @functools.cached_property
+    def key(self) -> tuple:
+        """(N, M, per, counts): what a packed memory made for this layout records."""
+        return self.n, self.m, self.per, self.counts
+
+    @functools.cached_property
+    def zeros(self) -> list:
+        """M zeros: the readings of the F_i's columns (unused)."""
+        return [0.0] * self.m
+
+    @functools.cached_property
     def equal_counts(self) -> bool:
         """Whether every behaviour has ``per`` sensors (no empty columns)."""
         return len(set(self.counts)) == 1
@@ -406,7 +416,8 @@ def _possibilities(lay: Layout, z):
 def _crisp(p, lay: Layout):
     """membership.crisp along axis 0: 1 at the first largest entry of each column where
     the column is not all zero, else 0."""
-    return ((lay.event_index[:len(p)] == p.argmax(axis=0)) & (_max(p, axis=0) > 0)).astype(float)
+    index = lay.event_index if len(p) == lay.events else lay.event_index[:len(p)]
+    return ((index == p.argmax(axis=0)) & (_max(p, axis=0) > 0)).astype(float)
 
 
 def _in_order(x, axis: int):
@@ -448,7 +459,7 @@ def pack(sensors, behaviors, lay: Layout, packed=None, *, check: bool = True):
     them so (then nothing is copied).
     """
     n, m, per = lay.n, lay.m, lay.per
-    if (packed is not None and packed[1] == (n, m, per, lay.counts)
+    if (packed is not None and (packed[1] is lay.key or packed[1] == lay.key)
             and behaviors.base is packed[0] and type(sensors) is tuple and len(sensors) == m
             and all(s.base is packed[0] for s in sensors)):
         s = packed[0]  # the views are ours: their shapes and dtype are too
@@ -488,13 +499,23 @@ def cycle(lay: Layout, s, readings, angles) -> Raw | None:
     for zi, k in zip(readings, counts):
         if type(zi) not in (list, tuple) or len(zi) != k:
             return None
-    flat = _flat(lay, readings)
+    flat = ([v for zs in zip(*readings) for v in zs] if lay.equal_counts  # sensor-major
+            else _flat(lay, readings))
     if _floats(flat, len(flat)) is None:
         return None
     angles = _floats(angles, m)
     if angles is None:
         return None
-    return _run(lay, s, flat, angles, _KERNEL[0] if _KERNEL else _load_kernel())
+    kernel = _KERNEL[0] if _KERNEL else _load_kernel()
+    if lay.called_functions or kernel is None:
+        return _run(lay, s, flat, angles, kernel)
+    # the common case (_run without functions to call), compiled
+    ok, new, gamma, predicted, executed, beta, coop, winner, o, c = kernel(
+        np.array(flat + lay.zeros), s, np.array(angles), _NO_VALUES, *lay.kernel_constants)
+    if not ok:
+        return None
+    return _raw((new, gamma, predicted, int(winner), coop, executed, beta,
+                 o if lay.any_L else None, c if lay.any_W else None))
 
 
 def _flat(lay: Layout, readings) -> list:
@@ -534,6 +555,7 @@ def _called(lay: Layout, flat):
 
 
 _NO_VALUES = np.zeros(0)
+_raw = functools.partial(tuple.__new__, Raw)  # Raw(*values) without the keyword handling
 _KERNEL = []  # [the compiled kernel, or None] once looked up
 
 
@@ -552,11 +574,11 @@ def _load_kernel():
 def _cycle_compiled(kernel, lay: Layout, s, flat, angles, given) -> Raw | None:
     """The cycle in :mod:`fdes_theory._packed_kernel`'s compiled loops."""
     ok, new, gamma, predicted, executed, beta, coop, winner, o, c = kernel(
-        np.array(flat + [0.0] * lay.m), s, np.array(angles), given, *lay.kernel_constants)
+        np.array(flat + lay.zeros), s, np.array(angles), given, *lay.kernel_constants)
     if not ok:
         return None
-    return Raw(new, gamma, predicted, int(winner), coop, executed, beta,
-               o if lay.any_L else None, c if lay.any_W else None)
+    return _raw((new, gamma, predicted, int(winner), coop, executed, beta,
+                 o if lay.any_L else None, c if lay.any_W else None))
 
 
 def _cycle_numpy(lay: Layout, s, flat, angles, given) -> Raw | None:
@@ -567,7 +589,7 @@ def _cycle_numpy(lay: Layout, s, flat, angles, given) -> Raw | None:
     # 1. Prediction: every F_ij and F_i steps at once (eq. 4.11, 4.8, 4.4). F_i takes its
     # patterns P with possibility 1: s ∘ (c·P) = c·(s ∘ P) exactly, so these serve its
     # prediction and its execution. Each row of the products is s_k·(c_e·Q[k, t]).
-    z = np.array(flat + [0.0] * m)
+    z = np.array(flat + lay.zeros)
     poss = _possibilities(lay, z)                          # (E + 1, A)
     if len(given):
         poss[lay.called[:, 0], lay.called[:, 1]] = given
@@ -596,7 +618,7 @@ def _cycle_numpy(lay: Layout, s, flat, angles, given) -> Raw | None:
     # ... their outputs combine into γ_i (eq. 4.13), in the reference's order ...
     rows = outputs.reshape(n, per, m)
     if lay.mean:
-        gamma = _in_order(rows, 1) / lay.divisors
+        gamma = (_add(rows, axis=1) if per <= _IN_ORDER else _in_order(rows, 1)) / lay.divisors
     else:
         gamma = _max(rows, axis=1)
     own = _crisp(gamma, lay) if lay.crisp else gamma        # (N, M), eq. 4.17
@@ -660,14 +682,15 @@ def _cycle_numpy(lay: Layout, s, flat, angles, given) -> Raw | None:
         form *= work.take(lay.form_right, axis=0)
         terms = _max(form.reshape(-1, lay.form_terms, a), axis=0)          # (R, A)
         if lay.any_L:
-            sums = _in_order(terms[:2 * ev].reshape(ev, 2, a), 0)  # Σ_e x∘L∘xᵀ, Σ_e x∘1∘xᵀ
+            sums = terms[:2 * ev].reshape(ev, 2, a)                # Σ_e x∘L∘xᵀ, Σ_e x∘1∘xᵀ
+            sums = _add(sums, axis=0) if ev <= _IN_ORDER else _in_order(sums, 0)
             o = 1 - sums[0] / np.maximum(sums[1], _TINY)    # O = 1 where the sums vanish
         if lay.any_W:
             c = 1 - terms[-1]
     new = np.empty((n, a))                                  # the memory, packed
     new[:, :j] = outputs
     new[:, j:] = kept
-    return Raw(new, gamma, predicted, winner, np.array(coop), executed, beta, o, c)
+    return _raw((new, gamma, predicted, winner, np.array(coop), executed, beta, o, c))
 
 
 def _near_underflow(x) -> bool:

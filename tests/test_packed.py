@@ -498,3 +498,16 @@ def test_modulator_and_memory_survive_pickling():
     assert (mod2.carry, mod2.rescale) == ("predicted", "per_behavior") and mod2._layout is not None
     assert state2.behaviors.base is not state2.__dict__["_packed"][0]   # repacked on entry
     assert bits(decide(mod2, state2, z, angles)) == bits(decide(mod, state, z, angles))
+
+
+def test_the_packed_form_does_not_import_the_reference():
+    # One engine, two forms, no import circle: fdes_theory.packed (and its kernel) import
+    # nothing of fdes_theory.behavior, which imports them.
+    import subprocess
+    import sys
+
+    code = ("import sys, fdes_theory.packed as p; p._load_kernel(); "
+            "print('fdes_theory.behavior' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "False"
