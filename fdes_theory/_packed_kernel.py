@@ -45,6 +45,13 @@ def _crisp(x, rows, cols):
             x[e, a] = 1.0 if (e == best and top > 0.0) else 0.0
 
 
+def _fail():
+    """The kernel's result when it declines (the caller then runs the reference)."""
+    empty = np.empty((0, 0))
+    return (False, empty, empty, empty, empty, np.empty(0), np.zeros(0, dtype=np.bool_), 0,
+            np.empty(0), np.empty(0))
+
+
 def _near_underflow(x, rows, first, cols):
     """Whether a column ``first`` … ``first + cols − 1`` of ``x`` has its largest
     component in (0, packed.UNDERFLOW)."""
@@ -58,10 +65,13 @@ def _near_underflow(x, rows, first, cols):
     return False
 
 
-def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss, step_state,
-          step_q, form_left, form_right, form_matrix, n_terms, any_l, priorities, limits,
-          levels, divisors, n, m, per, ev, flags):
+def cycle(z, s, angles, given, edges, segment, called, step_rows, step_q, form_rows,
+          form_matrix, n_terms, any_l, priorities, limits, levels, divisors, n, m, per, ev,
+          flags):
     """One decision cycle on the packed layout (see :class:`fdes_theory.packed.Layout`).
+
+    ``segment`` stacks the layout's slopes, starts and heights, ``step_rows`` its
+    step_poss and step_state, ``form_rows`` its form_left and form_right.
 
     Returns ``(ok, memory, gamma, predicted, executed, beta, coop, winner, O, C)``;
     ``ok`` is False when a state or a membership value falls outside [0, 1], or under
@@ -79,13 +89,10 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
     e1 = ev + 1
     en = ev * n
     segments = edges.shape[0]
-    empty = np.empty((0, 0))
-    fail = (False, empty, empty, empty, empty, np.empty(0), np.zeros(0, dtype=np.bool_), 0,
-            np.empty(0), np.empty(0))
     for t in range(n):  # states in [0, 1] (NaN fails), else the reference
         for a in range(a_n):
             if not (s[t, a] >= 0.0 and s[t, a] <= 1.0):
-                return fail
+                return _fail()
     # eq. 4.11: f_ij^e(z_ij), np.interp's arithmetic (row E and the F_i's columns: 1)
     poss = np.empty((e1, a_n))
     for e in range(e1):
@@ -95,9 +102,9 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
                 if edges[k, e, a] <= z[a]:
                     cnt += 1
             at = (e * a_n + a) * segments + cnt - 1
-            v = slopes[at] * (z[a] - starts[at]) + heights[at]
+            v = segment[0, at] * (z[a] - segment[1, at]) + segment[2, at]
             if not (v >= 0.0 and v <= 1.0):
-                return fail
+                return _fail()
             poss[e, a] = v
     for q in range(called.shape[0]):  # the functions called one by one (checked values)
         poss[called[q, 0], called[q, 1]] = given[q]
@@ -105,12 +112,12 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
         _crisp(poss, ev, j)
     # the work array: ṡ^e (rows e·N + t), s (E·N + t), ṡ (E·N + N + t)
     work = np.empty((en + 2 * n, a_n))
-    rows = step_poss.shape[0]
+    rows = step_rows.shape[1]
     for q in range(en):
         for a in range(a_n):
-            best = (poss[step_poss[q], a] * step_q[q, a]) * s[step_state[q], a]
+            best = (poss[step_rows[0, q], a] * step_q[q, a]) * s[step_rows[1, q], a]
             for r in range(q + en, rows, en):
-                v = (poss[step_poss[r], a] * step_q[r, a]) * s[step_state[r], a]
+                v = (poss[step_rows[0, r], a] * step_q[r, a]) * s[step_rows[1, r], a]
                 if v > best:
                     best = v
             work[q, a] = best
@@ -225,7 +232,7 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
             executed[t, i] = best
     if rescale == 2 and (_near_underflow(memory, n, 0, j) or _near_underflow(predicted, n, 0, m)
                          or _near_underflow(executed, n, 0, m)):
-        return fail  # the reference raises FDESUnderflowError
+        return _fail()  # the reference raises FDESUnderflowError
     beta = np.empty(m)
     for i in range(m):
         den_x = 1.0   # the executed state's divisor, and the kept state's
@@ -258,13 +265,13 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
     ctl = np.ones(a_n)
     if n_terms:
         terms = np.empty((n_terms, a_n))
-        pairs = form_left.shape[0] // n_terms
+        pairs = form_rows.shape[1] // n_terms
         for r in range(n_terms):
             for a in range(a_n):
-                best = (work[form_left[r], a] * form_matrix[r, a]) * work[form_right[r], a]
+                best = (work[form_rows[0, r], a] * form_matrix[r, a]) * work[form_rows[1, r], a]
                 for p in range(1, pairs):
                     x = p * n_terms + r
-                    v = (work[form_left[x], a] * form_matrix[x, a]) * work[form_right[x], a]
+                    v = (work[form_rows[0, x], a] * form_matrix[x, a]) * work[form_rows[1, x], a]
                     if v > best:
                         best = v
                 terms[r, a] = best
@@ -283,4 +290,5 @@ def cycle(z, s, angles, given, edges, slopes, starts, heights, called, step_poss
 _pymod = njit(inline="always")(_pymod)
 _crisp = njit(inline="always")(_crisp)  # compiled into the kernel, not loaded apart
 _near_underflow = njit(inline="always")(_near_underflow)
+_fail = njit(_fail)
 kernel = njit(cache=True)(cycle)

@@ -213,12 +213,14 @@ class Layout:
 
     @functools.cached_property
     def kernel_constants(self) -> tuple:
-        """The kernel's arguments after z, s, the angles and the called values."""
-        return (self.edges, self.slopes, self.starts, self.heights, self.called,
-                self.step_poss, self.step_state, self.step_q, self.form_left, self.form_right,
-                self.form_matrix, self.form_terms, self.any_L, self.priority_array,
-                self.limit_array, self.level_array, self.divisors, self.n, self.m, self.per,
-                self.events, self.flags)
+        """The kernel's arguments after z, s, the angles and the called values (the segments'
+        slopes, starts and heights as one array, the step rows' possibility and state rows as
+        one, the form rows' left and right rows as one: fewer arguments to pass)."""
+        return (self.edges, np.stack([self.slopes, self.starts, self.heights]), self.called,
+                np.stack([self.step_poss, self.step_state]), self.step_q,
+                np.stack([self.form_left, self.form_right]), self.form_matrix, self.form_terms,
+                self.any_L, self.priority_array, self.limit_array, self.level_array,
+                self.divisors, self.n, self.m, self.per, self.events, self.flags)
 
     @functools.cached_property
     def key(self) -> tuple:

@@ -332,3 +332,27 @@ def test_membership_functions_other_than_piecewise_linear_are_called_one_by_one(
                      (a.observability, b.observability)):
             assert (x == y).all()
         s1, s2 = a.state, b.state
+
+
+@given(fst.modulators(options=True), st.data())
+def test_explanations_follow_the_options(mod, data):
+    # explain_decision recomputes the cycle along the reference: its F_ij outputs (rescaled as
+    # Modulator.rescale says), Step 1 levels (Modulator.step1_ties) and β are decide()'s.
+    from fdes_theory.behavior import _levels
+    from fdes_theory.explain import explain_decision
+
+    state = initial_state(mod)
+    for _ in range(2):
+        z, angles = data.draw(fst.readings(mod))
+        try:
+            x = explain_decision(mod, state, z, angles)
+        except FDESUnderflowError:
+            return
+        d = x.decision
+        for b, out, level in zip(x.behaviors, d.sensor_outputs,
+                                 _levels(d.predicted, mod.step1_ties == "higher"), strict=True):
+            assert (np.stack([s.output for s in b.sensors]) == out).all()
+            assert b.level == level
+        assert [float(b.beta) for b in x.behaviors] == d.beta.tolist()
+        assert x.winner == d.winner
+        state = d.state
