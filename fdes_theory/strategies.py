@@ -164,14 +164,18 @@ def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors
 
     Examples
     --------
-    >>> from hypothesis import given, settings
+    >>> from hypothesis import HealthCheck, given, settings
     >>> from fdes_theory import strategies as fst
     >>> from fdes_theory.behavior import decide, initial_state
-    >>> @settings(max_examples=10, deadline=None)
+    >>> from fdes_theory.errors import FDESUnderflowError
+    >>> @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
     ... @given(fst.modulators(options=True, gaps=True, min_states=1), st.data())
     ... def test_beta_is_in_0_1(mod, data):
     ...     z, angles = data.draw(fst.readings(mod))
-    ...     d = decide(mod, initial_state(mod), z, angles)
+    ...     try:
+    ...         d = decide(mod, initial_state(mod), z, angles)
+    ...     except FDESUnderflowError:  # rescale="none" on states drawn near 2**-511
+    ...         return
     ...     assert ((0 <= d.beta) & (d.beta <= 1)).all()
     >>> test_beta_is_in_0_1()
     """
