@@ -127,10 +127,12 @@ def decide(mod, state, readings, angles):
             obs.append(None if f.L is None else observability(per_event, f.L))
             ctl.append(None if f.W is None else controllability(s, nxt, f.W))
             outs.append(normalize(nxt) if mod.rescale == "per_sensor" else nxt)
-        sensors.append(np.array(outs))
+        out = np.array(outs)
+        if mod.rescale == "per_behavior":        # one factor for all of a behaviour's F_ij
+            out = out / out.max() if out.max() > 0 else out
+        sensors.append(out)
         sens_obs.append(obs)
         sens_ctl.append(ctl)
-        out = np.array(outs)
         gammas.append(out.mean(axis=0) if mod.combine == "mean" else out.max(axis=0))
 
     def events_of(b, poss):

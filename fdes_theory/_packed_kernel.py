@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 
 _TINY = 5e-324
-_UNDERFLOW = 2.0 ** -511     # packed.UNDERFLOW
+_UNDERFLOW = math.ldexp(1.0, -511)     # packed.UNDERFLOW
 # packed.CRISP, MEAN, COOPERATE, CARRY_PREDICTED, TIES_HIGHER, RESCALE_SHIFT
 _CRISP, _MEAN, _COOPERATE, _CARRY_PREDICTED, _TIES_HIGHER, _RESCALE_SHIFT = 1, 2, 4, 8, 16, 5
 

@@ -222,12 +222,16 @@ class Modulator:
     cooperate
         ``False`` is behaviour arbitration (Remark 2): only B̂ acts.
     carry : {"executed", "predicted"}, keyword-only
-        Which F_i vector the next cycle starts from. ``"executed"``: the
-        Action-execution state ṡ̃_i, after the Arbiter's events (the default
-        for now). ``"predicted"``: the Prediction-stage ṡ_i (§7.3's lookup
-        table stores the output states ṡ_i(k − 1), and the notation list
-        indexes ṡ_i(k) by decision cycle). The F_ij always carry their
-        outputs ṡ_ij. O and C describe the Action-execution step either way.
+        Which F_i vector the next cycle starts from. ``"predicted"`` (the
+        default): the Prediction-stage ṡ_i. The notation list indexes ṡ_i(k)
+        and ṡ_ij(k) by decision cycle and defines s̃̇_i only as the vector
+        produced by Σ̃_i; §4.4 and §7.3 say the recalculated s̃̇_i are used to
+        generate the modulating factors β_i; §7.3's lookup table stores the
+        output states ṡ_i(k − 1) and ṡ_ij(k − 1) to start the next frame.
+        ``"executed"``: the Action-execution state ṡ̃_i, after the Arbiter's
+        events (the supervisory-control reading: the events that occur are
+        Σ̃_i). The F_ij always carry their outputs ṡ_ij. O and C describe the
+        Action-execution step either way.
     rescale : {"per_sensor", "per_behavior", "none"}, keyword-only
         How the state vectors are rescaled after each cycle; the thesis is
         silent. Without rescaling the max-product multiplies possibilities
@@ -235,13 +239,14 @@ class Modulator:
         the already shrinking F_ij states, so the states decay and, within a
         few dozen to a few hundred cycles, underflow.
 
-        - ``"per_sensor"`` (the default for now): every F_ij output ṡ_ij is
+        - ``"per_sensor"``: every F_ij output ṡ_ij is
           divided by its own largest component before eq. 4.13 combines them,
           and every kept F_i state by its own (an all-zero vector stays zero).
-        - ``"per_behavior"``: all F_ij outputs of one behaviour are divided by
-          one common factor, their joint maximum, so that eq. 4.13 sees the
-          outputs in the same relative scales as the unrescaled algebra; the
-          kept F_i state by its own maximum.
+        - ``"per_behavior"`` (the default): all F_ij outputs of one behaviour
+          are divided by one common factor, their joint maximum, so that
+          eq. 4.13 sees the outputs in the same relative scales as the
+          unrescaled algebra; the kept F_i state by its own maximum. This is
+          the thesis's algebra wherever its quantities do not depend on scale.
         - ``"none"``: the thesis's algebra literally. When a vector of a
           behaviour (an output ṡ_ij, ṡ_i or ṡ̃_i) is non-zero but its largest
           component falls below 2⁻⁵¹¹ (≈ 1.5·10⁻¹⁵⁴, where its squares in
@@ -274,7 +279,8 @@ class Modulator:
     normalize : bool, keyword-only, deprecated
         The former flag: ``True`` is ``rescale="per_sensor"``, ``False`` is
         ``rescale="none"`` (which now raises on underflow instead of letting
-        the states decay to zero silently). It warns, and is not a field:
+        the states decay to zero silently); given, it decides ``rescale``. It
+        warns, and is not a field:
         ``Modulator.normalize`` reads ``rescale != "none"``, also warning.
 
     Notes
@@ -302,8 +308,8 @@ class Modulator:
     crisp: bool = False
     cooperate: bool = True
     _: KW_ONLY
-    carry: str = "executed"
-    rescale: str = "per_sensor"
+    carry: str = "predicted"
+    rescale: str = "per_behavior"
     step1_ties: str = "lower"
 
     def __post_init__(self):
@@ -340,14 +346,9 @@ def _with_normalize(init):
 
     @functools.wraps(init)
     def __init__(self, *args, normalize=None, **kwargs):
-        if normalize is not None:
+        if normalize is not None:   # it decides rescale (dataclasses.replace passes both)
             boolean(normalize, "normalize")
             mapped = "per_sensor" if normalize else "none"
-            rescale = kwargs.get("rescale", "per_sensor")
-            if rescale not in ("per_sensor", mapped):
-                raise FDESValueError(f"normalize: a deprecated alias of rescale, given "
-                                     f"normalize={normalize!r} with rescale={rescale!r}; "
-                                     f"give rescale alone")
             warnings.warn(f"Modulator(normalize={normalize!r}) is deprecated: use "
                           f"rescale={mapped!r}", DeprecationWarning, stacklevel=2)
             kwargs["rescale"] = mapped
@@ -719,7 +720,7 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
     >>> mod = example_modulator()
     >>> d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90])
     >>> d.winner, d.beta.round(3).tolist()
-    (2, [0.489, 0.489, 0.502])
+    (2, [0.452, 0.452, 0.547])
     >>> r = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90], form="reference")
     >>> bool((r.beta == d.beta).all())
     True

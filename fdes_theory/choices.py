@@ -160,24 +160,30 @@ _CHOICES = (
        "eq. 4.13 prints a max over j; the sentence after it and Example 4 take the mean",
        "Example 4's numbers (γ = 0.085, 0.51, 0.26) are the mean.", [4, 5, 6, 7], "reading",
        "fdes_theory.behavior:Modulator.combine"),
-    _c("core.carry", "the executed vector", ["the predicted vector"],
-       "notation list (lines 350–356) indexes ṡ_i(k), ṡ_ij(k) by decision cycle; §7.3 (line "
-       "2391) stores ṡ_i(k−1) for the next frame; §4.4 (line 1520) uses s̃̇_i 'to generate the "
-       "modulating factors'; line 354 calls s̃̇_i 'the modified state vector'",
-       "Which F_i vector the next decision cycle starts from. Under review (issues 14, 15): "
-       "the text leans towards the predicted vector.", [5, 6, 7], "reading",
-       "fdes_theory.behavior:decide"),
-    _c("core.normalize", True, [False],
-       "silent: the max-product shrinks the state vectors every cycle (eq. 4.4)",
-       "Each F_ij output and each kept F_i state is rescaled to a largest possibility of 1, "
-       "so that nothing underflows. This is a reading, not a neutral numerical device: the "
-       "eq. 4.13 mean combines F_ij outputs of different scales, so per-F_ij rescaling "
-       "changes γ and can change the Arbiter's choice; C (eq. 4.10) is computed on the "
-       "rescaled states.", [5, 6, 7], "reading", "fdes_theory.behavior:Modulator.normalize"),
-    _c("core.step1_ties", "the lower state", ["the higher state"],
+    _c("core.carry", "predicted", ["executed"],
+       "for predicted: the notation list (lines 350–356) indexes ṡ_i(k), ṡ_ij(k) by decision "
+       "cycle and has no s̃̇_i(k); §4.4 (line 1520) and §7.3 (line 2398) say the recalculated "
+       "s̃̇_i are used 'to generate the modulating factors'; §7.3 (line 2391) keeps ṡ_i(k−1) "
+       "and ṡ_ij(k−1) to start the next frame. For executed: line 354 calls s̃̇_i 'the "
+       "modified state vector produced by Σ̃_i', line 1592 'the final activity state vector', "
+       "and in supervisory control the events that occur are Σ̃_i",
+       "Which F_i vector the next decision cycle starts from. The only sentence that says what "
+       "is carried over (§7.3's lookup table) names the predicted vector; the text gives the "
+       "executed vector one purpose, β. Both readings run in the book.", [5, 6, 7], "reading",
+       "fdes_theory.behavior:Modulator.carry"),
+    _c("core.rescale", "per_behavior", ["per_sensor", "none"],
+       "silent: the max-product shrinks the state vectors every cycle (eq. 4.4), and the "
+       "thesis's algebra unrescaled underflows within a few hundred cycles",
+       "All F_ij outputs of a behaviour share one factor, F_i its own: the thesis's algebra up "
+       "to positive factors, so β, Step 1 and O are exactly those of the unrescaled equations "
+       "(per-F_ij rescaling would change the weights of the eq. 4.13 mean, hence γ and the "
+       "Arbiter's choice); C (eq. 4.10) is computed on the rescaled states. 'none' raises "
+       "FDESUnderflowError rather than lose the states silently.", [5, 6, 7], "reading",
+       "fdes_theory.behavior:Modulator.rescale"),
+    _c("core.step1_ties", "lower", ["higher"],
        "§4.4 Step 1 (line 1555): each behaviour is put in the state of its highest membership",
        "The thesis is silent on exact ties; the lower state is the conservative reading.",
-       [5, 6, 7], "reading", "fdes_theory.behavior:arbitrate"),
+       [5, 6, 7], "reading", "fdes_theory.behavior:Modulator.step1_ties"),
     _c("core.measured_step", "O_i and C_i measure F_i's Action-execution step",
        ["the Prediction step"], "§4.3.1 defines O and C of a step; §5.6 uses O_a, C_a",
        "The executed step is the one the robot acts on.", [5, 6, 7], "reading",

@@ -284,7 +284,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
     >>> x.winner, x.top_level, x.contenders
     (2, 2, (0, 1, 2))
     >>> print(x.summary().splitlines()[0][:58])
-    winner B3: its prediction peaks in state 3 (0.471), the hi
+    winner B3: its prediction peaks in state 3 (0.466), the hi
     """
     d = decide(modulator, state, readings, angles)   # validates every input
     angles = np.asarray(angles, dtype=float)

@@ -65,7 +65,7 @@ Examples
 >>> s = pack(initial_state(mod).sensors, initial_state(mod).behaviors, lay)
 >>> out = cycle(lay, s, [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0])
 >>> out.winner, out.beta.round(3).tolist()
-(2, [0.489, 0.489, 0.502])
+(2, [0.452, 0.452, 0.547])
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ from .membership import PiecewiseLinear
 __all__ = ["Layout", "Raw", "UNDERFLOW", "cycle", "layout", "pack"]
 
 _TINY = 5e-324  # the least positive double: max(den, _TINY) is den for every den > 0
-UNDERFLOW = 2.0 ** -511
+UNDERFLOW = math.ldexp(1.0, -511)
 """With ``rescale="none"`` a vector whose largest component is positive but below this
 (≈ 1.5·10⁻¹⁵⁴) stops the cycle: its squares (eq. 4.9) and its products with another such
 number leave the normal range of floating point."""

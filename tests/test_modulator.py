@@ -212,7 +212,9 @@ def test_without_rescaling_the_states_decay_until_the_cycle_raises():
 
 @given(fst.modulators(), st.data())
 def test_normalised_states_keep_a_fully_possible_state(mod, data):
-    for d, _, _ in run(mod, data, 4):
+    from dataclasses import replace
+
+    for d, _, _ in run(replace(mod, rescale="per_sensor"), data, 4):
         for s in (d.state.behaviors, *d.state.sensors):
             top = s.max(axis=-1)
             assert ((top == 0) | np.isclose(top, 1)).all()
@@ -297,8 +299,8 @@ def test_normalize_is_a_deprecated_alias_of_rescale():
     assert on.rescale == "per_sensor" and on.delta == base.delta
     with pytest.warns(DeprecationWarning, match="Modulator.rescale"):
         assert on.normalize is True and off.normalize is False
-    with pytest.raises(FDESValueError, match=r"^normalize: a deprecated alias of rescale"):
-        Modulator(base.behaviors, normalize=True, rescale="none")
+    with pytest.warns(DeprecationWarning):       # given, it decides rescale
+        assert Modulator(base.behaviors, normalize=True, rescale="none").rescale == "per_sensor"
     with pytest.raises(TypeError):   # the options are keyword-only
         Modulator(base.behaviors, 15.0, "mean", False, True, "predicted")
 

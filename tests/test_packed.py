@@ -361,7 +361,7 @@ def test_rescale_none_raises_before_the_states_underflow(form):
     mod = replace(example_modulator(), rescale="none")
     state = initial_state(mod)
     z, angles = [[0.3, 0.7]] * 3, [0.0, 10.0, 90.0]
-    for cycle in range(1000):  # noqa: B007  (the cycle it raised at, after the loop)
+    for cycle in range(3000):  # noqa: B007  (the cycle it raised at, after the loop)
         fast = packed_form(form, mod, state, z, angles)
         try:
             ref = reference(mod, state, z, angles)
@@ -377,7 +377,7 @@ def test_rescale_none_raises_before_the_states_underflow(form):
         pytest.fail("the unrescaled states never decayed")
     assert cycle > 3
     # just before, the states were tiny but not zero: nothing was lost silently
-    assert (state.behaviors > 0).all() and state.behaviors.min() < 1e-80
+    assert (state.behaviors > 0).all() and state.behaviors.min() < 1e-50
 
 
 def test_per_behavior_is_none_up_to_positive_factors():

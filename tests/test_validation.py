@@ -669,9 +669,6 @@ CASES = [
          Modulator, (B1, B2), step1_ties="first"),
     case("Modulator-normalize-string", TE, r"^normalize: expected True or False", Modulator,
          (B1, B2), normalize="yes"),
-    case("Modulator-normalize-conflicts-with-rescale", VE,
-         r"^normalize: a deprecated alias of rescale", Modulator, (B1, B2), normalize=False,
-         rescale="per_behavior"),
     case("initial_state-None", TE, r"^modulator: expected a Modulator", initial_state, None),
     case("des-list", TE, r"^modulator: expected a Modulator", des, [B1, B2]),
 
