@@ -19,7 +19,7 @@ from fdes_theory.behavior import (
     initial_state,
     operation_count,
 )
-from fdes_theory.errors import FDESUnderflowError, FDESValueError
+from fdes_theory.errors import FDESUnderflowError
 from fdes_theory.membership import partition
 from fdes_theory.structure import reach_structure, undesired_transitions
 
