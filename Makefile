@@ -6,11 +6,11 @@ STAMP   := $(VENV)/.installed
 MATHJAX := book/_static/mathjax/tex-mml-chtml.js
 MATHJAX_NPM ?= mathjax@3.2.2
 
-.PHONY: test book lab bench clean exercises check browser-test
+.PHONY: test book lab bench clean exercises check browser-test mutants
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
-	$(BIN)/pip install -q -e '.[test,book,lab,dev,fast]'
+	$(BIN)/pip install -q -e '.[test,book,lab,dev,fast,mutation]'
 	touch $@
 
 test: $(STAMP)
@@ -44,6 +44,12 @@ $(MATHJAX):
 	  test -f "$$tmp/package/es5/output/chtml/fonts/woff-v2/MathJax_Main-Regular.woff"; \
 	  mkdir -p $(dir $(patsubst %/,%,$(dir $@))); mv "$$tmp/package/es5" $(dir $@)
 	test -f $@
+
+# Mutation testing of the core (not run in CI): prints the score and the survivors and keeps
+# them in tests/mutation/score.json, which the book shows. FILES=fdes_theory/algebra.py runs
+# one module (score.json is then left alone).
+mutants: $(STAMP)
+	$(BIN)/python tests/mutation/score.py $(FILES)
 
 bench: $(STAMP)
 	$(BIN)/python -m fdes_theory bench

@@ -14,9 +14,13 @@ membership function f_ij^e → event possibility of F_ij → output ṡ_ij → e
 possibility γ_i^e of F_i (eq. 4.13) → prediction ṡ_i → the Arbiter's Steps 1–4
 → executed state ṡ̃_i → β_i (eq. 4.16).
 
-Conventions: indices are 0-based (the thesis's state 1 is index 0); a tie is
-broken towards the first maximiser in (event, from_state) order; a zero
-component has no explanation (None): every term is 0 there.
+Conventions: indices are 0-based (the thesis's state 1 is index 0); a tie
+between terms is broken towards the first maximiser in (event, from_state)
+order, i.e. the lowest event, then the lowest current state; under eq. 4.8 a
+term whose observable part d_e·α^e equals its unobservable part d_e^c·ά^e is
+labelled ``"observable"`` (the event seen happening explains it as well as an
+undetected chain, and is the simpler account); a zero component has no
+explanation (None): every term is 0 there.
 """
 
 from __future__ import annotations
@@ -66,7 +70,8 @@ class Term:
     """The (observability-weighted) transition possibility α^event[from_state, to_state]."""
     part: str
     """``"event"`` (no degrees of observability given: eq. 4.4), ``"observable"``
-    (d_e·α^e of eq. 4.8) or ``"unobservable"`` (d_e^c·ά^e of eq. 4.8)."""
+    (d_e·α^e of eq. 4.8) or ``"unobservable"`` (d_e^c·ά^e of eq. 4.8). When the
+    two parts give the same possibility, ``"observable"``."""
     path: tuple | None = None
     """For an unobservable term, the states of a chain of undetected occurrences of
     the event that realises ά^e[from_state, to_state] (eq. 4.6–4.7: its weakest link
@@ -97,7 +102,9 @@ def explain_next_state(state, events, degrees=None) -> tuple:
     Returns
     -------
     tuple of Term or None, length N
-        ``None`` where the component is 0 (no term is positive there).
+        ``None`` where the component is 0 (no term is positive there). Ties: the
+        lowest event, then the lowest current state; a term whose observable and
+        unobservable parts are equal is ``"observable"``.
 
     Examples
     --------
@@ -109,6 +116,12 @@ def explain_next_state(state, events, degrees=None) -> tuple:
     ...  explain_next_state(ex.state, ex.events)]
     [(1, 0, 0.63), (1, 1, 0.21), (1, 2, 0.07)]
     >>> explain_next_state(ex.state, ex.events, ex.degrees)[2].part
+    'observable'
+
+    With d = 1/2 on a self-loop of possibility 1, seeing the event (d·α = 1/2)
+    and missing it (d^c·ά = 1/2, the identity part) tie: the term is observable.
+
+    >>> explain_next_state([1.0, 0.0], [[[1.0, 0.0], [0.0, 0.0]]], [0.5])[0].part
     'observable'
     """
     state, events, degrees = _check_model(state, events, degrees)

@@ -38,6 +38,7 @@ __all__ = [
     "inconsistency_matrices",
     "membership_functions",
     "modulators",
+    "overlaps",
     "reach_structures",
     "readings",
     "structures",
@@ -123,6 +124,19 @@ def membership_functions(*, lo: float = 0.0, hi: float = 10.0, max_points: int =
     )).map(lambda xy: PiecewiseLinear(tuple(xy[0]), tuple(xy[1])))
 
 
+def overlaps(*, exact: bool = False, max_denominator: int = 20):
+    """Overlaps λ of neighbouring membership functions (§4.5.3), across the open (0, 1).
+
+    Floats lie in [0.05, 0.95]: strictly inside (0, 1), so the functions of a
+    :func:`~fdes_theory.membership.partition` leave no gap, and no λ is so small
+    that its products underflow. ``exact=True`` draws Rationals p/q in (0, 1).
+    """
+    if exact:
+        return st.integers(2, max_denominator).flatmap(
+            lambda q: st.integers(1, q - 1).map(lambda p: sympy.Rational(p, q)))
+    return st.floats(0.05, 0.95)
+
+
 @st.composite
 def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = False,
              observability: bool = True):
@@ -140,12 +154,14 @@ def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = Fa
 
 @st.composite
 def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors: int = 3,
-               crisp: bool = False, cooperate: bool = True):
+               crisp: bool = False, cooperate: bool = True, overlap=None):
     """Behaviour modulators (§4.4) over reach structures, with partition MFs on [0, 1].
 
     Each F_ij uses the N triangles of :func:`~fdes_theory.membership.partition`,
     in increasing or reversed order (higher readings raise or lower the
-    activity, as in §5.3), random d_e, and random initial states.
+    activity, as in §5.3), random d_e, and random initial states. The triangles
+    cross at height ``overlap`` (λ); by default λ is drawn by :func:`overlaps`,
+    once per modulator.
     """
     from .behavior import Behavior, Modulator, SensorFDES
     from .membership import partition
@@ -153,7 +169,8 @@ def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors
     n = draw(st.integers(2, max_states))
     m = draw(st.integers(1, max_behaviors))
     rule = st.builds(reach_structure, st.just(n), down=st.integers(1, n), up=st.integers(1, n))
-    mfs = partition(0.0, 1.0, n)
+    lam = draw(overlaps()) if overlap is None else overlap
+    mfs = partition(0.0, 1.0, n, overlap=lam)
     behaviors = []
     for i in range(m):
         sensors = []

@@ -63,9 +63,44 @@ def test_zero_component_has_no_explanation():
     assert terms[0] is None and terms[1].value == 0.5
 
 
-def test_tie_takes_a_maximiser():
+def test_a_tie_between_terms_goes_to_the_lowest_event_then_the_lowest_state():
+    # The convention of explain.py: among equal terms, the first in (event, from_state) order.
+    # Column 0: s[0]·α¹[0, 0] = s[1]·α¹[1, 0] = s[0]·α²[0, 0] = 0.2: event 0, state 0.
     terms = explain_next_state([0.5, 0.5], [[[0.4, 0], [0.4, 0]], [[0.4, 0], [0, 0]]])
-    assert terms[0].value == 0.2 and terms[1] is None
+    assert (terms[0].event, terms[0].from_state, terms[0].value) == (0, 0, 0.2)
+    assert terms[1] is None
+    # The event comes first: a tie of (event 0, state 1) with (event 1, state 0) is event 0's,
+    # although state 0 is lower; and within an event the lower state wins.
+    terms = explain_next_state([0.5, 0.5], [[[0, 0], [0.4, 0]], [[0.4, 0], [0, 0]]])
+    assert (terms[0].event, terms[0].from_state) == (0, 1)
+    terms = explain_next_state([0.5, 0.5], [[[0, 0], [0, 0]], [[0.4, 0], [0.4, 0]]])
+    assert (terms[0].event, terms[0].from_state) == (1, 0)
+
+
+R2 = R(1, 2)
+
+
+@pytest.mark.parametrize("d, part", [(R2, "observable"), (R(2, 5), "unobservable"),
+                                     (R(3, 5), "observable")])
+def test_a_tie_between_the_parts_of_eq_4_8_is_observable(d, part):
+    # A self-loop of possibility 1: d·α[0, 0] = d and d^c·ά[0, 0] = 1 − d (the identity part).
+    # d = 1/2 ties them: by the convention of explain.py the term is observable. Either side
+    # of the tie, the larger part labels it.
+    terms = explain_next_state([R(1), R(0)], [[[R(1), R(0)], [R(0), R(0)]]], [d])
+    assert (terms[0].part, terms[0].value) == (part, max(d, 1 - d))
+    assert terms[0].path == (None if part == "observable" else (0,))
+
+
+def test_a_tie_between_the_parts_through_a_chain_is_observable():
+    # d = 1/2 and α[0, 1] = 1: seen, d·α[0, 1] = 1/2; missed, d^c·ά[0, 1] = 1/2 too (ά[0, 1] =
+    # max(α[0, 1], min(α[0, 2], α[2, 1])) = 1): a tie, labelled observable. With α[0, 1] = 9/10
+    # the seen part drops to 9/20 and the undetected chain 0 → 2 → 1 explains the 1/2.
+    a = [[R(0), R(1), R(1)], [R(0), R(0), R(0)], [R(0), R(1), R(0)]]
+    terms = explain_next_state([R(1), R(0), R(0)], [a], [R2])
+    assert (terms[1].part, terms[1].value, terms[1].path) == ("observable", R2, None)
+    a[0][1] = R(9, 10)
+    terms = explain_next_state([R(1), R(0), R(0)], [a], [R2])
+    assert (terms[1].part, terms[1].value, terms[1].path) == ("unobservable", R2, (0, 2, 1))
 
 
 @pytest.mark.parametrize("args, pattern", [
@@ -96,9 +131,10 @@ def _check_terms(g):
                    for e in range(g.n_events) for n in range(g.n_states))
         if g.degrees is not None:
             d = g.degrees[t.event]
-            part = (d * g.events[t.event] if t.part == "observable"
-                    else (1 - d) * unobservable(g.events[t.event]))
-            assert part[t.from_state, m] == t.possibility
+            seen = (d * g.events[t.event])[t.from_state, m]
+            unseen = ((1 - d) * unobservable(g.events[t.event]))[t.from_state, m]
+            assert t.part == ("observable" if seen >= unseen else "unobservable")  # ties: seen
+            assert (seen if t.part == "observable" else unseen) == t.possibility
             if t.part == "unobservable":
                 # the chain of undetected occurrences realises ά[n, m] (eq. 4.6–4.7):
                 # it runs from n to m and its weakest link is that entry

@@ -10,17 +10,19 @@ import reference as ref
 import sympy
 from hypothesis import assume, given
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 from fdes_theory import strategies as fst
 from fdes_theory.algebra import compose, fuzzy_or, max_min, max_product, unobservable
 from fdes_theory.automaton import controllability, event_next_states, next_state, observability
 from fdes_theory.behavior import deactivating_events, defuzzify
-from fdes_theory.membership import crisp, overlap
+from fdes_theory.membership import crisp, inconsistency_from_memberships, overlap, partition
 from fdes_theory.structure import (
     event_matrices,
     from_patterns,
     inconsistency_matrix,
     patterns,
+    reach_structure,
     satisfies_assumption4,
     undesired_transitions,
 )
@@ -95,6 +97,110 @@ def test_batches_broadcast_like_separate_calls(x):
 @given(N.flatmap(lambda n: square(n)))
 def test_unobservable_form_equals_eq_4_6(a):
     assert (unobservable(a) == np.array(ref.unobservable(a.tolist()))).all()
+
+
+def union_of_powers(a):
+    """Eq. 4.6 as printed, ``I ∪ a ∪ a⊗a ∪ … ∪ aᴺ``, power by power, over any leading axes."""
+    n = a.shape[-1]
+    eye = np.eye(n, dtype=bool)
+    out = np.where(eye, a * 0 + 1, a)            # I ∪ a (a ≤ 1), in a's own number type
+    power = a
+    for _ in range(n - 1):
+        power = np.minimum(power[..., :, :, None], a[..., None, :, :]).max(axis=-2)
+        out = np.maximum(out, power)
+    return out
+
+
+def chain(n, *, exact=False, backwards=False, perm=None):
+    """A relation whose only strong path from one end to the other takes all N − 1 steps.
+
+    ``a[k, k+1] = w_k`` with distinct w_k in (0, 1), and a weak shortcut from the first
+    state straight to the last (possibility 1/20, below every w_k). The widest path from
+    end to end is the chain, of width min w_k, and it has N − 1 transitions; every shorter
+    path is the shortcut. A closure that stops at (I ∪ a)^k for any k < N − 1, however it
+    squares, gives 1/20 there instead of min w_k: for every N ≥ 3 one power fewer is caught.
+    """
+    R = sympy.Rational
+    w = [R(19 - k, 20) for k in range(n - 1)]                      # 19/20, 18/20, …
+    a = np.full((n, n), R(0), dtype=object)
+    for k in range(n - 1):
+        a[k, k + 1] = w[k]
+    if n > 2:
+        a[0, n - 1] = R(1, 20)
+    if backwards:
+        a = a.T.copy()
+    if perm is not None:
+        a = a[np.ix_(perm, perm)]
+    return a if exact else a.astype(float)
+
+
+CHAINS = [(n, exact, backwards, perm) for n in range(1, 8) for exact in (False, True)
+          for backwards in (False, True) for perm in (None, "reversed", "shuffled")]
+
+
+@pytest.mark.parametrize("n, exact, backwards, perm", CHAINS)
+def test_unobservable_form_reaches_along_the_longest_chain(n, exact, backwards, perm):
+    # Eq. 4.6 for N = 1…7 on the relations that need every power: the closure equals the
+    # explicit union of the max-min powers, and its end-to-end entry is the chain's width.
+    order = {None: None, "reversed": list(range(n))[::-1],
+             "shuffled": list(np.random.default_rng(n).permutation(n))}[perm]
+    a = chain(n, exact=exact, backwards=backwards, perm=order)
+    u = unobservable(a)
+    assert (u == union_of_powers(a)).all()
+    assert (u == np.array(ref.unobservable(a.tolist()), dtype=u.dtype)).all()
+    if n > 1:
+        pos = list(range(n)) if order is None else [order.index(k) for k in range(n)]
+        first, last = (pos[-1], pos[0]) if backwards else (pos[0], pos[-1])
+        assert u[first, last] == (sympy.Rational(19 - (n - 2), 20) if exact
+                                  else float(sympy.Rational(19 - (n - 2), 20)))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_unobservable_form_on_every_small_relation(n):
+    # Exhaustive for N ≤ 3: every relation with entries in {0, 1/2, 1} (3^(N²) of them, in
+    # one batch), against the explicit union of eq. 4.6.
+    grid = np.array(np.meshgrid(*[[0.0, 0.5, 1.0]] * (n * n), indexing="ij"))
+    a = grid.reshape(n * n, -1).T.reshape(-1, n, n)
+    assert (unobservable(a) == union_of_powers(a)).all()
+
+
+@pytest.mark.parametrize("lead", [(2, 1), (1, 2), (3,), (2, 2, 1)])
+@pytest.mark.parametrize("n", [3, 4, 5, 6, 7])
+def test_unobservable_form_broadcasts_like_separate_calls(lead, n):
+    # Leading (batch) axes of any length: each matrix closed as if alone, chains included.
+    rng = np.random.default_rng(n)
+    mats = [chain(n, backwards=bool(k % 2)) if k % 3 else rng.random((n, n)) * (rng.random(
+        (n, n)) < 0.4) for k in range(int(np.prod(lead)))]
+    a = np.array(mats).reshape(*lead, n, n)
+    u = unobservable(a)
+    assert u.shape == a.shape
+    for idx in np.ndindex(*lead):
+        assert (u[idx] == unobservable(a[idx])).all()
+        assert (u[idx] == union_of_powers(a[idx])).all()
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32, np.int64, bool, object])
+def test_unobservable_form_keeps_the_number_type(dtype):
+    # Exact stays exact, float32 stays float32, a crisp (boolean) relation stays crisp.
+    a = (chain(5, exact=True) != 0) if dtype in (bool, np.int64) else chain(5, exact=True)
+    a = a.astype(dtype)
+    u = unobservable(a)
+    assert u.dtype == a.dtype
+    if dtype is object:
+        assert all(isinstance(v, sympy.Rational) for v in u.flat)
+
+
+@given(st.integers(1, 6).flatmap(lambda n: hnp.arrays(bool, (n, n))))
+def test_the_closure_of_a_crisp_relation_is_its_reflexive_transitive_closure(a):
+    # d_e = 0 on a crisp relation (Remark 1): n → m exactly when some chain of the event's
+    # transitions leads there, or n = m (networkx's closure as the oracle).
+    import networkx as nx
+
+    n = a.shape[0]
+    g = nx.DiGraph(list(zip(*np.nonzero(a))))
+    g.add_nodes_from(range(n))
+    closed = nx.to_numpy_array(nx.transitive_closure(g, reflexive=True), nodelist=range(n))
+    assert (unobservable(a) == closed.astype(bool)).all()
 
 
 @given(N.flatmap(lambda n: square(n)))
@@ -239,7 +345,71 @@ def test_inconsistency_matrix_laws(x):
     assert np.allclose(inconsistency_matrix(np.zeros(n - 1)), abs(k[:, None] - k) / (n - 1))
 
 
+@given(st.integers(2, 7).flatmap(lambda n: st.lists(fst.overlaps(exact=True), min_size=n - 1,
+                                                     max_size=n - 1)))
+def test_overlaps_of_states_further_apart_multiply(lam):
+    # Eq. 4.19: λ[n, m] of states further apart is the product of the adjacent overlaps
+    # between them, so λ[n, n+2] = λ[n, n+1]·λ[n+1, n+2]. Eq. 4.18 gives λ back from L:
+    # λ[n, m] = 1 − L[n, m]·(N − 1)/|n − m|. Exact, with every λ inside (0, 1), where a
+    # product and a minimum (or any other t-norm) differ.
+    lam = np.array(lam, dtype=object)
+    L = inconsistency_matrix(lam)
+    n = len(lam) + 1
+    back = {(a, b): 1 - L[a, b] * (n - 1) / (b - a) for a in range(n) for b in range(a + 1, n)}
+    for a in range(n - 1):
+        assert back[a, a + 1] == lam[a]
+    for a in range(n - 2):
+        assert back[a, a + 2] == lam[a] * lam[a + 1]
+    for (a, c), v in back.items():
+        for b in range(a + 1, c):
+            assert v == back[a, b] * back[b, c]
+
+
 # --- membership functions --------------------------------------------------------------------
+
+@given(st.integers(2, 7), fst.overlaps(exact=True),
+       st.tuples(st.integers(-5, 5), st.integers(1, 10)))
+def test_neighbouring_partition_sets_cross_at_height_lambda(n, lam, lo_width):
+    # §4.5.3, §4.5.5: N triangles with equally spaced peaks (value 1), shoulders at both
+    # ends, and neighbours that cross half-way between their peaks at height λ, for every
+    # λ in (0, 1): their overlap (the height of the intersection) is λ. Exact.
+    R = sympy.Rational
+    lo, hi = R(lo_width[0]), R(lo_width[0] + lo_width[1])
+    f = partition(lo, hi, n, overlap=lam)
+    step = (hi - lo) / (n - 1)
+    peaks = [lo + k * step for k in range(n)]
+    for k, p in enumerate(peaks):
+        assert f[k](p) == 1
+    assert f[0](lo - 1) == 1 and f[-1](hi + 1) == 1                 # shoulders
+    for k in range(n - 1):
+        mid = (peaks[k] + peaks[k + 1]) / 2
+        assert f[k](mid) == f[k + 1](mid) == lam
+        assert overlap(f[k], f[k + 1]) == lam
+
+
+@given(st.integers(2, 7), fst.overlaps(), st.floats(-100, 100), st.floats(0.5, 100))
+def test_float_partitions_cross_at_lambda_too(n, lam, lo, width):
+    f = partition(lo, lo + width, n, overlap=lam)
+    peaks = np.linspace(lo, lo + width, n)
+    for k in range(n - 1):
+        mid = (peaks[k] + peaks[k + 1]) / 2
+        assert f[k](mid) == pytest.approx(lam, abs=1e-9)
+        assert f[k + 1](mid) == pytest.approx(lam, abs=1e-9)
+        assert overlap(f[k], f[k + 1]) == pytest.approx(lam, abs=1e-9)
+
+
+@given(st.integers(2, 6), fst.overlaps(exact=True))
+def test_inconsistency_of_a_partition_is_eq_4_18_of_its_lambda(n, lam):
+    # §4.5.3–4.5.5: L of N partition sets crossing at λ is eq. 4.18–4.19 with every adjacent
+    # overlap λ, L[n, m] = |n − m|/(N − 1)·(1 − λ^|n − m|).
+    L = inconsistency_from_memberships(partition(sympy.Integer(0), sympy.Integer(1), n,
+                                                 overlap=lam))
+    for a in range(n):
+        for b in range(n):
+            d = abs(a - b)
+            assert L[a, b] == sympy.Rational(d, n - 1) * (1 - lam ** d)
+
+
 
 @given(fst.membership_functions(), fst.membership_functions())
 def test_overlap_is_the_height_of_the_intersection(f, g):
@@ -318,17 +488,32 @@ def test_fuzzy_or_is_elementwise_max():
     assert (fuzzy_or(np.array([0.1, 0.5]), np.array([0.3, 0.2])) == [0.3, 0.5]).all()
 
 
-@given(fst.reach_structures())
-def test_response_delays_of_reach_structures(g):
+REACH_RULES = [(n, down, up) for n in range(1, 7) for down in range(n + 1) for up in range(n + 1)]
+
+
+@pytest.mark.parametrize("n, down, up", REACH_RULES)
+def test_a_reach_structure_moves_at_most_up_levels_up_and_down_levels_down(n, down, up):
+    # The reach rule (Fig. 5.3, 5.18, 7.5): from state k, event e pulls the activity towards
+    # its own level e, by at most `up` levels up and `down` levels down per step, and as far
+    # as that allows. Every N ≤ 6 and every up, down in 0…N: a rule with up and down swapped,
+    # or off by one, breaks it for some (n, down, up).
+    p = patterns(reach_structure(n, down=down, up=up))
+    for e in range(n):
+        for k in range(n):
+            (m,) = np.flatnonzero(p[e, k])       # one successor: the rule is deterministic
+            assert min(k, e) <= m <= max(k, e)   # towards e, never past it
+            assert m - k <= up and k - m <= down
+            assert m == e or m - k == up or k - m == down   # as far as allowed
+
+
+@pytest.mark.parametrize("n, down, up", [r for r in REACH_RULES if r[1] and r[2]] + [
+    (7, 1, 3), (7, 3, 1), (7, 2, 5), (7, 6, 1)])
+def test_response_delays_of_reach_structures(n, down, up):
     # §5.9: with steps of at most `up` levels up and `down` levels down, activating takes
     # ⌈(N − 1)/up⌉ cycles and deactivating ⌈(N − 1)/down⌉ (Fig. 5.18: (4, 4) and (1, 4)).
     from math import ceil
 
     from fdes_theory.structure import response_delays
 
-    n = g.number_of_nodes()
-    p = patterns(g)
-    up = max(int(np.argmax(p[n - 1][0])), 1)     # how far event N lifts state 1
-    down = max(n - 1 - int(np.argmax(p[0][n - 1])), 1)
-    assert response_delays(g) == (ceil((n - 1) / up) if n > 1 else 0,
-                                  ceil((n - 1) / down) if n > 1 else 0)
+    assert response_delays(reach_structure(n, down=down, up=up)) == (
+        ceil((n - 1) / up), ceil((n - 1) / down))

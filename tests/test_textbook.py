@@ -181,10 +181,18 @@ def test_example5_printed_executed_state_of_b1_is_impossible():
 
 
 def test_example5_printed_executed_states_contradict_theorem1():
-    # For B2, B3 ∈ [B̂], Theorem 1 gives ṡ̃_i = ṡ_i; the printed ṡ̃₂, ṡ̃₃ differ from the
-    # predictions ṡ₂, ṡ₃ of the same example (the example introduces them with "let").
-    for i in (1, 2):
-        assert not np.allclose(PRINTED["ex5.executed"][i], EXAMPLE5["predicted"][i])
+    # Example 5, Steps 4–5: the Arbiter puts B2, B3 in [B̂], so Σ̃_i = Σ_i for them and
+    # Theorem 1 executes their predictions, ṡ̃_i = ṡ_i; eq. 4.16 then gives β₂ = 7/9 and
+    # β₃ = 46/107. The example prints β₂ = 0.746 and β₃ = 0.588 instead: eq. 4.16 of the
+    # printed ṡ̃₂, ṡ̃₃, which the example introduces with "let" and which differ from ṡ₂, ṡ₃.
+    p = dec(EXAMPLE5["predicted"])
+    _, coop = arbitrate(p, EXAMPLE5["priorities"], EXAMPLE5["angles"], EXAMPLE5["delta"])
+    assert (np.flatnonzero(coop) + 1).tolist() == [2, 3]
+    by_theorem1 = defuzzify(p[coop])
+    assert by_theorem1.tolist() == [R(7, 9), R(46, 107)]
+    printed = defuzzify(dec(PRINTED["ex5.executed"])[coop])
+    assert [float(b) for b in printed] == pytest.approx(PRINTED["ex5.beta"][1:], abs=5e-4)
+    assert all(abs(a - b) > 0.03 for a, b in zip(by_theorem1, printed))
 
 
 def test_example5_beta_and_action():
