@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import reference as ref
 import sympy
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -28,6 +28,7 @@ from fdes_theory.structure import (
 )
 
 N = st.integers(1, 5)
+R = sympy.Rational
 
 
 def square(n, exact=False):
@@ -347,6 +348,7 @@ def test_inconsistency_matrix_laws(x):
 
 @given(st.integers(2, 7).flatmap(lambda n: st.lists(fst.overlaps(exact=True), min_size=n - 1,
                                                      max_size=n - 1)))
+@example([R(1, 3), R(3, 4), R(2, 5)])   # every run, whatever the seed: min ≠ product here
 def test_overlaps_of_states_further_apart_multiply(lam):
     # Eq. 4.19: λ[n, m] of states further apart is the product of the adjacent overlaps
     # between them, so λ[n, n+2] = λ[n, n+1]·λ[n+1, n+2]. Eq. 4.18 gives λ back from L:
@@ -369,6 +371,8 @@ def test_overlaps_of_states_further_apart_multiply(lam):
 
 @given(st.integers(2, 7), fst.overlaps(exact=True),
        st.tuples(st.integers(-5, 5), st.integers(1, 10)))
+@example(3, R(1, 5), (0, 1)).via("every run: λ away from 1/2")
+@example(4, R(4, 5), (-2, 8)).via("every run: λ away from 1/2")
 def test_neighbouring_partition_sets_cross_at_height_lambda(n, lam, lo_width):
     # §4.5.3, §4.5.5: N triangles with equally spaced peaks (value 1), shoulders at both
     # ends, and neighbours that cross half-way between their peaks at height λ, for every
@@ -388,6 +392,7 @@ def test_neighbouring_partition_sets_cross_at_height_lambda(n, lam, lo_width):
 
 
 @given(st.integers(2, 7), fst.overlaps(), st.floats(-100, 100), st.floats(0.5, 100))
+@example(5, 0.2, 0.0, 10.0).via("every run: navigation's λ = 0.2")
 def test_float_partitions_cross_at_lambda_too(n, lam, lo, width):
     f = partition(lo, lo + width, n, overlap=lam)
     peaks = np.linspace(lo, lo + width, n)
@@ -399,6 +404,7 @@ def test_float_partitions_cross_at_lambda_too(n, lam, lo, width):
 
 
 @given(st.integers(2, 6), fst.overlaps(exact=True))
+@example(4, R(1, 5)).via("every run: λ away from 1/2, states three apart")
 def test_inconsistency_of_a_partition_is_eq_4_18_of_its_lambda(n, lam):
     # §4.5.3–4.5.5: L of N partition sets crossing at λ is eq. 4.18–4.19 with every adjacent
     # overlap λ, L[n, m] = |n − m|/(N − 1)·(1 − λ^|n − m|).
@@ -417,6 +423,17 @@ def test_overlap_is_the_height_of_the_intersection(f, g):
     assert lam == pytest.approx(overlap(g, f), abs=1e-12) and 0 <= lam <= 1
     z = np.linspace(-1, 11, 2001)
     assert lam >= np.minimum(f(z), g(z)).max() - 1e-12
+
+
+@pytest.mark.parametrize("shape", [(1,), (3,), (2, 4)])
+def test_crisp_of_no_possibility_is_no_event(shape):
+    # Remark 1, eq. 4.17: with every possibility 0 no event is the most possible one, so the
+    # DES form fires none (not the first): zero stays zero, row by row, exact or float.
+    assert (crisp(np.zeros(shape)) == 0).all()
+    assert (crisp(np.full(shape, sympy.Integer(0), dtype=object)) == 0).all()
+    mixed = np.zeros((2, 3))
+    mixed[1, 2] = 0.5
+    assert crisp(mixed).tolist() == [[0, 0, 0], [0, 0, 1]]
 
 
 @given(fst.fuzzy_vectors())

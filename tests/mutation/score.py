@@ -20,8 +20,9 @@ Usage::
     python tests/mutation/score.py [--jobs N] [--report] [FILE ...]
 
 ``FILE`` restricts the run to some of the configured files (for work on one
-module; score.json is then left alone); ``--report`` re-reads the last run's
-results without running mutmut.
+module; score.json is then left alone unless ``--record``, and marked
+incomplete); ``--report`` re-reads the last run's results without running
+mutmut.
 """
 
 from __future__ import annotations
@@ -262,6 +263,8 @@ def main(argv=None) -> int:
     ap.add_argument("--report", action="store_true", help="re-read the last run, run nothing")
     ap.add_argument("--check-equivalents", action="store_true",
                     help="run the listed equivalent mutants too (they must survive)")
+    ap.add_argument("--record", action="store_true",
+                    help="keep a run of some FILEs in score.json too (marked incomplete)")
     args = ap.parse_args(argv)
     targets = load_targets()
     if args.files:
@@ -289,10 +292,11 @@ def main(argv=None) -> int:
         result.update(seconds=round(seconds), jobs=args.jobs,
                       equivalents_run=bool(args.check_equivalents))
     print(report(result))
-    if seconds is not None and not args.files:
+    if seconds is not None and (args.record or not args.files):
         record = {"date": datetime.date.today().isoformat(), "tool": "mutmut",
                   "tool_version": _version(), "python": platform.python_version(),
-                  "cpus": os.cpu_count(), "targets": targets, **result}
+                  "cpus": os.cpu_count(), "complete": not args.files, "targets": targets,
+                  **result}
         (HERE / "score.json").write_text(json.dumps(record, indent=1, ensure_ascii=False)
                                          + "\n", "utf-8")
         print("written: tests/mutation/score.json")
