@@ -534,3 +534,77 @@ def test_response_delays_of_reach_structures(n, down, up):
 
     assert response_delays(reach_structure(n, down=down, up=up)) == (
         ceil((n - 1) / up), ceil((n - 1) / down))
+
+
+# --- laws that the mutation run showed missing (make mutants) --------------------------------
+
+@given(fst.automata(max_states=4), st.data())
+def test_a_run_is_repeated_steps_of_eq_4_8(g, data):
+    # FuzzyAutomaton.run and run(): s₀, then ṡ of eq. 4.5 (eq. 4.8 with the degrees d_e),
+    # step after step, from the initial state or from any given one.
+    from fdes_theory.automaton import run
+
+    s = data.draw(fst.fuzzy_vectors(g.n_states))
+    for start in (None, s):
+        x = g.initial_state if start is None else s
+        traj = g.run(3, start)
+        assert traj.shape == (4, g.n_states) and (traj[0] == x).all()
+        for k in range(3):
+            x = next_state(x, g.events, g.degrees)
+            assert (traj[k + 1] == x).all()
+    assert (run(s, g.events, 2, g.degrees) == g.run(2, s)).all()
+
+
+@pytest.mark.parametrize("a, b, c, d", [(0, 1, 2, 4), (0, 0, 2, 3), (-1, 1, 2, 2), (2, 3, 5, 5)])
+def test_a_trapezoid_is_zero_outside_one_on_its_top_and_linear_between(a, b, c, d):
+    from fdes_theory.membership import trapezoid
+
+    a, b, c, d = (R(v) for v in (a, b, c, d))
+    f = trapezoid(a, b, c, d)
+    for z in (b, c, (b + c) / 2):
+        assert f(z) == 1
+    for z in (a - 1, d + 1):
+        assert f(z) == (1 if (z < b and a == b) or (z > c and c == d) else 0)
+    if a < b:
+        assert f(a) == 0 and f((a + b) / 2) == R(1, 2)
+    if c < d:
+        assert f(d) == 0 and f((c + d) / 2) == R(1, 2)
+
+
+def test_memberships_are_the_functions_at_the_reading():
+    from fdes_theory.membership import memberships
+
+    mfs = partition(0.0, 1.0, 3, overlap=0.3)
+    z = np.array([0.0, 0.2, 0.5, 0.9])
+    assert (memberships(mfs, z) == np.stack([f(z) for f in mfs], axis=-1)).all()
+    assert memberships(mfs, 0.25).tolist() == [f(0.25) for f in mfs]
+    exact = partition(R(0), R(1), 3)
+    assert memberships(exact, R(1, 4)).tolist() == [R(1, 2), R(1, 2), 0]
+
+
+@given(st.lists(st.tuples(st.floats(0, 1), st.floats(0.1, 5), st.floats(-180, 180)),
+                min_size=1, max_size=5))
+def test_the_weighted_action_is_the_vector_sum_of_eq_4_1(parts):
+    # A = Σ β_i |A_i| ∠θ_i, summed as plane vectors, for any magnitudes (not only 1).
+    import math
+
+    from fdes_theory.behavior import weighted_action
+
+    beta, mag, ang = (list(v) for v in zip(*parts))
+    x = sum(b * m * math.cos(math.radians(t)) for b, m, t in parts)
+    y = sum(b * m * math.sin(math.radians(t)) for b, m, t in parts)
+    r, theta = weighted_action(beta, mag, ang)
+    assert r == pytest.approx(math.hypot(x, y), abs=1e-9)
+    if r > 1e-6:
+        assert theta == pytest.approx(math.degrees(math.atan2(y, x)), abs=1e-6)
+
+
+def test_assumption4_fails_where_an_event_does_not_end_in_its_state():
+    from fdes_theory.structure import from_edges
+
+    # Event 0 keeps state 1 where it is (it never reaches state 0): Assumption 4 fails.
+    assert not satisfies_assumption4(from_edges(2, [(0, 0, 0), (1, 1, 0), (0, 1, 1), (1, 1, 1)]))
+    # Fewer events than states: every event still ends in its own state.
+    assert satisfies_assumption4(reach_structure(4, n_events=2))
+    assert not satisfies_assumption4(from_edges(3, [(k, 0, 0) for k in range(3)]
+                                                + [(k, 1, 1) for k in range(2)], n_events=2))
