@@ -38,6 +38,7 @@ __all__ = [
     "inconsistency_matrices",
     "membership_functions",
     "modulators",
+    "overlaps",
     "reach_structures",
     "readings",
     "structures",
@@ -123,6 +124,19 @@ def membership_functions(*, lo: float = 0.0, hi: float = 10.0, max_points: int =
     )).map(lambda xy: PiecewiseLinear(tuple(xy[0]), tuple(xy[1])))
 
 
+def overlaps(*, exact: bool = False, max_denominator: int = 20):
+    """Overlaps λ of neighbouring membership functions (§4.5.3), across the open (0, 1).
+
+    Floats lie in [0.05, 0.95]: strictly inside (0, 1), so the functions of a
+    :func:`~fdes_theory.membership.partition` leave no gap, and no λ is so small
+    that its products underflow. ``exact=True`` draws Rationals p/q in (0, 1).
+    """
+    if exact:
+        return st.integers(2, max_denominator).flatmap(
+            lambda q: st.integers(1, q - 1).map(lambda p: sympy.Rational(p, q)))
+    return st.floats(0.05, 0.95)
+
+
 @st.composite
 def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = False,
              observability: bool = True):
@@ -142,13 +156,15 @@ def automata(draw, *, max_states: int = 5, max_events: int = 4, exact: bool = Fa
 def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors: int = 3,
                crisp: bool = False, cooperate: bool = True, min_states: int = 2,
                options: bool = False, gaps: bool = False, zero_states: bool = False,
-               sensor_events: bool = False, sensor_measures: bool = False):
+               sensor_events: bool = False, sensor_measures: bool = False, overlap=None):
     """Behaviour modulators (§4.4) over reach structures, with partition MFs on [0, 1].
 
     Each F_ij uses the N triangles of :func:`~fdes_theory.membership.partition`,
     in increasing or reversed order (higher readings raise or lower the
-    activity, as in §5.3), random d_e, and random initial states. Each
-    behaviour draws its own number of sensors J_i (1 … ``max_sensors``).
+    activity, as in §5.3), random d_e, and random initial states. The triangles
+    cross at height ``overlap`` (λ); by default λ is drawn by :func:`overlaps`,
+    once per modulator. Each behaviour draws its own number of sensors J_i
+    (1 … ``max_sensors``).
 
     The keywords widen what is drawn (all off by default):
 
@@ -184,6 +200,7 @@ def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors
     n = draw(st.integers(min_states, max_states))
     m = draw(st.integers(1, max_behaviors))
     rule = st.builds(reach_structure, st.just(n), down=st.integers(1, n), up=st.integers(1, n))
+    lam = draw(overlaps()) if overlap is None else overlap
 
     def state():
         if zero_states and draw(st.integers(0, 3)) == 0:
@@ -199,7 +216,7 @@ def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors
             if sensor_events and draw(st.booleans()):
                 e = draw(st.integers(1, n + 2))
                 g = draw(structures(n_states=n, n_events=e))
-            mfs = _gapped(e) if gaps and draw(st.booleans()) else _covering(e)
+            mfs = _gapped(e) if gaps and draw(st.booleans()) else _covering(e, lam)
             order = mfs if draw(st.booleans()) else mfs[::-1]
             L = W = None
             if sensor_measures:
@@ -221,11 +238,12 @@ def modulators(draw, *, max_behaviors: int = 4, max_states: int = 4, max_sensors
     return Modulator(tuple(behaviors), delta=delta, crisp=crisp, cooperate=cooperate, **extra)
 
 
-def _covering(e):
-    """e membership functions covering [0, 1] (a partition; one shoulder if e = 1)."""
+def _covering(e, overlap=0.5):
+    """e membership functions covering [0, 1] (a partition crossing at ``overlap``; one
+    shoulder if e = 1)."""
     from .membership import partition, triangle
 
-    return (triangle(0.0, 0.0, 1.0),) if e == 1 else partition(0.0, 1.0, e)
+    return (triangle(0.0, 0.0, 1.0),) if e == 1 else partition(0.0, 1.0, e, overlap=overlap)
 
 
 def _gapped(e):
