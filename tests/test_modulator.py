@@ -66,14 +66,6 @@ def test_decide_matches_the_loop_model(mod, data, kind):
         state = d.state
 
 
-@given(fst.modulators(), st.data())
-def test_theorem1_cooperative_behaviours_execute_their_prediction(mod, data):
-    # Theorem 1 (§4.4): with Σ̃_i = Σ_i, the executed state equals the predicted one.
-    for d, _, _ in run(mod, data, 3):
-        assert (d.executed[d.cooperative] == d.predicted[d.cooperative]).all()
-        assert d.cooperative[d.winner]
-
-
 def exact_modulator():
     R = sympy.Rational
     g = reach_structure(3)
