@@ -126,11 +126,13 @@ def decide(mod, state, readings, angles):
             per_event, nxt = fdes_step(s, events, f.degrees)
             obs.append(None if f.L is None else observability(per_event, f.L))
             ctl.append(None if f.W is None else controllability(s, nxt, f.W))
-            outs.append(normalize(nxt) if mod.normalize else nxt)
-        sensors.append(np.array(outs))
+            outs.append(normalize(nxt) if mod.rescale == "per_sensor" else nxt)
+        out = np.array(outs)
+        if mod.rescale == "per_behavior":        # one factor for all of a behaviour's F_ij
+            out = out / out.max() if out.max() > 0 else out
+        sensors.append(out)
         sens_obs.append(obs)
         sens_ctl.append(ctl)
-        out = np.array(outs)
         gammas.append(out.mean(axis=0) if mod.combine == "mean" else out.max(axis=0))
 
     def events_of(b, poss):
@@ -156,7 +158,7 @@ def decide(mod, state, readings, angles):
             poss[0] = predicted[i].max()
         per_event, nxt = fdes_step(s, events_of(b, poss))
         executed.append(nxt)
-        kept = normalize(nxt) if mod.normalize else nxt
+        kept = normalize(nxt) if mod.rescale != "none" else nxt
         obs.append(None if b.L is None else observability(per_event, b.L))
         ctl.append(None if b.W is None else controllability(s, kept, b.W))
     beta = [defuzzify(x) if (mod.cooperate or i == winner) else 0.0

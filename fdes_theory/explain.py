@@ -14,9 +14,13 @@ membership function f_ij^e → event possibility of F_ij → output ṡ_ij → e
 possibility γ_i^e of F_i (eq. 4.13) → prediction ṡ_i → the Arbiter's Steps 1–4
 → executed state ṡ̃_i → β_i (eq. 4.16).
 
-Conventions: indices are 0-based (the thesis's state 1 is index 0); a tie is
-broken towards the first maximiser in (event, from_state) order; a zero
-component has no explanation (None): every term is 0 there.
+Conventions: indices are 0-based (the thesis's state 1 is index 0); a tie
+between terms is broken towards the first maximiser in (event, from_state)
+order, i.e. the lowest event, then the lowest current state; under eq. 4.8 a
+term whose observable part d_e·α^e equals its unobservable part d_e^c·ά^e is
+labelled ``"observable"`` (the event seen happening explains it as well as an
+undetected chain, and is the simpler account); a zero component has no
+explanation (None): every term is 0 there.
 """
 
 from __future__ import annotations
@@ -27,10 +31,11 @@ import networkx as nx
 import numpy as np
 
 from .algebra import unobservable
-from .automaton import _check_model, normalize
+from .automaton import _check_model
 from .behavior import (
     Decision,
     _behavior_events,
+    _rescale_outputs,
     combine_outputs,
     deactivating_events,
     decide,
@@ -66,7 +71,8 @@ class Term:
     """The (observability-weighted) transition possibility α^event[from_state, to_state]."""
     part: str
     """``"event"`` (no degrees of observability given: eq. 4.4), ``"observable"``
-    (d_e·α^e of eq. 4.8) or ``"unobservable"`` (d_e^c·ά^e of eq. 4.8)."""
+    (d_e·α^e of eq. 4.8) or ``"unobservable"`` (d_e^c·ά^e of eq. 4.8). When the
+    two parts give the same possibility, ``"observable"``."""
     path: tuple | None = None
     """For an unobservable term, the states of a chain of undetected occurrences of
     the event that realises ά^e[from_state, to_state] (eq. 4.6–4.7: its weakest link
@@ -83,6 +89,14 @@ def _argmax(values):
     return max(range(len(values)), key=values.__getitem__)
 
 
+def _level(values, modulator) -> int:
+    """Step 1's state of a prediction: its first largest entry, or its last under
+    ``step1_ties="higher"``."""
+    if modulator.step1_ties == "higher":
+        return len(values) - 1 - _argmax(values[::-1])
+    return _argmax(values)
+
+
 def explain_next_state(state, events, degrees=None) -> tuple:
     """For each component of the next state (eq. 4.5 or 4.8), its maximising term.
 
@@ -97,7 +111,9 @@ def explain_next_state(state, events, degrees=None) -> tuple:
     Returns
     -------
     tuple of Term or None, length N
-        ``None`` where the component is 0 (no term is positive there).
+        ``None`` where the component is 0 (no term is positive there). Ties: the
+        lowest event, then the lowest current state; a term whose observable and
+        unobservable parts are equal is ``"observable"``.
 
     Examples
     --------
@@ -109,6 +125,12 @@ def explain_next_state(state, events, degrees=None) -> tuple:
     ...  explain_next_state(ex.state, ex.events)]
     [(1, 0, 0.63), (1, 1, 0.21), (1, 2, 0.07)]
     >>> explain_next_state(ex.state, ex.events, ex.degrees)[2].part
+    'observable'
+
+    With d = 1/2 on a self-loop of possibility 1, seeing the event (d·α = 1/2)
+    and missing it (d^c·ά = 1/2, the identity part) tie: the term is observable.
+
+    >>> explain_next_state([1.0, 0.0], [[[1.0, 0.0], [0.0, 0.0]]], [0.5])[0].part
     'observable'
     """
     state, events, degrees = _check_model(state, events, degrees)
@@ -170,7 +192,7 @@ class SensorExplanation:
     terms: tuple
     """The maximising term of each component of F_ij's next state (eq. 4.8)."""
     output: np.ndarray
-    """ṡ_ij as F_i receives it (normalised when the modulator normalises)."""
+    """ṡ_ij as F_i receives it (rescaled as ``Modulator.rescale`` says)."""
 
 
 @dataclass(frozen=True)
@@ -188,7 +210,7 @@ class BehaviorExplanation:
     predicted: np.ndarray
     predicted_terms: tuple
     level: int
-    """Step 1: the state where ṡ_i is largest (ties: the lower state)."""
+    """Step 1: the state where ṡ_i is largest (ties: as ``Modulator.step1_ties``)."""
     cooperative: bool
     """In [B̂] (Step 4): it keeps its own events (Theorem 1)."""
     angle_gap_deg: float
@@ -275,7 +297,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
     >>> x.winner, x.top_level, x.contenders
     (2, 2, (0, 1, 2))
     >>> print(x.summary().splitlines()[0][:58])
-    winner B3: its prediction peaks in state 3 (0.471), the hi
+    winner B3: its prediction peaks in state 3 (0.466), the hi
     """
     d = decide(modulator, state, readings, angles)   # validates every input
     angles = np.asarray(angles, dtype=float)
@@ -294,9 +316,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
                            dtype=s.dtype if s.dtype == object else float)
             sensors.append((z, poss, terms))
             nexts.append(nxt)
-        out = np.stack(nexts)
-        if modulator.normalize:
-            out = normalize(out)
+        out = _rescale_outputs(np.stack(nexts), modulator.rescale)
         gamma = combine_outputs(out, modulator.combine)
         source = tuple(_argmax(out[:, e].tolist()) for e in range(out.shape[1]))
         own = _behavior_events(b, gamma, crisp)
@@ -315,7 +335,7 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
             b.name, b.priority,
             tuple(SensorExplanation(z, p, t, o)
                   for (z, p, t), o in zip(sensors, out, strict=True)),
-            gamma, source, predicted, p_terms, _argmax(predicted.tolist()), coop,
+            gamma, source, predicted, p_terms, _level(predicted.tolist(), modulator), coop,
             float(_angle_gap(angles[i], angles[d.winner])), executed, x_terms, beta))
     levels = [b.level for b in behaviors]
     top = max(levels)
