@@ -372,21 +372,18 @@ _CHOICES = (
        "respect to current robot's position'",
        "The text's reading: ranges converted to the robot's centre (≈ 250 mm more).", [5],
        "reading", _NAV + "obstacle_origin"),
-    _c("ch5.carry", "executed", ["predicted"],
-       "§4.4 Step 5 (the executed ṡ̃_i are the states after the Arbiter) vs the notation list "
-       "(ṡ_i(k) by decision cycle), §7.3 (the lookup table stores ṡ_i(k−1)) and §4.4 "
-       "(the recalculated s̃̇_i are used 'to generate the modulating factors')",
-       "The engine's behaviour before the option existed; the project-wide default is the "
-       "coordinator's to set from the text (expected: predicted).", [5], "reading",
-       _NAV + "carry"),
-    _c("ch5.rescale", "per_sensor", ["per_behavior", "none (underflows within ~100 cycles)"],
-       "§4.4 is silent; the thesis's runs last thousands of cycles, so some rescaling was used",
-       "The engine's behaviour before the option existed. Not scale-free: eq. 4.13 averages "
-       "F_ij outputs, so rescaling each on its own changes β, O and the Arbiter's choice.",
+    _c("ch5.carry", "predicted", ["executed"], "see core.carry",
+       "The project-wide reading (core.carry), the same in Chapters 5, 6 and 7; the claims "
+       "study varies it.", [5], "reading", _NAV + "carry"),
+    _c("ch5.rescale", "per_behavior", ["per_sensor", "none (underflows within ~100 cycles)"],
+       "see core.rescale; the thesis's runs last thousands of cycles, so some rescaling was "
+       "used", "The project-wide reading (core.rescale): the thesis's algebra up to a factor "
+       "per behaviour. Per-F_ij rescaling is not scale-free: eq. 4.13 averages F_ij outputs, "
+       "so it changes γ, hence β and the Arbiter's choice. The claims study varies it.",
        [5], "reading", _NAV + "rescale"),
-    _c("ch5.step1_ties", "lower", ["higher"], "§4.4 Step 1: the state of maximum possibility",
-       "The engine's behaviour before the option existed.", [5], "reading",
-       _NAV + "step1_ties"),
+    _c("ch5.step1_ties", "lower", ["higher"], "see core.step1_ties",
+       "The project-wide reading (core.step1_ties); the claims study varies it.", [5],
+       "reading", _NAV + "step1_ties"),
     _c("ch5.obstacle_mm", (600.0, 2400.0), [(300.0, 1500.0), (600.0, 5000.0)],
        "Fig. 5.4 (lost); §4.5.5: divide each range equally; §6.4 (line 2260): 30 pix = 600 mm "
        "is 'near'; Table 5.1: the unmodulated D_obs of the open Case I is 2388 mm; sonar 5 m",

@@ -117,18 +117,13 @@ def test_radius_slope_is_a_least_squares_line_through_the_origin():
     assert cal.radius_slope([ep]) == pytest.approx(0.02, rel=1e-3)
 
 
-def test_the_engine_options_pass_through_or_refuse_clearly():
-    opts = nav.engine_options(nav.CH5)
-    assert set(opts) <= {"carry", "rescale", "step1_ties"}
-    from fdes_theory.behavior import Modulator
-
-    have = {f.name for f in dataclasses.fields(Modulator)}
-    if "carry" not in have:
-        with pytest.raises(FDESValueError, match="^carry: 'predicted' needs"):
-            nav.engine_options(dataclasses.replace(nav.CH5, carry="predicted"))
-    else:
-        mod = nav.modulator(dataclasses.replace(nav.CH5, carry="predicted"))
-        assert mod.carry == "predicted"
+def test_the_engine_options_pass_through():
+    for carry, rescale, ties in (("executed", "per_sensor", "higher"),
+                                 ("predicted", "per_behavior", "lower")):
+        p = dataclasses.replace(nav.CH5, carry=carry, rescale=rescale, step1_ties=ties)
+        for name in ("fdes", "des", "arbitration"):
+            mod = nav.coordinator(name, p)
+            assert (mod.carry, mod.rescale, mod.step1_ties) == (carry, rescale, ties)
 
 
 def test_the_claims_design_spans_the_plausible_ranges():

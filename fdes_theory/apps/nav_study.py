@@ -59,15 +59,9 @@ COORDINATORS = nav.COORDINATORS
 MOVING = 4                      # the case of §5.7
 
 
-def _engine_has(name):
-    from ..behavior import Modulator
-
-    return name in {f.name for f in dataclasses.fields(Modulator)}
-
-
 def factors() -> dict:
-    """:data:`FACTORS` and the engine factors the engine has now."""
-    return {**FACTORS, **{k: v for k, v in ENGINE_FACTORS.items() if _engine_has(k)}}
+    """Every factor the study varies: :data:`FACTORS` and the engine's :data:`ENGINE_FACTORS`."""
+    return {**FACTORS, **ENGINE_FACTORS}
 
 
 def default_options(base: nav.NavParams = nav.CH5) -> dict:
@@ -75,9 +69,7 @@ def default_options(base: nav.NavParams = nav.CH5) -> dict:
     out = {"obstacle_low_mm": base.obstacle_mm[0], "obstacle_high_mm": base.obstacle_mm[1],
            "subgoal_gap_mm": base.subgoal_gap_mm[1], "angle_low_deg": base.angle_deg[0],
            "overlap": base.overlap, "subgoal_radius": base.subgoal_radius}
-    for k in ENGINE_FACTORS:
-        if k in factors():
-            out[k] = getattr(base, k)
+    out.update({k: getattr(base, k) for k in ENGINE_FACTORS})
     return out
 
 
@@ -215,10 +207,6 @@ def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
             f"{seeds}); each setting runs Cases I–III × {len(COORDINATORS)} coordinators and "
             "§5.7's moving obstacle (FDES); each case's time limit is twice its longest "
             "successful t_nav in Table 5.1")
-    missing = [k for k in ENGINE_FACTORS if k not in factors()]
-    if missing:
-        text += (f"; {', '.join(missing)} held at the engine's only behaviour (the engine "
-                 "has no such option yet)")
     return {"design": text, "settings": settings, "results": results}
 
 

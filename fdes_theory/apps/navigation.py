@@ -59,9 +59,6 @@ __all__ = [
 COORDINATORS = ("unmodulated", "des", "arbitration", "fdes")
 
 
-#: What the engine did before it took the options of §4.4's open readings: a parameter
-#: set asking for anything else needs an engine that has the option.
-_ENGINE_BEFORE_OPTIONS = {"carry": "executed", "rescale": "per_sensor", "step1_ties": "lower"}
 SUBGOAL_PICKS = ("nearest", "route")
 OBSTACLE_ORIGINS = ("robot", "transducer")
 SUBGOAL_RADII = ("growing", "fixed")
@@ -86,7 +83,7 @@ class NavParams:
     open readings (engine options of :class:`~fdes_theory.behavior.Modulator`)
         ``carry``: which F_i vector the next cycle starts from, "executed" or "predicted";
         ``rescale``: "per_sensor", "per_behavior" or "none"; ``step1_ties``: "lower" or
-        "higher". Passed to the engine when it has the option (:func:`engine_options`).
+        "higher"; the project-wide readings by default (:func:`engine_options`).
     Fig. 5.4 (lost), chosen from the text's constraints (never from the FDES row)
         ``obstacle_mm``: the peaks of f₁₁'s low and high sets, divided equally (§4.5.5):
         600 mm (§6.4's 30 px obstacle threshold) and 2400 mm (Table 5.1's unmodulated
@@ -119,8 +116,8 @@ class NavParams:
     subgoal_pick: str = "nearest"
     obstacle_origin: str = "robot"
     # open readings of §4.4: the engine's options
-    carry: str = "executed"
-    rescale: str = "per_sensor"
+    carry: str = "predicted"
+    rescale: str = "per_behavior"
     step1_ties: str = "lower"
     # Fig. 5.4 (lost): the low and high peaks of each input, divided equally; overlap λ
     obstacle_mm: tuple = (600.0, 2400.0)     # z11 from the robot's position
@@ -157,27 +154,12 @@ class NavParams:
 def engine_options(params: NavParams) -> dict:
     """The Modulator keywords for ``params``' open readings of §4.4.
 
-    An option the engine has is passed on; one it does not have yet must ask for what
-    the engine did before it had it (:data:`_ENGINE_BEFORE_OPTIONS`), otherwise this
-    raises an FDESValueError naming the field.
-
     Examples
     --------
-    >>> sorted(engine_options(CH5)) <= ["carry", "rescale", "step1_ties"]
-    True
+    >>> engine_options(CH5)
+    {'carry': 'predicted', 'rescale': 'per_behavior', 'step1_ties': 'lower'}
     """
-    import dataclasses
-
-    have = {f.name for f in dataclasses.fields(Modulator)}
-    out = {}
-    for name, before in _ENGINE_BEFORE_OPTIONS.items():
-        value = getattr(params, name)
-        if name in have:
-            out[name] = value
-        elif value != before:
-            raise FDESValueError(f"{name}: {value!r} needs the Modulator option {name!r}, "
-                                 f"which this engine does not have (it does {before!r})")
-    return out
+    return {"carry": params.carry, "rescale": params.rescale, "step1_ties": params.step1_ties}
 
 
 CH5 = NavParams()
