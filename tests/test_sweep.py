@@ -2,6 +2,7 @@
 
 import io
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -133,22 +134,53 @@ def test_fingerprint_tells_floating_point_apart():
     assert same == here
 
 
-def test_fingerprint_changes_when_numpy_gives_up_its_avx512_code():
+def _fingerprint_in_a_process(**env):
     import os
     import subprocess
     import sys
 
-    import pytest
-    from numpy._core._multiarray_umath import __cpu_dispatch__
+    code = ("import warnings; warnings.simplefilter('error', ImportWarning)\n"
+            "import numpy\n"
+            "from cpu import avx512_in_use\n"
+            "from fdes_theory.sweep import fingerprint\n"
+            "print(fingerprint(), ' '.join(avx512_in_use()))")
+    path = os.pathsep.join(filter(None, [str(Path(__file__).parent),
+                                         os.environ.get("PYTHONPATH")]))
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=dict(os.environ, PYTHONPATH=path, **env))
+    assert run.returncode == 0, run.stderr[-2000:]   # numpy accepts the names, no warning
+    digest, *in_use = run.stdout.split()
+    return digest, in_use
+
+
+def test_numpy_gives_up_its_avx512_code_on_any_cpu():
+    # numpy dispatches sin, arctan2, ... to AVX-512 code only where the CPU has it
+    # (__cpu_features__), whatever it was built with (__cpu_dispatch__). Switching all its
+    # AVX-512 targets off is accepted on both kinds of CPU and leaves none of them running.
+    from cpu import avx512_in_use, avx512_targets
 
     from fdes_theory.sweep import fingerprint
 
-    off = [f for f in ("X86_V4", "AVX512_ICL", "AVX512_SPR", "AVX512_SKX") if f in __cpu_dispatch__]
-    if "X86_V4" not in off and "AVX512_SKX" not in off:
-        pytest.skip("numpy dispatches no AVX-512 code on this machine")
-    code = "from fdes_theory.sweep import fingerprint; print(fingerprint())"
-    env = dict(os.environ, NPY_DISABLE_CPU_FEATURES=" ".join(off))
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
-    if run.returncode != 0:
-        pytest.skip(f"numpy refused NPY_DISABLE_CPU_FEATURES={' '.join(off)}")
-    assert run.stdout.strip() != fingerprint()
+    off = " ".join(avx512_targets())
+    digest, in_use = _fingerprint_in_a_process(NPY_DISABLE_CPU_FEATURES=off)
+    assert in_use == []
+    if not avx512_in_use():      # nothing to give up here: the same code runs, the same digest
+        assert digest == fingerprint()
+
+
+def test_fingerprint_changes_when_numpy_gives_up_its_avx512_code():
+    import os
+
+    from cpu import avx512_in_use, avx512_targets
+
+    from fdes_theory.sweep import fingerprint
+
+    if not avx512_in_use():
+        off = os.environ.get("NPY_DISABLE_CPU_FEATURES")
+        why = (f"this CPU has none, or NPY_DISABLE_CPU_FEATURES={off!r} switched it off"
+               if off else "this CPU has none")
+        pytest.skip(f"numpy runs no AVX-512 code here ({why}; numpy's AVX-512 targets: "
+                    f"{' '.join(avx512_targets()) or 'none'}): nothing to give up")
+    digest, in_use = _fingerprint_in_a_process(
+        NPY_DISABLE_CPU_FEATURES=" ".join(avx512_targets()))
+    assert in_use == [] and digest != fingerprint()
