@@ -1,20 +1,55 @@
-# The README's commands. Every target sets up .venv on a fresh machine first.
+# The README's commands. Every target sets up .venv on a fresh machine first: Python >= 3.11
+# and make are all it needs.
 PY      ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
-MATHJAX := book/_static/mathjax/tex-mml-chtml.js
-MATHJAX_NPM ?= mathjax@3.2.2
+EXTRAS  := test,book,lab,dev,fast
+# The locked versions (uv pip compile --generate-hashes), for CPython 3.11 on x86-64 Linux.
+# Elsewhere the install falls back to the ranges in pyproject.toml.
+LOCK    := requirements/lock.txt
+LOCKED_HERE := import platform, sys; sys.exit(not (sys.platform == "linux" and \
+	platform.machine() == "x86_64" and \
+	sys.implementation.name == "cpython" and sys.version_info[:2] == (3, 11)))
 
-.PHONY: test book lab bench clean exercises check browser-test
+.PHONY: test test-noavx512 book lab bench clean exercises check browser-test lock
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
-	$(BIN)/pip install -q -e '.[test,book,lab,dev,fast]'
+	@if $(BIN)/python -c '$(LOCKED_HERE)'; then \
+	  echo "installing the locked versions of $(LOCK)"; \
+	  $(BIN)/pip install -q --require-hashes -r $(LOCK) && \
+	  $(BIN)/pip install -q --no-deps -e .; \
+	else \
+	  echo "$(LOCK) is for CPython 3.11 on x86-64 Linux, this is $$($(BIN)/python -c \
+	    'import platform; print(platform.python_implementation(), platform.python_version(), \
+	    platform.system(), platform.machine())'): installing the ranges of pyproject.toml"; \
+	  $(BIN)/pip install -q -e '.[$(EXTRAS)]'; \
+	fi
 	touch $@
+
+# Re-resolve the lock after editing pyproject.toml's dependencies: pins that still satisfy it
+# are kept. `make lock UPGRADE=1` moves every pin to the newest release allowed.
+lock: $(STAMP)
+	$(BIN)/uv pip compile pyproject.toml $(foreach e,$(subst $(comma), ,$(EXTRAS)),--extra $(e)) \
+	  --python-version 3.11 --python-platform x86_64-unknown-linux-gnu --generate-hashes \
+	  --custom-compile-command "make lock" $(if $(UPGRADE),--upgrade) -q -o $(LOCK)
+comma := ,
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+# The simulator-dependent tests again with numpy's AVX-512 code switched off, as on a CPU
+# without AVX-512 (there, and on any such CPU, this runs the same code as `make test`).
+# tests/cpu.py prints the AVX-512 targets this numpy dispatches; CI runs this after `make test`.
+NOAVX512_TESTS := tests/sim tests/test_nav.py tests/test_pulling.py tests/test_attention.py \
+	tests/test_faults.py tests/test_localization.py tests/test_ch3_results.py \
+	tests/test_sensitivity.py tests/test_episode_paths.py tests/test_fast_paths.py \
+	tests/test_sweep.py "tests/test_notebooks.py::test_notebook_runs_and_is_reproducible[reliability.md]"
+test-noavx512: $(STAMP)
+	@off="$$($(BIN)/python tests/cpu.py)"; \
+	  echo "NPY_DISABLE_CPU_FEATURES=$$off"; \
+	  NPY_DISABLE_CPU_FEATURES="$$off" $(BIN)/python -m pytest -p no:cacheprovider $(NOAVX512_TESTS)
 
 book: $(STAMP) $(MATHJAX)
 	$(BIN)/sphinx-build -E -T -W --keep-going -b html book book/_build/html
