@@ -51,7 +51,7 @@ test-noavx512: $(STAMP)
 	  echo "NPY_DISABLE_CPU_FEATURES=$$off"; \
 	  NPY_DISABLE_CPU_FEATURES="$$off" $(BIN)/python -m pytest -p no:cacheprovider $(NOAVX512_TESTS)
 
-book: $(STAMP) $(MATHJAX)
+book: $(STAMP)
 	$(BIN)/sphinx-build -E -T -W --keep-going -b html book book/_build/html
 	$(MAKE) browser-test
 
@@ -70,16 +70,6 @@ check: $(STAMP)
 	  $(BIN)/python -m fdes_theory.classroom list; exit 2; }
 	$(BIN)/python -m fdes_theory.classroom check $(EX) $(if $(NB),--notebook $(NB))
 
-# MathJax 3 for offline use: the es5/ build of the npm package, fonts included
-# (es5/output/chtml/fonts/woff-v2). Extracted in a temp dir, moved into place last.
-$(MATHJAX):
-	rm -rf $(dir $@)
-	set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
-	  (cd "$$tmp" && npm pack --silent $(MATHJAX_NPM) >/dev/null && tar -xzf mathjax-*.tgz package/es5); \
-	  test -f "$$tmp/package/es5/output/chtml/fonts/woff-v2/MathJax_Main-Regular.woff"; \
-	  mkdir -p $(dir $(patsubst %/,%,$(dir $@))); mv "$$tmp/package/es5" $(dir $@)
-	test -f $@
-
 bench: $(STAMP)
 	$(BIN)/python -m fdes_theory bench
 
@@ -91,4 +81,4 @@ lab: $(STAMP)
 	  $(BIN)/jupyter lab --allow-root --ServerApp.root_dir=$(CURDIR)
 
 clean:
-	rm -rf book/_build book/_static/mathjax
+	rm -rf book/_build

@@ -58,8 +58,8 @@ html_theme_options = {
     "icon_links": [],
 }
 
-# MathJax 3 served from the book itself: `make book` extracts the npm package
-# mathjax@3 (package/es5) into book/_static/mathjax/ (gitignored). Relative to _static.
+# MathJax 3 served from the book itself: the files it uses are kept in book/_static/mathjax/
+# with their licence (SOURCE.txt there says which and where from). Relative to _static.
 mathjax_path = "mathjax/tex-mml-chtml.js"
 
 
@@ -92,7 +92,6 @@ def setup(app):
     app.connect("autodoc-process-docstring", _escape_bars, priority=600)
     if not (_HERE / "_static" / mathjax_path).is_file():
         logging.getLogger(__name__).warning(
-            "book/_static/%s is missing: run `make book` (or `make %s`) to fetch MathJax",
+            "book/_static/%s is missing: restore book/_static/mathjax/ from the repository",
             mathjax_path,
-            f"book/_static/{mathjax_path}",
         )
