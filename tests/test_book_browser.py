@@ -45,9 +45,14 @@ def chromium(*args, timeout=180):
     return r
 
 
+CONSOLE = {}   # page -> the messages its scripts wrote to the console
+
+
 def dom(page: str) -> str:
-    r = chromium("--virtual-time-budget=15000", "--dump-dom", (HTML / page).as_uri())
+    r = chromium("--virtual-time-budget=15000", "--enable-logging=stderr", "--v=0",
+                 "--dump-dom", (HTML / page).as_uri())
     assert r.returncode == 0, r.stderr[-2000:]
+    CONSOLE[page] = re.findall(r":CONSOLE[^\]]*\] (.*)", r.stderr)
     return r.stdout
 
 
@@ -79,6 +84,11 @@ def test_mathematics_is_typeset_offline(doms, page):
     assert "_static/mathjax/tex-mml-chtml.js" in d, "MathJax must come from the book itself"
     assert "<mjx-container" in d, f"{page}: MathJax did not typeset"
     assert "MathJax_Main" in d or "mjx-c" in d
+    assert "<mjx-merror" not in d, f"{page}: MathJax could not typeset some formula"
+    # an extension MathJax loads on demand (\boldsymbol, \require, ...) missing from the book's
+    # copy (book/_static/mathjax) shows only here: "Can't load ..." on the console
+    failed = [m for m in CONSOLE[page] if "Can't load" in m or "Uncaught" in m]
+    assert not failed, failed
 
 
 @pytest.mark.parametrize("page", FIGURE_PAGES)
