@@ -42,14 +42,18 @@ test: $(STAMP)
 # The simulator-dependent tests again with numpy's AVX-512 code switched off, as on a CPU
 # without AVX-512 (there, and on any such CPU, this runs the same code as `make test`).
 # tests/cpu.py prints the AVX-512 targets this numpy dispatches; CI runs this after `make test`.
+# The reliability notebook is left out (it would add about 100 s to the 2-3 minutes):
+# `make test-noavx512 WITH_NOTEBOOK=1` runs it too.
 NOAVX512_TESTS := tests/sim tests/test_nav.py tests/test_pulling.py tests/test_attention.py \
 	tests/test_faults.py tests/test_localization.py tests/test_ch3_results.py \
 	tests/test_sensitivity.py tests/test_episode_paths.py tests/test_fast_paths.py \
-	tests/test_sweep.py "tests/test_notebooks.py::test_notebook_runs_and_is_reproducible[reliability.md]"
+	tests/test_sweep.py
+RELIABILITY_NB := "tests/test_notebooks.py::test_notebook_runs_and_is_reproducible[reliability.md]"
 test-noavx512: $(STAMP)
 	@off="$$($(BIN)/python tests/cpu.py)"; \
 	  echo "NPY_DISABLE_CPU_FEATURES=$$off"; \
-	  NPY_DISABLE_CPU_FEATURES="$$off" $(BIN)/python -m pytest -p no:cacheprovider $(NOAVX512_TESTS)
+	  NPY_DISABLE_CPU_FEATURES="$$off" $(BIN)/python -m pytest -p no:cacheprovider \
+	    $(NOAVX512_TESTS) $(if $(WITH_NOTEBOOK),$(RELIABILITY_NB))
 
 book: $(STAMP)
 	$(BIN)/sphinx-build -E -T -W --keep-going -b html book book/_build/html
