@@ -390,7 +390,7 @@ _CH4 = (
           _printed_check("ex8.W", _ex8_W, "W")),
     Claim("ch4.theorem1", 4, "Theorem 1",
           "A cooperative behaviour executes exactly its predicted state.",
-          "tests/test_properties.py", "ch4_fdes", _theorem1),
+          "tests/test_theorem1.py", "ch4_fdes", _theorem1),
     Claim("ch4.theorem2", 4, "Theorem 2, eq. 4.14–4.15",
           "The deactivating events of a non-cooperative behaviour never raise its "
           "modulating factor.", "tests/test_properties.py", "errata", _theorem2),
