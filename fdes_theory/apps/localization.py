@@ -460,6 +460,7 @@ class Fix:
     localized: tuple
     error: tuple                  # (xE, yE, θE) after the update
     travelled_mm: float           # odometry path length since the start
+    ranges: tuple = ()            # the sonar scan (mm) the localiser matched
 
 
 class _PathLength:
@@ -513,7 +514,8 @@ class Localizer:
                              params=self.params)
             self.error = update_error(self.error, odo, loc, gain=self.params.gain)
             self.fixes.append(Fix(world.time_s, "subgoal" if changed else "distance",
-                                  world.pose, odo, loc, self.error, travelled))
+                                  world.pose, odo, loc, self.error, travelled,
+                                  tuple(float(v) for v in ranges)))
             self._last, self._remaining = odo[:2], len(goals.remaining)
         self.log.append((world.time_s, odo, self.error))
         return correct(odo, self.error)
