@@ -35,9 +35,9 @@ from . import pulling as pl
 from . import sequencing as sq
 from .pull_cases import PullCase, pull_case, route
 
-__all__ = ["METHODS", "THESIS_TABLE_6_2", "FDESCoordinator", "PullEpisode", "Percept",
+__all__ = ["METHODS", "THESIS_TABLE_6_2", "Choice", "FDESCoordinator", "PullEpisode", "Percept",
            "Sequencer", "Tracker", "coordinator", "max_time_s", "perceive", "pull_trial",
-           "run_pull", "table_6_2"]
+           "run_pull", "standard_robot", "table_6_2", "table_rows"]
 
 METHODS = ("fdes", "sequencing")
 THESIS_TABLE_6_2 = {"fdes": (0.9, 0), "sequencing": (0.6, 4)}   # success, collisions (10 trials)
@@ -62,10 +62,6 @@ class Tracker:
     lost: int = 0                 # camera frames since the box was last seen
 
 
-#: Pan offsets (degrees) tried in turn, around the remembered bearing, while the box is lost.
-SEARCH_PAN_DEG = (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0)
-
-
 @dataclass(frozen=True)
 class Percept:
     angles: np.ndarray          # V1 … V6, world frame, degrees
@@ -81,7 +77,16 @@ def _ahead(est, bearing_deg, dist):
 
 def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: bool,
              params: pl.PullParams = pl.CH6) -> Percept:
-    """Sonar, camera and odometry to V1–V6 and z_ij; updates ``tracker`` in place."""
+    """Sonar, camera and odometry to V1–V6 and z_ij; updates ``tracker`` in place.
+
+    Three readings here are choices (registered in :mod:`fdes_theory.choices`):
+    while the box is lost the camera tries the pans ``params.search_pan_deg``
+    in turn around the remembered bearing (§6.2 assumes the box stays in view
+    and keeps the last V5; ``()`` does just that); sonar echoes within
+    ``params.box_echo_margin_mm`` of the believed box's footprint are the box's
+    (None: only the sonars whose beams overlap the camera's view of it, §6.5);
+    a sighting of the anchor is trusted for ``params.anchor_memory_s``.
+    """
     spec, box = world.robot, world.box
     ranges = world.sonar()
     max_r = spec.sonar_range_mm
@@ -90,7 +95,9 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
     obstacle = ranges.copy()
     if not anchored:
         aim = pl.wrap(np.degrees(np.arctan2(*(tracker.box_xy - est[:2])[::-1])) - est[2])
-        aim = aim + SEARCH_PAN_DEG[tracker.lost % len(SEARCH_PAN_DEG)]   # search when lost
+        sweep = params.search_pan_deg
+        if sweep:                                            # search while lost
+            aim = aim + sweep[tracker.lost % len(sweep)]
         s = world.look(float(aim))
         tracker.lost = 0 if s.centroid is not None else tracker.lost + 1
         if s.centroid is not None:
@@ -114,14 +121,16 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
         else:
             bearing, extent = s.centroid, s.extent
         mask = box_sonars(spec, float(bearing), extent)
-        # close to the box the sonars' mounts see it at other angles than the camera
-        # does (parallax): an echo inside the believed box's footprint is the box's too
-        mount = np.asarray(spec.sonar_mounts, dtype=float)
-        a = np.radians(est[2] + mount[:, 2])
-        echo = (np.array(est[:2]) + rotate(mount[:, :2], est[2])
-                + ranges[:, None] * np.stack([np.cos(a), np.sin(a)], axis=-1))
-        inside = np.hypot(*(echo - tracker.box_xy).T) <= np.hypot(half_box, half_box) + 150.0
-        mask |= inside & (ranges < max_r)
+        if params.box_echo_margin_mm is not None:
+            # close to the box the sonars' mounts see it at other angles than the camera
+            # does (parallax): an echo inside the believed box's footprint is the box's too
+            mount = np.asarray(spec.sonar_mounts, dtype=float)
+            a = np.radians(est[2] + mount[:, 2])
+            echo = (np.array(est[:2]) + rotate(mount[:, :2], est[2])
+                    + ranges[:, None] * np.stack([np.cos(a), np.sin(a)], axis=-1))
+            inside = (np.hypot(*(echo - tracker.box_xy).T)
+                      <= np.hypot(half_box, half_box) + params.box_echo_margin_mm)
+            mask |= inside & (ranges < max_r)
         obstacle[mask] = max_r          # readings classified as the box (§6.5, Case II)
     recent = (tracker.anchor_xy is not None
               and world.time_s - tracker.anchor_time <= params.anchor_memory_s)
@@ -132,7 +141,8 @@ def perceive(world: PullingWorld, tracker: Tracker, est, subgoal, *, anchored: b
     z = pl.readings(angles, force, subgoal_mm=float(np.hypot(*(np.asarray(subgoal) - est[:2]))),
                     anchor_mm=tracker.anchor_range if recent else max_r,
                     object_mm=tracker.box_range, obstacle_mm=float(obstacle.min()),
-                    anchor_seen=recent, anchored=anchored)
+                    anchor_seen=recent, anchored=anchored,
+                    unseen_align_deg=params.unseen_align_deg)
     return Percept(angles, z, anchor_seen, box_seen)
 
 
@@ -142,6 +152,25 @@ def heading_of(beta, angles) -> float | None:
     """∠ of Σ β_i V_i (unit vectors), degrees; None when every β is 0."""
     z = (np.asarray(beta, float) * np.exp(1j * np.radians(angles))).sum()
     return None if abs(z) < 1e-12 else float(np.degrees(np.angle(z)))
+
+
+@dataclass(frozen=True)
+class Choice:
+    """What a coordinator decided in one cycle.
+
+    ``winner`` is the behaviour (1–6) that drives or wins the Arbiter; ``levels``
+    the activity state (0 low, 1 medium, 2 high) where each behaviour's
+    *predicted* vector ṡ_i is largest (Step 1 of §4.4; −1 for behaviours not
+    in the active modulator, and for every behaviour under sequencing).
+    """
+
+    beta: np.ndarray
+    heading: float | None
+    memory: object
+    label: str
+    fire: bool
+    winner: int
+    levels: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -159,19 +188,22 @@ class FDESCoordinator:
         return {label: initial_state(mod) for label, mod in
                 zip(self.tree.labels, self.tree.children, strict=True)}
 
-    def decide(self, memory, p: Percept, anchored: bool):
-        """(β (6,), heading, memory, label, fire anchor-object?)."""
+    def decide(self, memory, p: Percept, anchored: bool) -> Choice:
         path, mod = self.tree.active({"object-anchored"} if anchored else set())
         task = path[-1]
         beta, d = pl.step(mod, memory[task], p.z, p.angles)
         memory = {**memory, task: d.state}
         fire = False
+        prios = [b.priority for b in mod.behaviors]
         if task == pl.ANCHORING:   # anchor-object (B2) holds the highest activity (§6.3, §6.5):
-            b2 = [b.priority for b in mod.behaviors].index(2)   # F_2 in its top state, and
-            fire = (int(np.argmax(d.executed[b2])) == d.executed.shape[1] - 1  # β_2 the largest
+            b2 = prios.index(2)    # F_2 in its top state, and β_2 the largest
+            fire = (int(np.argmax(d.executed[b2])) == d.executed.shape[1] - 1
                     and d.beta[b2] >= d.beta.max())
-        winner = mod.behaviors[d.winner].name
-        return beta, heading_of(beta, p.angles), memory, f"{task}: {winner}", fire
+        levels = np.full(6, -1)
+        levels[[k - 1 for k in prios]] = d.predicted.argmax(axis=1)
+        winner = mod.behaviors[d.winner]
+        return Choice(beta, heading_of(beta, p.angles), memory, f"{task}: {winner.name}", fire,
+                      winner.priority, levels)
 
 
 @dataclass(frozen=True)
@@ -184,12 +216,13 @@ class Sequencer:
     def start(self):
         return sq.START
 
-    def decide(self, memory, p: Percept, anchored: bool):
+    def decide(self, memory, p: Percept, anchored: bool) -> Choice:
         state = sq.next_state(memory, sq.events(p.z, anchored=anchored, params=self.params))
         beta = np.zeros(6)
         beta[sq.BEHAVIOUR_OF[state] - 1] = 1.0
         fire = state == "anchor-object" and not anchored
-        return beta, heading_of(beta, p.angles), state, state, fire
+        return Choice(beta, heading_of(beta, p.angles), state, state, fire,
+                      sq.BEHAVIOUR_OF[state], np.full(6, -1))
 
 
 def coordinator(method: str, params: pl.PullParams = pl.CH6):
@@ -215,12 +248,15 @@ class PullEpisode:
     t_p: list = field(default_factory=list)
     anchored: list = field(default_factory=list)      # object-anchored at this cycle
     label: list = field(default_factory=list)
+    winner: list = field(default_factory=list)        # the behaviour (1–6) that won / drove
+    levels: list = field(default_factory=list)        # predicted activity state of B1…B6
     collisions: list = field(default_factory=list)    # robot collisions so far
     z: list = field(default_factory=list)
     metrics: dict = field(default_factory=dict)
 
     def arrays(self) -> dict:
-        names = ("time_s", "pose", "box_pose", "beta", "t_p", "anchored", "collisions")
+        names = ("time_s", "pose", "box_pose", "beta", "t_p", "anchored", "winner", "levels",
+                 "collisions")
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
@@ -241,19 +277,33 @@ def _anchor_object(world: PullingWorld, params: pl.PullParams) -> None:
         aim = 0.0 if world.anchored else aim - omega * params.t_anchoring_s
 
 
+def _at_wall(world: PullingWorld, margin_mm: float = 30.0) -> bool:
+    """Whether the robot's body is within ``margin_mm`` of the room's walls (else an obstacle)."""
+    x, y, _ = world.pose
+    reach = np.hypot(world.robot.length_mm, world.robot.width_mm) / 2 + margin_mm
+    return min(x, y, world.map.width_mm - x, world.map.height_mm - y) <= reach
+
+
 def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float | None = None,
              params: pl.PullParams = pl.CH6, robot: RobotSpec | None = None,
              camera=None) -> PullEpisode:
     """Run one episode and return its log with ``metrics`` filled in.
 
-    ``robot`` replaces the standard robot (with ``params.sonar_rays`` rays per beam)
-    and ``camera`` the standard :class:`~fdes_theory.sim.pulling.BearingCameraSpec`,
+    ``robot`` replaces the standard robot (:func:`standard_robot`) and
+    ``camera`` the standard :class:`~fdes_theory.sim.pulling.BearingCameraSpec`,
     e.g. faulty ones from :mod:`fdes_theory.apps.faults`.
+
+    Collisions are the simulator's contact episodes (a new episode after
+    0.1 s touching nothing); each is attributed to a wall when the robot's
+    body is within 30 mm of one at the end of the cycle in which it began,
+    and otherwise to an obstacle (``obstacle_collisions``).
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
     if not isinstance(scenario, PullCase):
         raise FDESValueError(f"case: expected a PullCase, got {type(scenario).__name__}")
+    if not isinstance(params, pl.PullParams):
+        raise FDESValueError(f"params: expected a PullParams, got {type(params).__name__}")
     ctl = coordinator(method, params)
     limit = max_time_s() if time_limit_s is None else float(time_limit_s)
     r = route(scenario)
@@ -269,6 +319,7 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
     ep = PullEpisode(scenario.name, method, int(seed), r)
     anchored = attempted = reached = False
     anchor_cycles, anchor_time = 0, math.nan
+    wall_hits = 0
     while world.time_s < limit:
         est = world.odometry()
         subgoal, _ = goals.update(est[:2]) if anchored else goals.current()
@@ -276,31 +327,41 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
             reached = True
             break
         p = perceive(world, tracker, est, subgoal, anchored=anchored, params=params)
-        beta, heading, memory, label, fire = ctl.decide(memory, p, anchored)
+        c = ctl.decide(memory, p, anchored)
+        memory = c.memory
         ep.time_s.append(world.time_s)
         ep.pose.append(world.pose)
         ep.box_pose.append(world.box_pose)
-        ep.beta.append(beta)
+        ep.beta.append(c.beta)
         ep.anchored.append(anchored)
-        ep.label.append(label)
+        ep.label.append(c.label)
+        ep.winner.append(c.winner)
+        ep.levels.append(c.levels)
         ep.collisions.append(world.collisions)
         ep.z.append(p.z)
         if not anchored:
             anchor_cycles += 1
-        if fire and not anchored:
+        before = world.collisions
+        if c.fire and not anchored:
             ep.t_p.append(params.t_anchor_object_s)
             _anchor_object(world, params)
             attempted, anchored, anchor_time = True, True, world.time_s
-            continue
-        t_p = params.t_navigate_s if anchored else params.t_anchoring_s
-        v, omega = pl.velocity_command(0.0 if heading is None else heading - est[2], params)
-        ep.t_p.append(t_p)
-        world.step(v, omega, t_p)
+        else:
+            t_p = params.t_navigate_s if anchored else params.t_anchoring_s
+            v, omega = pl.velocity_command(0.0 if c.heading is None else c.heading - est[2],
+                                           params)
+            ep.t_p.append(t_p)
+            world.step(v, omega, t_p)
+        if world.collisions > before and _at_wall(world):
+            wall_hits += world.collisions - before
     box_to_goal = float(np.hypot(*(np.asarray(world.box_pose[:2]) - scenario.goal)))
     ep.metrics = {"case": scenario.name, "method": method, "seed": int(seed),
+                  "carry": params.carry if method == "fdes" else None,
                   "anchoring_attempted": attempted, "anchoring_success": world.anchored,
                   "anchoring_cycles": anchor_cycles, "anchoring_time_s": anchor_time,
-                  "collisions": world.collisions, "box_collisions": world.box_collisions,
+                  "collisions": world.collisions,
+                  "obstacle_collisions": world.collisions - wall_hits,
+                  "box_collisions": world.box_collisions,
                   "goal_reached": reached, "delivered": bool(reached and world.anchored),
                   "box_to_goal_mm": box_to_goal, "time_s": world.time_s,
                   "decision_cycles": len(ep.time_s)}
@@ -308,64 +369,101 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
 
 
 def standard_robot(params: pl.PullParams = pl.CH6) -> RobotSpec:
-    """The Chapter 6 robot: the standard one with ``params.sonar_rays`` rays per sonar beam."""
-    return RobotSpec(rays_per_beam=params.sonar_rays)
+    """The Chapter 6 robot: the standard one at ``params.robot_mass_kg`` (§6.5: about 32 kg)
+    with ``params.sonar_rays`` rays per sonar beam. Chapter 5's robot is unchanged.
+
+    Examples
+    --------
+    >>> standard_robot().mass_kg, RobotSpec().mass_kg
+    (32.0, 20.0)
+    """
+    return RobotSpec(rays_per_beam=params.sonar_rays, mass_kg=params.robot_mass_kg)
 
 
 def pull_trial(case: int, method: str, seed: int, *, time_limit_s: float | None = None,
-               robot: RobotSpec | None = None, camera=None) -> dict:
+               params: pl.PullParams = pl.CH6, robot: RobotSpec | None = None,
+               camera=None) -> dict:
     """The metrics of one episode of Case ``case`` (1–3) with ``method``: a pure function.
 
     Examples
     --------
     >>> m = pull_trial(3, "fdes", 0, time_limit_s=2.0)
-    >>> m["case"], m["method"], m["goal_reached"], m["time_s"] >= 2.0
-    ('III', 'fdes', False, True)
+    >>> m["case"], m["method"], m["carry"], m["goal_reached"], m["time_s"] >= 2.0
+    ('III', 'fdes', 'predicted', False, True)
     """
-    return run_pull(pull_case(case), method, seed, time_limit_s=time_limit_s,
+    return run_pull(pull_case(case), method, seed, time_limit_s=time_limit_s, params=params,
                     robot=robot, camera=camera).metrics
 
 
 # --------------------------------------------------------------------------- Table 6.2
 
 def _trial_task(task):
-    method, seed, limit = task
-    return pull_trial(3, method, seed, time_limit_s=limit)
+    method, seed, limit, params = task
+    return pull_trial(3, method, seed, time_limit_s=limit, params=params)
 
 
-def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
-              workers: int | None = None, scheduler: str | None = None,
-              progress: bool = False) -> list[dict]:
-    """Table 6.2: Case III over ``trials`` seeded episodes per method (seeds seed…).
+def table_rows(results) -> list[dict]:
+    """Table 6.2's rows (one per method, in :data:`METHODS` order) from trial metrics.
 
-    Rows hold the rates with Wilson 95 % intervals, the collisions in total
-    and per trial (mean and a Student-t 95 % interval, cut at 0). The trials run through
-    :func:`fdes_theory.sweep.sweep` (``workers`` local processes, default every
-    core, or the Dask cluster at ``scheduler``); the table does not depend on it.
+    Rates carry Wilson 95 % intervals; collisions are counted two ways: contact
+    episodes (total, and per trial with a Student-t 95 % interval cut at 0) and
+    trials with any collision (a rate with its Wilson interval), each also for
+    collisions with an obstacle rather than a wall.
     """
-    from ..sweep import sweep
-
-    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
-        raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
-    tasks = [(m, seed + k, time_limit_s) for m in METHODS for k in range(trials)]
-    results = sweep(_trial_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
-                    label="table-6.2")
     rows = []
     for m in METHODS:
         got = [r for r in results if r["method"] == m]
+        if not got:
+            continue
+        n = len(got)
         ok = sum(r["anchoring_success"] for r in got)
         goal = sum(r["goal_reached"] for r in got)
         col = np.array([r["collisions"] for r in got], float)
-        rows.append({"method": m, "trials": len(got), "anchoring_success_rate": ok / len(got),
-                     "anchoring_success_ci": wilson(ok, len(got)),
+        obs = np.array([r["obstacle_collisions"] for r in got], float)
+        hit, hit_obs = int((col > 0).sum()), int((obs > 0).sum())
+        rows.append({"method": m, "carry": got[0]["carry"], "trials": n,
+                     "anchoring_success_rate": ok / n,
+                     "anchoring_success_ci": wilson(ok, n),
                      "collisions_total": int(col.sum()),
                      "collisions_per_trial": float(col.mean()),
                      "collisions_per_trial_ci": count_ci(col),
-                     "goal_reached_rate": goal / len(got),
-                     "goal_reached_ci": wilson(goal, len(got)),
-                     "trials_with_collisions": int((col > 0).sum()),
+                     "trials_with_collision": hit,
+                     "trials_with_collision_rate": hit / n,
+                     "trials_with_collision_ci": wilson(hit, n),
+                     "obstacle_collisions_total": int(obs.sum()),
+                     "trials_with_obstacle_collision": hit_obs,
+                     "trials_with_obstacle_collision_ci": wilson(hit_obs, n),
+                     "goal_reached_rate": goal / n,
+                     "goal_reached_ci": wilson(goal, n),
                      "box_collisions_total": int(sum(r["box_collisions"] for r in got)),
                      "failures_with_box_hit": int(sum(not r["anchoring_success"]
                                                       and r["box_collisions"] > 0
                                                       for r in got))})
     return rows
+
+
+def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
+              params: pl.PullParams = pl.CH6, methods=METHODS, workers: int | None = None,
+              scheduler: str | None = None, progress: bool = False) -> list[dict]:
+    """Table 6.2: Case III over ``trials`` seeded episodes per method (seeds seed…).
+
+    ``params`` (e.g. its ``carry``) applies to both methods; only the FDES
+    coordinator reads the modulator's options. Rows as :func:`table_rows`.
+    The trials run through :func:`fdes_theory.sweep.sweep` (``workers`` local
+    processes, default every core, or the Dask cluster at ``scheduler``); the
+    table does not depend on it.
+    """
+    from ..sweep import sweep
+
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise FDESValueError(f"trials: expected a whole number ≥ 1, got {trials!r}")
+    if not isinstance(params, pl.PullParams):
+        raise FDESValueError(f"params: expected a PullParams, got {type(params).__name__}")
+    methods = tuple(methods)
+    for m in methods:
+        if m not in METHODS:
+            raise FDESValueError(f"methods: expected some of {', '.join(METHODS)}, got {m!r}")
+    tasks = [(m, seed + k, time_limit_s, params) for m in methods for k in range(trials)]
+    results = sweep(_trial_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
+                    label="table-6.2")
+    return table_rows(results)

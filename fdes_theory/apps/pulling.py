@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..behavior import Behavior, DecisionTree, Modulator, SensorFDES, decide
+from ..behavior import Behavior, DecisionTree, Modulator, SensorFDES
+from . import _carry
 from ..errors import FDESValueError
 from ..membership import partition
 from ..structure import reach_structure
@@ -30,10 +31,12 @@ from ..structure import reach_structure
 __all__ = [
     "ANCHORING",
     "BEHAVIORS",
+    "CARRY",
     "CH6",
     "NAVIGATE",
     "PIX_MM",
     "PullParams",
+    "SEARCH_PAN_DEG",
     "TABLE_6_1",
     "behavior",
     "decomposition",
@@ -57,9 +60,20 @@ TABLE_6_1 = {ANCHORING: {2: (1, 2), 3: (1,), 4: (1, 2), 5: (1,), 6: (1, 2)},
              NAVIGATE: {1: (1,), 6: (1, 2)}}
 
 
+CARRY = _carry.CARRY   # the readings of the carried-over vector (§4.4, §7.3)
+#: Pan offsets (degrees) tried in turn, around the remembered bearing, while the box is lost.
+SEARCH_PAN_DEG = (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0)
+
+
 @dataclass(frozen=True)
 class PullParams:
-    """Chapter 6's parameters: the printed ones (§6.3–6.5) and the chosen ones."""
+    """Chapter 6's parameters: the printed ones (§6.3–6.5) and the chosen ones.
+
+    Every chosen field is registered with its alternatives, the text it rests
+    on and the reason for its value in :mod:`fdes_theory.choices` (section
+    "Chapter 6"); the Chapter 6 notebook's parameter table is generated from
+    that register.
+    """
 
     # printed in §6.3
     initial_state: tuple = (0.1, 0.9, 0.1)
@@ -70,6 +84,7 @@ class PullParams:
     t_anchoring_s: float = 0.25              # T_p while anchoring
     t_anchor_object_s: float = 3.0           # T_p once anchor-object holds the highest activity
     t_navigate_s: float = 0.05               # T_p after anchoring
+    robot_mass_kg: float = 32.0              # "The robot is weighed about 32 kg"
     # printed in §6.4 (pix): thresholds = peaks of the membership functions
     near_goal_pix: float = 10.0              # α_goal: z11 ≤ 10;  α_anch: z22 ≤ 10
     near_object_pix: float = 30.0            # α_aobs, α_gobj, α_sobj: 30
@@ -82,8 +97,19 @@ class PullParams:
     degrees: float = 0.8                     # d_e of every F_ij, as in Chapter 5
     L: tuple = ((0, 0.4, 0.8), (0.4, 0, 0.4), (0.8, 0.4, 0))   # eq. 4.18 with λ = 0.2
     W: tuple = ((0, 0, 1), (0, 0, 0), (1, 0, 0))
+    # chosen: the modulator's reading of the carried-over vector (§4.4, §7.3)
+    carry: str = "predicted"
+    # chosen: perception where the thesis is silent
+    unseen_align_deg: float = 180.0          # z21 = z31 = z42 while the anchor is not in view
     anchor_memory_s: float = 1.0             # a sighting of the anchor is trusted this long
+    search_pan_deg: tuple = SEARCH_PAN_DEG   # camera pans tried while the box is lost; () none
+    box_echo_margin_mm: float | None = 150.0  # echoes this near the believed box are the box's
     sonar_rays: int = 3                      # rays per sonar beam (Chapter 5 uses 5): cheaper
+
+    def __post_init__(self):
+        if self.carry not in CARRY:
+            raise FDESValueError(f"carry: expected one of {', '.join(map(repr, CARRY))}, "
+                                 f"got {self.carry!r}")
 
     @property
     def goal_mm(self) -> tuple[float, float]:
@@ -136,13 +162,14 @@ def modulator(task: str, params: PullParams = CH6) -> Modulator:
     """The FDES modulator of one abstract behaviour (Table 6.1, Fig. 6.4)."""
     if task not in TABLE_6_1:
         raise FDESValueError(f"task: expected {ANCHORING!r} or {NAVIGATE!r}, got {task!r}")
-    return Modulator(tuple(behavior(i, params) for i in TABLE_6_1[task]),
-                     delta=params.delta_deg)
+    return _carry.modulator([behavior(i, params) for i in TABLE_6_1[task]],
+                            delta=params.delta_deg, carry=params.carry)
 
 
 def single_level(params: PullParams = CH6) -> Modulator:
     """All six behaviours under one modulator (the single-level decomposition, Fig. 4.6)."""
-    return Modulator(tuple(behavior(i, params) for i in range(1, 7)), delta=params.delta_deg)
+    return _carry.modulator([behavior(i, params) for i in range(1, 7)], delta=params.delta_deg,
+                            carry=params.carry)
 
 
 def decomposition(params: PullParams = CH6) -> DecisionTree:
@@ -210,17 +237,25 @@ def schemas(pose, subgoal, box_xy, anchor_xy, obstacle_points, *, anchored: bool
 
 
 def readings(angles, force_deg, *, subgoal_mm, anchor_mm, object_mm, obstacle_mm,
-             anchor_seen: bool, anchored: bool) -> dict:
+             anchor_seen: bool, anchored: bool, unseen_align_deg: float = 180.0) -> dict:
     """The inputs z_ij of §6.3 as a dict keyed (i, j).
 
-    z11 subgoal distance; z21 = z31 = z42 = |∠V3 − ∠V5| (180° when the anchor
-    is not in view); z22 anchor distance; z41 = z51 object distance; z61
+    z11 subgoal distance; z21 = z31 = z42 = |∠V3 − ∠V5| (``unseen_align_deg``,
+    :attr:`PullParams.unseen_align_deg`, when the anchor is not in view: §6.3
+    defines no V3 then); z22 anchor distance; z41 = z51 object distance; z61
     nearest obstacle; z62 = |∠V5 − force| (∠V1 once anchored), where the
     thesis's ∠V6 + 90° is the direction of the repulsive force (0 with no
     obstacle in view).
+
+    Examples
+    --------
+    >>> z = readings([0, 10, 10, 90, 0, 0], None, subgoal_mm=1, anchor_mm=2, object_mm=3,
+    ...              obstacle_mm=4, anchor_seen=False, anchored=False)
+    >>> z[(2, 1)], z[(3, 1)], z[(4, 2)]
+    (180.0, 180.0, 180.0)
     """
     v = np.asarray(angles, float)
-    align = float(abs(wrap(v[2] - v[4]))) if anchor_seen else 180.0
+    align = float(abs(wrap(v[2] - v[4]))) if anchor_seen else float(unseen_align_deg)
     target = v[0] if anchored else v[4]
     z62 = 0.0 if force_deg is None else float(abs(wrap(target - force_deg)))
     return {(1, 1): float(subgoal_mm), (2, 1): align, (2, 2): float(anchor_mm),
@@ -240,7 +275,7 @@ def modulator_readings(mod: Modulator, z: dict):
 def step(mod: Modulator, memory, z: dict, angles):
     """One decision of an abstract behaviour's modulator: (β over B1…B6, Decision)."""
     idx = [b.priority - 1 for b in mod.behaviors]
-    d = decide(mod, memory, modulator_readings(mod, z), [float(angles[k]) for k in idx])
+    d = _carry.decide(mod, memory, modulator_readings(mod, z), [float(angles[k]) for k in idx])
     beta = np.zeros(6)
     beta[idx] = d.beta
     return beta, d
