@@ -20,6 +20,14 @@ learning at equilibrium), with ``‖·‖`` the Euclidean norm::
     r = (u + c p) / (e + ‖u‖ + ‖c p‖);  reset J when ‖r‖ < ρ   (vigilance)
     fast learning: z_J (top-down) = z_J (bottom-up) = u / (1 − d)
 
+``learning="mean"`` is the other reading of repeated learning (§7.3 learns an
+object for several cycles "to increase robustness of the learned feature
+vector"): each presentation's fast-learned weights u/(1 − d), with u at its
+bottom-up equilibrium, enter a running mean over the category's
+presentations, so that the prototype is the average of what was seen rather
+than what fast learning keeps (the category's own feedback holds F1 near its
+first sight, so later sights move the weights little).
+
 An uncommitted node has zero top-down weights, so p = u and ‖r‖ = 1 − O(e):
 it always passes the vigilance test, which is how a new category is recruited.
 The parameters must satisfy c d / (1 − d) ≤ 1 (the paper's condition for the
@@ -39,7 +47,9 @@ import numpy as np
 
 from .errors import FDESValueError, count, real_array, real_number
 
-__all__ = ["ART2", "ART2Params", "Resonance"]
+__all__ = ["ART2", "ART2Params", "LEARNING", "Resonance"]
+
+LEARNING = ("fast", "mean")   # how repeated presentations of a category combine
 
 
 @dataclass(frozen=True)
@@ -49,6 +59,10 @@ class ART2Params:
     ``theta`` is the noise-suppression threshold of f; the usual 1/√n would
     zero most of Chapter 7's six features (several are about 0.1 after
     normalisation), so the default is lower. ``rho`` is the vigilance.
+    ``learning`` is ``"fast"`` (each presentation moves the chosen category's
+    weights to the F1 equilibrium with its own feedback, Carpenter & Grossberg's
+    fast learning) or ``"mean"`` (the weights are the mean over the category's
+    presentations of the weights each would have learned alone).
     """
 
     a: float = 10.0
@@ -59,6 +73,7 @@ class ART2Params:
     theta: float = 0.05
     rho: float = 0.995
     f1_iterations: int = 10
+    learning: str = "fast"
 
     def __post_init__(self):
         for name in ("a", "b", "c", "d", "theta", "rho"):
@@ -73,6 +88,9 @@ class ART2Params:
         if not 0 < self.rho <= 1:
             raise FDESValueError(f"rho: expected a vigilance in (0, 1], got {self.rho!r}")
         count(self.f1_iterations, "f1_iterations", least=1)
+        if self.learning not in LEARNING:
+            raise FDESValueError(f"learning: expected one of {', '.join(map(repr, LEARNING))}, "
+                                 f"got {self.learning!r}")
 
 
 @dataclass(frozen=True)
@@ -116,6 +134,8 @@ class ART2:
     """Shape (K, n): z_Ji of each committed category."""
     bottom_up: np.ndarray = field(init=False)
     """Shape (K, n): z_iJ of each committed category."""
+    presentations: np.ndarray = field(init=False)
+    """Shape (K,): how many times each category has been learned."""
 
     def __post_init__(self):
         count(self.n_inputs, "n_inputs", least=1)
@@ -123,6 +143,7 @@ class ART2:
             raise FDESValueError("params: expected an ART2Params")
         self.top_down = np.zeros((0, self.n_inputs))
         self.bottom_up = np.zeros((0, self.n_inputs))
+        self.presentations = np.zeros(0, dtype=int)
 
     @property
     def n_categories(self) -> int:
@@ -177,13 +198,22 @@ class ART2:
         s = self._input(pattern)
         j, m = self._search(s)
         new = j is None
+        zero = np.zeros(self.n_inputs)
         if new:
-            self.top_down = np.vstack([self.top_down, np.zeros(self.n_inputs)])
-            self.bottom_up = np.vstack([self.bottom_up, np.zeros(self.n_inputs)])
+            self.top_down = np.vstack([self.top_down, zero])
+            self.bottom_up = np.vstack([self.bottom_up, zero])
+            self.presentations = np.append(self.presentations, 0)
             j = self.n_categories - 1
-            u, p = self._f1(s, np.zeros(self.n_inputs))
+            u, p = self._f1(s, zero)
             m = self._match(u, p)
         d = self.params.d
+        self.presentations[j] += 1
+        if self.params.learning == "mean":           # running mean of the lone sights
+            u, _ = self._f1(s, zero)
+            k = self.presentations[j]
+            self.top_down[j] = self.top_down[j] + (u / (1 - d) - self.top_down[j]) / k
+            self.bottom_up[j] = self.top_down[j]
+            return Resonance(int(j), new, m)
         for _ in range(self.params.f1_iterations):   # fast learning: weights → u/(1 − d)
             u, _ = self._f1(s, self.top_down[j])
             self.top_down[j] = self.bottom_up[j] = u / (1 - d)

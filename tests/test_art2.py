@@ -110,3 +110,30 @@ def test_f1_settles_at_the_fixed_point_of_its_equations(z):
     v = f(x) + P.b * f(unit(p))
     assert np.allclose(u, unit(v), atol=1e-6)
     assert np.array_equal(p, u)
+
+
+def test_mean_learning_averages_the_presentations_fast_learning_follows_the_latest():
+    """§7.3 learns an object for several cycles 'to increase robustness of the learned feature
+    vector': under learning="mean" the prototype is the mean of the lone sights, so it lies
+    between two noisy sights of one object. Under fast learning the chosen category's own
+    feedback (d = 0.9) holds F1 near what it learned first, so a second sight hardly moves it."""
+    a = np.array([0.8, 0.3, 0.05, 0.6, 0.1, 0.4])
+    b = a + np.array([0.03, -0.02, 0.01, -0.03, 0.02, 0.0])
+    lone = {}
+    for z in (a, b):
+        net = ART2(6, ART2Params(rho=0.99))
+        net.learn(z)
+        lone[tuple(z)] = net.prototype(0)
+    mean, fast = ART2(6, ART2Params(rho=0.99, learning="mean")), ART2(6, ART2Params(rho=0.99))
+    for net in (mean, fast):
+        assert [net.learn(z).category for z in (a, b)] == [0, 0]
+        assert net.presentations.tolist() == [2]
+    mid = (lone[tuple(a)] + lone[tuple(b)]) / 2
+    assert np.allclose(mean.prototype(0), mid / np.linalg.norm(mid), atol=1e-9)
+    to_a, to_b = (np.linalg.norm(fast.prototype(0) - lone[tuple(z)]) for z in (a, b))
+    assert to_a < 0.2 * to_b
+
+
+def test_learning_rule_is_checked_by_name():
+    with pytest.raises(FDESError, match="learning: expected one of 'fast', 'mean'"):
+        ART2Params(learning="slow")

@@ -2,6 +2,8 @@
 saliency of Table 7.1's objects, tracking (§7.3), the biases, the commands of eq. 7.1–7.4,
 the experiments of §7.4.3 and determinism."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -281,13 +283,77 @@ def test_experiment_1_centres_the_object_and_the_weight_needs_cycles_to_saturate
     assert {r.attended_name for r in run.records} == {"red disc"}
 
 
-def test_experiment_2_attention_moves_to_the_novel_object_once_the_first_is_learned(exp2):
-    names = [r.attended_name for r in exp2.records]
+def test_experiment_2_under_the_executed_reading_the_first_winner_is_held_until_learned():
+    """§7.4.3: the red object is focused first and, once learned (2N = 10 times), the
+    novelty bias moves attention to the yellow one. Carrying the executed vector, the
+    Arbiter's first choice (the red disc, nearer the centre: the higher priority of §7.2)
+    is held because the loser is pushed to low activity every cycle."""
+    run = run_experiment(2, 0, params=replace(CH7, carry="executed"))
+    names = [r.attended_name for r in run.records]
     k = CH7.learn_cycles
     assert names[:k] == ["red disc"] * k
-    assert names[k] == "yellow card" and exp2.records[k].bias == "novelty"
+    assert names[k] == "yellow card" and run.records[k].bias == "novelty"
     assert names[-1] == "yellow card"
-    assert abs(exp2.records[-1].camera_pan_deg - (-15.0)) < 1.0   # yellow card at az −15°
+    assert abs(run.records[-1].camera_pan_deg - (-15.0)) < 1.0   # yellow card at az −15°
+
+
+def test_experiment_2_under_the_predicted_reading_bottom_up_strength_decides(exp2):
+    """Carrying the predicted vector, an unattended object keeps its bottom-up strength: with
+    no object learned yet (no top-down bias) the Arbiter picks, each cycle, the object whose
+    predicted state is highest (§4.4 Steps 1-3). In this scene that is the yellow card from
+    the third cycle on: it is learned first, then novelty moves attention to the red disc."""
+    names = [r.attended_name for r in exp2.records]
+    biases = [r.bias for r in exp2.records]
+    assert exp2.experiment.objects[1].width_deg == CH7.exp2_yellow_deg[0]
+    assert names[0] == "red disc" and names[2:12] == ["yellow card"] * 10
+    assert set(biases[:12]) == {"none"}
+    k = next(i for i, r in enumerate(exp2.records) if r.n_learned == 1)
+    assert names[k + 1] == "red disc" and biases[k + 1] == "novelty"
+
+
+def test_carry_decides_what_an_unattended_object_keeps():
+    """The lookup table of §7.3 keeps ṡ_i(k−1) (predicted) or s̃̇_i(k−1) (executed): for the
+    object that lost, the first keeps its rising bottom-up state, the second the state the
+    deactivating events (eq. 4.14–4.15) pushed towards state 1."""
+    kept = {}
+    for carry in ("predicted", "executed"):
+        sys_ = AttentionSystem(replace(CH7, carry=carry))
+        for _ in range(3):
+            r = sys_.cycle([det(RED, x=165), det(RED * 0.9, x=40)])
+        loser = next(t for t in sys_.table if t.track_id != r["attended"])
+        kept[carry] = int(np.argmax(loser.state))
+    assert kept["predicted"] >= 2 and kept["executed"] == 0
+
+
+def test_a_cue_favours_the_best_match_or_every_similar_object():
+    """§7.3: 'The best match is determined by calculating the Euclidean distance' against
+    'The objects similar to the user defined specification are considered by the Arbiter'."""
+    dets = [det(RED, x=250), det(RED + 0.02, x=60), det(YELLOW, x=160)]
+    cue = Cue(0, "feature", tuple(RED))
+    near = AttentionSystem(replace(CH7, cue_match="nearest"))
+    similar = AttentionSystem(replace(CH7, cue_match="similar", cue_feature_radius=0.1))
+    assert near.cycle(dets, cue=cue)["index"] == 0
+    r = similar.cycle(dets, cue=cue)
+    assert r["bias"] == "feature" and r["index"] in (0, 1)
+    far = Cue(0, "feature", (0.0, 0.0, 1.0, 0.0, 1.0, 0.0))      # nothing similar: no bias
+    assert AttentionSystem(replace(CH7, cue_match="similar")).cycle(dets, cue=far)["bias"] \
+        == "none"
+
+
+def test_an_empty_frame_clears_the_lookup_table_or_not():
+    for clear, kept in ((True, 0), (False, 1)):
+        sys_ = AttentionSystem(replace(CH7, clear_on_empty=clear))
+        sys_.cycle([det(RED)])
+        sys_.cycle([])
+        assert len(sys_.table) == kept
+
+
+def test_novelty_lasts_until_the_object_is_learned_or_only_until_it_is_first_seen():
+    for until, switch in (("learned", CH7.learn_cycles), ("seen", 1)):
+        sys_ = AttentionSystem(replace(CH7, novel_until=until, carry="executed"))
+        att = [sys_.cycle([det(RED, x=170), det(YELLOW, x=40)])["attended"]
+               for _ in range(CH7.learn_cycles + 1)]
+        assert att[:switch] == [att[0]] * switch and att[switch] != att[0]
 
 
 def test_experiment_3_follows_the_cues():

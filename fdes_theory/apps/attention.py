@@ -25,7 +25,7 @@ from ..algebra import max_product
 from ..art2 import ART2, ART2Params
 from ..automaton import controllability, normalize, observability
 from ..behavior import arbitrate, combine_outputs, deactivating_events, defuzzify
-from ..errors import FDESTypeError, FDESValueError, count, real_array
+from ..errors import FDESTypeError, FDESValueError, boolean, count, real_array
 from ..membership import memberships, partition
 from ..sim.camera import Camera, CameraSpec, SceneObject
 from ..structure import (
@@ -36,6 +36,7 @@ from ..structure import (
     undesired_transitions,
 )
 from ..vision import Detection, detect
+from ._carry import CARRY
 
 __all__ = [
     "CH7",
@@ -96,8 +97,33 @@ class AttentionParams:
     min_area_px: int = 60                 # smaller components are noise
     track_gate: float = 0.25              # largest feature distance of a tracked match
     cue_cycles: int = 10                  # how long a working-memory cue is held
-    art2: ART2Params = field(default_factory=ART2Params)
+    # chosen: readings of §7.3 the text leaves open (registered in fdes_theory.choices)
+    carry: str = "predicted"              # which F_i state the lookup table keeps
+    cue_match: str = "nearest"            # "nearest": the best match only; "similar": all close
+    cue_feature_radius: float = 0.25      # "similar": feature distance of a cued object
+    cue_location_radius_deg: float = 10.0  # "similar": angular distance of a cued object
+    novel_until: str = "learned"          # novel until learned learn_cycles times, or "seen"
+    clear_on_empty: bool = True           # an empty frame empties the lookup table
+    art2: ART2Params = field(default_factory=lambda: ART2Params(learning="mean"))
     camera: CameraSpec = field(default_factory=CameraSpec)
+    # chosen: the scenes of §7.4.3 (Fig. 7.7–7.11 are lost)
+    exp2_yellow_deg: tuple = (10.0, 7.0)  # experiment 2's yellow object (w, h): exp. 3's card
+    exp3_onsets: tuple = (22, 44)         # cycles at which the yellow card, the green book appear
+
+    def __post_init__(self):
+        for name, allowed in (("carry", CARRY), ("cue_match", ("nearest", "similar")),
+                              ("novel_until", ("learned", "seen"))):
+            if getattr(self, name) not in allowed:
+                raise FDESValueError(f"{name}: expected one of {', '.join(map(repr, allowed))}, "
+                                     f"got {getattr(self, name)!r}")
+        boolean(self.clear_on_empty, "clear_on_empty")
+        if not isinstance(self.art2, ART2Params):
+            raise FDESTypeError(f"art2: expected an ART2Params, got {type(self.art2).__name__}")
+        on = self.exp3_onsets
+        if (not isinstance(on, tuple) or len(on) != 2
+                or not all(isinstance(k, int) and not isinstance(k, bool) for k in on)
+                or not 0 < on[0] < on[1]):
+            raise FDESValueError(f"exp3_onsets: expected two cycles 0 < a < b, got {on!r}")
 
 
 CH7 = AttentionParams()
@@ -301,18 +327,22 @@ class AttentionSystem:
 
     # --- biases --------------------------------------------------------------------------
     def _novel(self, feats) -> np.ndarray:
+        """Which objects are new to the LTM: no category resonates, or (``novel_until``
+        "learned") the one that does has been learned fewer than ``learn_cycles`` times."""
         cats = [self.ltm.present(z).category for z in feats]
-        return np.array([c is None or self._times[c] < self.params.learn_cycles for c in cats])
+        need = self.params.learn_cycles if self.params.novel_until == "learned" else 1
+        return np.array([c is None or self._times[c] < need for c in cats])
 
     @property
     def n_learned(self) -> int:
         """How many ART2 categories have been learned ``learn_cycles`` times (whole objects)."""
         return sum(t >= self.params.learn_cycles for t in self._times)
 
-    @staticmethod
-    def _nearest(values, target) -> np.ndarray:
+    def _cued(self, values, target, radius) -> np.ndarray:
+        """The objects a cue favours: the nearest to ``target`` (``cue_match`` "nearest"),
+        or all within ``radius`` of it ("similar"; none if none is)."""
         d = np.linalg.norm(np.asarray(values, float) - np.asarray(target, float), axis=-1)
-        return d == d.min()
+        return d == d.min() if self.params.cue_match == "nearest" else d <= radius
 
     def cycle(self, detections, *, camera: tuple = (0.0, 0.0), cue: Cue | None = None) -> dict:
         """One decision cycle on one frame's detections; returns its numbers as a dict.
@@ -326,7 +356,8 @@ class AttentionSystem:
                 raise FDESTypeError(f"detections[{k}]: expected a vision.Detection, "
                                     f"got {type(d).__name__}")
         if not dets:
-            self.table = []
+            if p.clear_on_empty:
+                self.table = []
             return {"attended": None, "tracks": (), "weight": 0.0, "Oa": 0.0, "Ca": 0.0,
                     "pan_deg": 0.0, "tilt_deg": 0.0, "bias": "none", "learning": False,
                     "index": None}
@@ -352,13 +383,15 @@ class AttentionSystem:
         bias, favoured = "none", np.ones(len(dets), bool)
         if cue is not None:
             if cue.kind == "feature":
-                favoured = self._nearest(feats, cue.value)
+                cued = self._cued(feats, cue.value, p.cue_feature_radius)
             else:
                 az = camera[0] + p.camera.deg_per_px * d_pan
                 el = camera[1] + p.camera.deg_per_px * d_tilt
-                favoured = self._nearest(np.stack([az, el], axis=1), cue.value)
-            bias = cue.kind
-        else:
+                cued = self._cued(np.stack([az, el], axis=1), cue.value,
+                                  p.cue_location_radius_deg)
+            if cued.any():
+                bias, favoured = cue.kind, cued
+        if bias == "none":
             novel = self._novel(feats)
             if novel.any() and not novel.all():
                 bias, favoured = "novelty", novel
@@ -376,7 +409,7 @@ class AttentionSystem:
                         deactivating_events(model.overall_pattern, predicted[i])).max(axis=0)
             for i in range(len(dets))])
         beta = defuzzify(executed)
-        kept = normalize(executed)
+        kept = normalize(predicted if p.carry == "predicted" else executed)
         o_a = float(np.mean(steps[winner][1]))
         c_a = float(np.mean(steps[winner][2]))
         ang_pan = _weighted_angle(beta, a_pan)        # eq. 7.1
@@ -427,30 +460,35 @@ class Experiment:
 
 
 RED_DISC = SceneObject("red disc", "disc", 13.0, -7.0, 16.0, 16.0, (205, 45, 35))
-YELLOW_CARD = SceneObject("yellow card", "box", -15.0, 5.0, 12.0, 9.0, (245, 215, 50))
+YELLOW_CARD = SceneObject("yellow card", "box", -14.0, 2.0, 10.0, 7.0, (245, 215, 50))
 
 
 def experiment(number: int, params: AttentionParams = CH7) -> Experiment:
     """Experiments 1–3 of §7.4.3 (the scene layout is chosen; Fig. 7.7–7.11 are lost).
 
-    1. a red cardboard disc alone; after it is learned (2N cycles) the camera
-       returns home. 2. a red disc and a yellow card. 3. a red box, then a
-       yellow card on its left, then a green book on its right; then a
-       location cue for the green book and feature cues for the yellow card and
-       the red box (their features as seen in a clean frame at the centre).
+    1. "A circular red cardboard" alone; after it is learned (2N cycles) the
+       camera returns home. 2. "two objects, colored red and yellow": the red
+       disc of experiment 1 and the yellow cardboard of experiment 3 (its size
+       ``params.exp2_yellow_deg``), the only red and yellow objects the chapter
+       names. 3. a red box, then a yellow card on its left, then a green book
+       on its right (at the cycles ``params.exp3_onsets``); then a location cue
+       for the green book and feature cues for the yellow card and the red box
+       (their features as seen in a clean frame at the centre), at the cycles
+       §7.4.3 gives (75, 85, 100).
     """
     if number == 1:
         return Experiment(1, (RED_DISC,), 30, reset_after_learning=True)
     if number == 2:
-        return Experiment(2, (RED_DISC, YELLOW_CARD), 45)
+        w, h = params.exp2_yellow_deg
+        return Experiment(2, (RED_DISC, replace(YELLOW_CARD, az_deg=-15.0, el_deg=5.0,
+                                                 width_deg=w, height_deg=h)), 45)
     if number == 3:
         red = SceneObject("red box", "box", 0.0, -4.0, 14.0, 10.0, (190, 42, 30),
                           texture="stripes", texture_period_deg=2.0, texture_depth=0.12)
-        yellow = SceneObject("yellow card", "box", -14.0, 2.0, 10.0, 7.0, (245, 215, 50),
-                             appears_at=22)
+        yellow = replace(YELLOW_CARD, appears_at=params.exp3_onsets[0])
         green = SceneObject("green book", "box", 14.0, 3.0, 11.0, 15.0, (40, 135, 60),
                             texture="checker", texture_period_deg=3.0, texture_depth=0.2,
-                            appears_at=44)
+                            appears_at=params.exp3_onsets[1])
         cues = (Cue(75, "location", (green.az_deg, green.el_deg), "green book"),
                 Cue(85, "feature", tuple(_clean_features(yellow, params)), "yellow card"),
                 Cue(100, "feature", tuple(_clean_features(red, params)), "red box"))
