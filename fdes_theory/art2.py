@@ -59,10 +59,12 @@ class ART2Params:
     ``theta`` is the noise-suppression threshold of f; the usual 1/√n would
     zero most of Chapter 7's six features (several are about 0.1 after
     normalisation), so the default is lower. ``rho`` is the vigilance.
-    ``learning`` is ``"fast"`` (each presentation moves the chosen category's
-    weights to the F1 equilibrium with its own feedback, Carpenter & Grossberg's
-    fast learning) or ``"mean"`` (the weights are the mean over the category's
-    presentations of the weights each would have learned alone).
+    ``learning`` is ``"mean"`` (the weights are the mean over the category's
+    presentations of the weights each would have learned alone: §7.3 learns a
+    new object for several cycles "to increase robustness of the learned
+    feature vector") or ``"fast"`` (each presentation moves the chosen
+    category's weights to the F1 equilibrium with its own feedback, Carpenter &
+    Grossberg's fast learning, under which repeated sights change little).
     """
 
     a: float = 10.0
@@ -73,7 +75,7 @@ class ART2Params:
     theta: float = 0.05
     rho: float = 0.995
     f1_iterations: int = 10
-    learning: str = "fast"
+    learning: str = "mean"
 
     def __post_init__(self):
         for name in ("a", "b", "c", "d", "theta", "rho"):

@@ -293,9 +293,10 @@ _CHOICES = (
        _ROBOT + "length_mm"),
     _c("robot.width_mm", 500.0, [497.0], "§5.5: a Pioneer 3-AT", "See robot.length_mm.",
        [3, 5, 6], "robot", _ROBOT + "width_mm"),
-    _c("robot.mass_kg", 20.0, [32.0], "§6.5 gives 32 kg for the pulling robot",
-       "The P3-AT's 12 kg plus a payload; Chapter 6 to use §6.5's 32 kg (issue 15).",
-       [3, 5, 6], "robot", _ROBOT + "mass_kg"),
+    _c("robot.mass_kg", 20.0, [32.0], "§5.5 names a Pioneer 3-AT; only §6.5 (line 2271) gives "
+       "a mass, 32 kg, for the pulling robot",
+       "The P3-AT's 12 kg plus a payload for Chapters 3 and 5; Chapter 6's robot is built at "
+       "§6.5's 32 kg (ch6.robot_mass_kg).", [3, 5], "robot", _ROBOT + "mass_kg"),
     _c("robot.max_speed_mm_s", 700.0, [], "P3-AT firmware limit",
        "Commands are clipped as the firmware does; the thesis's 180 mm/s is below it.",
        [3, 5, 6], "robot", _ROBOT + "max_speed_mm_s"),
@@ -396,13 +397,36 @@ _CHOICES = (
        "time limit", _LOC + "time_limit_s"),
 
     # ------------------------------------------------------------------ Chapter 6
-    _c("ch6.far_goal_pix", 50.0, [], "§6.3, Fig. 6.3 (lost); §6.4: 10 pix is a peak",
-       "z₁₁, z₂₂ range 10–50 pix (200–1000 mm).", [6], "membership", _PULL + "far_goal_pix"),
-    _c("ch6.far_object_pix", 90.0, [], "§6.3, Fig. 6.3 (lost); §6.4: 30 pix is a peak",
-       "z₄₁, z₅₁, z₆₁ range 30–90 pix (600–1800 mm).", [6], "membership",
-       _PULL + "far_object_pix"),
-    _c("ch6.angle_deg", (0.0, 30.0), [], "§6.3, Fig. 6.3 (lost); §6.4: 15° is a peak",
-       "Medium at 15°.", [6], "membership", _PULL + "angle_deg"),
+    _c("ch6.carry", "predicted", ["executed"],
+       "For the predicted vector: the notation list indexes only the expected vectors by "
+       "decision cycle, 'ṡ_i(k): the expected fuzzy state vector of F_i at the k-th decision "
+       "cycle' (lines 355–356), while s̃̇_i is 'the modified state vector produced by Σ̃_i' "
+       "(line 354); §7.3 keeps 'the output states ṡ_i(k−1) and ṡ_ij(k−1)' to initialise the "
+       "next frame (line 2391); §4.4: 'The Action execution stage uses Σ̃_i to recalculate the "
+       "behavioral states s̃̇_i, which are further used to generate the modulating factors β_i' "
+       "(line 1520), and 'The activity state ... is then defuzzified using (4.16)' (line 1592). "
+       "For the executed vector: Theorem 1's proof, 'the FDES F_i recalculates the output state "
+       "vector' (line 1535); Step 5, 'The modified event matrices in turn alter the state "
+       "prediction' (line 1579); 'the final activity state vector' (line 1592)",
+       "The text names the executed vector only as an input of β; the one vector it keeps "
+       "from cycle to cycle (§7.3's lookup table) is the expected ṡ. The same reading serves "
+       "Chapters 5–7. Carrying the executed vector instead locks the Arbiter's winner in: a "
+       "loser is pushed to low activity every cycle and Fig. 6.2 lets it climb one state a "
+       "cycle, so it can at best tie at medium, and ties go to the higher priority (B₆).",
+       [6], "reading", _PULL + "carry"),
+    _c("ch6.far_goal_pix", 50.0, [30.0, 90.0],
+       "§6.3, Fig. 6.3 (lost); §6.4: 'The threshold values are chosen as the peak values of "
+       "MFs' (line 2267), so 10 pix is a peak of f₁₁",
+       "z₁₁, z₂₂ range 10–50 pix (200–1000 mm), equal division (§4.5.5); 30 and 90 pix "
+       "bracket it in the study.", [6], "membership", _PULL + "far_goal_pix"),
+    _c("ch6.far_object_pix", 90.0, [60.0, 150.0],
+       "§6.3, Fig. 6.3 (lost); §6.4: 30 pix is a peak (line 2267)",
+       "z₄₁, z₅₁, z₆₁ range 30–90 pix (600–1800 mm); 60 and 150 pix bracket it in the study.",
+       [6], "membership", _PULL + "far_object_pix"),
+    _c("ch6.angle_deg", (0.0, 30.0), [(15.0, 90.0), (15.0, 180.0)],
+       "§6.3, Fig. 6.3 (lost); §6.4: 15° is a peak (line 2267)",
+       "Medium at 15°; the alternatives make 15° the peak of the aligned end instead.", [6],
+       "membership", _PULL + "angle_deg"),
     _c("ch6.overlap", 0.2, [], "Fig. 6.3 (lost)", "As in Chapter 5.", [6], "membership",
        _PULL + "overlap"),
     _c("ch6.degrees", 0.8, [], "§6.3 prints no d_e", "As in Chapter 5 (§5.3).", [6],
@@ -411,9 +435,55 @@ _CHOICES = (
        "As in Chapter 5 (§5.3).", [6], "membership", _PULL + "L"),
     _c("ch6.W", ((0, 0, 1), (0, 0, 0), (1, 0, 0)), [], "§6.3 prints no W",
        "As in Chapter 5 (§5.3).", [6], "membership", _PULL + "W"),
-    _c("ch6.anchor_memory_s", 1.0, [], "§6.5: the anchor is seen by the camera",
-       "A sighting of the anchor is trusted for 1 s.", [6], "reading",
-       _PULL + "anchor_memory_s"),
+    _c("ch6.unseen_align_deg", 180.0, [0.0],
+       "§6.3: z₂₁ = abs(∠V₃ − ∠V₅) (line 2203); §6.2: V₃ 'is directed to the anchor ... "
+       "detected using the pan-tilt camera' (line 2168); no V₃ is defined while the anchor is "
+       "not in view",
+       "An unseen anchor is taken as not aligned (the largest angle), so go-to-anchor and "
+       "anchor-object stay low and swirl-object high until the tape is seen. The alternative 0° "
+       "(V₃ falling back to V₅) would call an unseen anchor aligned.", [6], "reading",
+       _PULL + "unseen_align_deg"),
+    _c("ch6.anchor_memory_s", 1.0, [0.25, 3.0],
+       "§6.2–6.3: the anchor is found by the camera (lines 2168, 2203); §6.5: a camera frame "
+       "every 250 ms (line 2271)",
+       "A sighting of the anchor is trusted for 1 s (four frames), so one missed frame does not "
+       "reset z₂₁ and z₂₂ to 'unseen'.", [6], "reading", _PULL + "anchor_memory_s"),
+    _c("ch6.search_pan_deg", (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0),
+       [()],
+       "§6.2 (line 2170): 'It is assumed that at the start of navigation, the object is always "
+       "within the field-of-view of the camera. If the object is occluded with dynamic "
+       "obstacles, the robot uses the previously calculated V5 until the object reappears in "
+       "its field of view'",
+       "The thesis keeps the last V₅ and assumes the box reappears; the simulated robot can "
+       "turn the box out of the camera's 60° view, so while it is lost the camera tries these "
+       "pans in turn around the remembered bearing (V₅ keeps its last value meanwhile). () is "
+       "the thesis's assumption, no search.", [6], "reading", _PULL + "search_pan_deg"),
+    _c("ch6.box_echo_margin_mm", 150.0, [None, 300.0],
+       "§6.5 (line 2304): 'The range data corresponding to the target object is identified by "
+       "correlating the orientation obtained from the vision data'",
+       "The sonars whose beams overlap the camera's view of the box are the box's; near the "
+       "box the sonars' mounts see it at other angles than the camera does (parallax), so an "
+       "echo within 150 mm of the believed box's footprint is also taken as the box (not an "
+       "obstacle for swirl-obstacle). None: the bearing correlation alone.", [6], "reading",
+       _PULL + "box_echo_margin_mm"),
+    _c("ch6.collision_rule", "contact episodes: a new one after 0.1 s touching nothing; also "
+       "reported as trials with any collision and, per episode, a wall or an obstacle (the "
+       "robot's body within 30 mm of a wall at the end of the cycle it began in)",
+       ["trials with a collision", "episodes at the obstacle only"],
+       "Table 6.2 (line 2311) counts 'No. of collisions' over 10 trials; line 2315: 'With "
+       "perceptual sequencing method the robot collided with the obstacle at p1. This happened "
+       "due to faulty range measurements'",
+       "The thesis does not say how a collision is counted; a robot stuck against a wall "
+       "touches it again and again, so Table 6.2 is given both as episodes and as trials with "
+       "a collision.", [6], "counting", "fdes_theory.apps.pull_episode:run_pull"),
+    _c("ch6.anchor_trigger", "anchor-object fires when F₂ is in its top state and β₂ is the "
+       "largest weight; one 3000 ms cycle then steers at the anchor, and object-anchored occurs "
+       "whether or not the tape held", ["F₂ in its top state alone"],
+       "§6.3 (line 2205): 'This behavior occurs only one time, and is activated when it reaches "
+       "the highest activity. The corresponding decision cycle is extended until the robot "
+       "anchors itself'; §6.5: T_p = 3000 ms (line 2271)",
+       "'Highest activity' read as the top state of F₂ with the largest β of the modulator.",
+       [6], "reading", "fdes_theory.apps.pull_episode:FDESCoordinator.decide"),
     _c("ch6.sonar_rays", 3, [5], "—", "Three rays per beam are cheaper and enough here.", [6],
        "numerics", _PULL + "sonar_rays"),
     _c("ch6.pix_mm", 20.0, [], "§6.4 prints thresholds in pixels; §5.8: 35.1 m ↔ 1755 pix",
@@ -433,10 +503,6 @@ _CHOICES = (
        "fdes_theory.apps.pull_cases:CLEARANCE_MM"),
     _c("ch6.subgoal_spacing_mm", 1000.0, [], _ROUTE_TEXT, "As the lab's.", [6], "map",
        "fdes_theory.apps.pull_cases:SUBGOAL_SPACING_MM"),
-    _c("ch6.search_pan_deg", (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0),
-       ["no search: the box stays in view"], "§6.5 assumes the box stays in view",
-       "When the box is lost the camera sweeps these pan angles.", [6], "reading",
-       "fdes_theory.apps.pull_episode:SEARCH_PAN_DEG"),
     _c("ch6.time_limit_s", 180.0, [], "§6.5 gives no time limit",
        "Long enough for a successful anchoring and pull.", [6], "time limit",
        "fdes_theory.apps.pull_episode:max_time_s(default)"),
@@ -484,22 +550,97 @@ _CHOICES = (
        _ATT + "track_gate"),
     _c("ch7.cue_cycles", 10, [], "§7.4.3: working-memory cues", "A cue is held 10 cycles.",
        [7], "reading", _ATT + "cue_cycles"),
-    _c("ch7.scene", "exp. 1: a red disc; exp. 2: a red disc and a yellow card; exp. 3: a red "
-       "box, a yellow card (cycle 22), a green book (cycle 44), cues at 75, 85, 100", [],
-       "§7.4.3, Fig. 7.7–7.11 (lost)", "Laid out as the text describes; under review "
-       "(issue 15).", [7], "scene", "fdes_theory.apps.attention:experiment"),
+    _c("ch7.carry", "predicted", ["executed"],
+       "§7.3 (line 2391): 'a lookup table is maintained containing the feature vectors "
+       "[z_ij(k−1)] and the output states ṡ_i(k−1) and ṡ_ij(k−1) ... estimated in the previous "
+       "visual field'; line 2399: Σ̃_i 'is used by F_i to recalculate the strength (s̃_i) ... "
+       "Consequently, it is defuzzified to produce a scalar weight value β_i'; line 2389: 'the "
+       "effect of a feature ... depends on its previous strength found in the last frame'",
+       "The same reading as Chapter 6 (ch6.carry, where both sides are quoted): the table "
+       "keeps each object's predicted ṡ_i, and the Arbiter's modified s̃_i gives β only. "
+       "Under the executed reading an unattended object keeps the state the deactivating "
+       "events pushed towards 'lower', so a cue that moves attention to it starts from there.",
+       [7], "reading", _ATT + "carry"),
+    _c("ch7.cue_match", "nearest", ["similar"],
+       "§7.3 (line 2397): 'The best match is determined by calculating the Euclidean distance "
+       "between the user defined feature vector and those present in the current visual "
+       "field. The objects similar to the user defined specification are considered by the "
+       "Arbiter'; for location: 'the objects close to the given location'",
+       "'The best match' picks one object; 'the objects similar' may be several. The default "
+       "takes the sentence that says how the match is determined; 'similar' favours every "
+       "object within cue_feature_radius (cue_location_radius_deg) of the cue, and none if "
+       "none is.", [7], "reading", _ATT + "cue_match"),
+    _c("ch7.cue_feature_radius", 0.25, [0.1, 0.5], "§7.3 (line 2397): 'objects similar'",
+       "Under cue_match 'similar': the feature distance within which an object matches a "
+       "feature cue (as track_gate).", [7], "reading", _ATT + "cue_feature_radius"),
+    _c("ch7.cue_location_radius_deg", 10.0, [5.0, 20.0],
+       "§7.3 (line 2397): 'the objects close to the given location'",
+       "Under cue_match 'similar': about half an object's angular size.", [7], "reading",
+       _ATT + "cue_location_radius_deg"),
+    _c("ch7.novel_until", "learned", ["seen"],
+       "§7.3 (line 2395): 'the NN continues learning a new object for N number of decision "
+       "cycles'; §7.4.3 (line 2590): 'The novelty bias is automatically activated after the "
+       "10th decision cycle'",
+       "An object stays novel until it has been learned learn_cycles times, so the novelty "
+       "bias favours the objects not yet fully learned; when every object in view is novel it "
+       "favours them all, i.e. it does not act (this is why no bias acts in experiment 2's "
+       "first cycles). 'seen' (novel until first learned) would move attention after one "
+       "cycle, against the 10 learning cycles of line 2590.", [7], "reading",
+       _ATT + "novel_until"),
+    _c("ch7.clear_on_empty", True, [False],
+       "§7.3 (line 2391): the table holds the states 'estimated in the previous visual field'",
+       "A frame with no object leaves nothing to match in the next one, so the table is "
+       "emptied; False would keep the last non-empty frame's states.", [7], "reading",
+       _ATT + "clear_on_empty"),
+    _c("ch7.art2_learning", "mean", ["fast"],
+       "§7.3 (line 2395): 'To make a generalized representation of an object the ART2 requires "
+       "to learn the same object for few decision cycles ... the NN continues learning a new "
+       "object for N number of decision cycles to increase robustness of the learned feature "
+       "vector'",
+       "Repeated learning makes a robust, generalised prototype only if repetitions combine: "
+       "the mean of the sights. Under ART2's fast learning the category's own feedback holds "
+       "F1 near its first sight, and repetition changes little.", [7], "learning",
+       _ART2 + "learning"),
+    _c("ch7.scene", "exp. 1: the red disc; exp. 2: the red disc and the yellow card; exp. 3: "
+       "a red box, the yellow card, a green book; cues at 75, 85, 100", [],
+       "§7.4.3: 'A circular red cardboard is placed on the white background' (line 2578); "
+       "'two objects, colored red and yellow, are placed on the white background' (line 2590); "
+       "'a red box is placed alone', 'A yellow cardboard is then placed on the left side of "
+       "the box', 'a green book is placed on the right side of the red box', cues 'around the "
+       "75th', '85th', '100th decision cycle' (lines 2602–2608)",
+       "Laid out as the text describes, one object per name: experiment 2's red and yellow "
+       "objects are the chapter's red cardboard disc and yellow cardboard.", [7], "scene",
+       "fdes_theory.apps.attention:experiment"),
     _c("ch7.red_disc", {"name": "red disc", "shape": "disc", "az_deg": 13.0, "el_deg": -7.0,
                         "width_deg": 16.0, "height_deg": 16.0, "rgb": (205, 45, 35),
                         "texture": "none", "texture_period_deg": 2.0, "texture_depth": 0.0,
                         "appears_at": 0}, [],
-       "§7.4.3: a red cardboard disc", "A saturated red disc.", [7], "scene",
-       "fdes_theory.apps.attention:RED_DISC"),
-    _c("ch7.yellow_card", {"name": "yellow card", "shape": "box", "az_deg": -15.0,
-                           "el_deg": 5.0, "width_deg": 12.0, "height_deg": 9.0,
+       "§7.4.3 (line 2578): 'A circular red cardboard'", "A saturated red disc.", [7],
+       "scene", "fdes_theory.apps.attention:RED_DISC"),
+    _c("ch7.yellow_card", {"name": "yellow card", "shape": "box", "az_deg": -14.0,
+                           "el_deg": 2.0, "width_deg": 10.0, "height_deg": 7.0,
                            "rgb": (245, 215, 50), "texture": "none", "texture_period_deg": 2.0,
                            "texture_depth": 0.0, "appears_at": 0}, [],
-       "§7.4.3: a yellow card", "A yellow card.", [7], "scene",
-       "fdes_theory.apps.attention:YELLOW_CARD"),
+       "§7.4.3 (line 2602): 'A yellow cardboard is then placed on the left side of the box'",
+       "A yellow card left of the red box (experiment 3); experiment 2 moves it (ch7.scene).",
+       [7], "scene", "fdes_theory.apps.attention:YELLOW_CARD"),
+    _c("ch7.exp2_yellow_deg", (10.0, 7.0), [(8.0, 6.0), (12.0, 9.0), (16.0, 12.0)],
+       "§7.4.3 (line 2590): 'two objects, colored red and yellow' (Fig. 7.9, with their sizes, "
+       "is lost)",
+       "Experiment 2's yellow object is the yellow cardboard of experiment 3, at its size; the "
+       "text gives no size, and the object's area (feature z_i6) changes its bottom-up "
+       "strength, so the study varies it.", [7], "scene", _ATT + "exp2_yellow_deg"),
+    _c("ch7.exp3_onsets", (22, 44), [(35, 55)],
+       "§7.4.3 (line 2602): the box 'is learned around the 20th decision cycle', the yellow "
+       "cardboard 'around the 45th', the green book 'around the 65th'; no onsets are given",
+       "Chosen before any run, a little after each previous object is learned. An object is "
+       "learned learn_cycles cycles after it is first attended, so the learned cycles are the "
+       "onsets plus about 10 by construction: the claims check the order and the delay, not "
+       "the printed cycles.", [7], "scene", _ATT + "exp3_onsets"),
+    _c("ch7.study_seeds", (0, 1, 2, 3, 4), [], "§7.4.3 reports one run of each experiment",
+       "Five seeded runs per setting of the Chapter 7 study; a statement about the single "
+       "reported run holds for a setting when it holds in more than half of them "
+       "(ledger.trial_rule).", [7], "study", "fdes_theory.apps.reproduction:_CH7_SEEDS"),
     _c("ch7.art2_theta", 0.05, ["1/√n"], "ART2 (ref. [134])",
        "The usual 1/√n would zero most of the six normalised features.", [7], "learning",
        _ART2 + "theta"),
@@ -545,6 +686,7 @@ _PRINTED = (
     Printed(_PULL + "t_anchoring_s", 0.25, "§6.5"),
     Printed(_PULL + "t_anchor_object_s", 3.0, "§6.5"),
     Printed(_PULL + "t_navigate_s", 0.05, "§6.5"),
+    Printed(_PULL + "robot_mass_kg", 32.0, "§6.5 (line 2271): 'The robot is weighed about 32 kg'"),
     Printed(_PULL + "near_goal_pix", 10.0, "§6.4"),
     Printed(_PULL + "near_object_pix", 30.0, "§6.4"),
     Printed(_PULL + "aligned_deg", 15.0, "§6.4"),
@@ -603,6 +745,8 @@ NOT_CHOICES = {
     "fdes_theory.apps.attention:_W5": "part of the printed W of §7.4.2 (PRINTED_W)",
     "fdes_theory.apps.attention:PRINTED_W": "the printed W of §7.4.2 (tested in test_attention)",
     "fdes_theory.apps.pulling:TABLE_6_1": "Table 6.1 as printed (tested in test_pulling)",
+    "fdes_theory.apps.pulling:SEARCH_PAN_DEG": "the default of PullParams.search_pan_deg "
+                                               "(registered as ch6.search_pan_deg)",
     "fdes_theory.apps.sequencing:TRANSITIONS": "the machine of Fig. 6.5 (§6.4's events)",
     "fdes_theory.apps.sequencing:BEHAVIOUR_OF": "names of §6.4's states",
     "fdes_theory.apps.ch3_results:THESIS": "§3.4.3's statements (the claims register)",

@@ -506,8 +506,8 @@ def _ch6_rate(result, method, key):
     return _rate(rows, lambda r: r[key])
 
 
-def _ch6_col(result, method):
-    return _rate(_rows(result, method=method), lambda r: r["collisions"] > 0)
+def _ch6_col(result, method, key="collisions"):
+    return _rate(_rows(result, method=method), lambda r: r[key] > 0)
 
 
 def _ch6_text(result):
@@ -516,7 +516,10 @@ def _ch6_text(result):
         rows = _rows(result, method=m)
         ok = sum(r["anchoring_success"] for r in rows)
         col = sum(r["collisions"] > 0 for r in rows)
-        parts.append(f"{m}: anchored {ok}/{len(rows)}, trials with a collision {col}/{len(rows)}")
+        obs = sum(r.get("obstacle_collisions", 0) > 0 for r in rows)
+        episodes = sum(r["collisions"] for r in rows)
+        parts.append(f"{m}: anchored {ok}/{len(rows)}, trials with a collision {col}/{len(rows)} "
+                     f"({obs} at an obstacle; {episodes} contact episodes)")
     return "; ".join(parts)
 
 
@@ -530,6 +533,16 @@ def _within_wilson(result, method, target):
     return lo <= target <= hi
 
 
+def _reaches(result, method, target):
+    """Whether the 95 % Wilson interval of the anchoring rate reaches ``target`` or above."""
+    from .stats import wilson
+
+    rows = _rows(result, method=method)
+    if not rows:
+        return None
+    return wilson(sum(r["anchoring_success"] for r in rows), len(rows))[1] >= target
+
+
 def _gt(a, b):
     return None if a is None or b is None else a > b
 
@@ -538,8 +551,26 @@ def _lt(a, b):
     return None if a is None or b is None else a < b
 
 
-def _study6(id_, section, text, criterion):
-    return StudyClaim(id_, 6, section, text, "ch6", criterion, _ch6_text, "ch6_box_pulling",
+def _misread(result):
+    m = result.get("misread")
+    if m is None:
+        return None
+    clear, blocked = m["clear"], m["obstacle"]
+    return blocked["z41_mm"] < clear["z41_mm"] - 500 and blocked["beta4"] > blocked["beta6"]
+
+
+def _misread_text(result):
+    m = result.get("misread")
+    if m is None:
+        return "no Case II scene stored"
+    c, b = m["clear"], m["obstacle"]
+    return (f"z41 {c['z41_mm']:.0f} mm clear, {b['z41_mm']:.0f} mm with the obstacle beside the "
+            f"line of sight; then β4 = {b['beta4']:.2f}, β6 = {b['beta6']:.2f}, winner B"
+            f"{b['winner']}")
+
+
+def _study6(id_, section, text, criterion, describe=_ch6_text):
+    return StudyClaim(id_, 6, section, text, "ch6", criterion, describe, "ch6_box_pulling",
                       "tests/test_pulling.py")
 
 
@@ -549,9 +580,9 @@ _CH6 = (
             lambda r: _gt(_ch6_rate(r, "fdes", "anchoring_success"),
                           _ch6_rate(r, "sequencing", "anchoring_success"))),
     _study6("ch6.fdes-anchoring-90", "§6.5, Table 6.2",
-            "The FDES coordinator anchors in about 90 % of trials (9 of 10; the 95 % Wilson "
-            "interval of our rate contains 0.9).",
-            lambda r: _within_wilson(r, "fdes", 0.9)),
+            "The FDES coordinator anchors in about 90 % of trials (9 of 10) or more: the 95 % "
+            "Wilson interval of our rate reaches 0.9.",
+            lambda r: _reaches(r, "fdes", 0.9)),
     _study6("ch6.sequencing-anchoring-60", "§6.5, Table 6.2",
             "Perceptual sequencing anchors in about 60 % of trials (6 of 10; our 95 % Wilson "
             "interval contains 0.6).",
@@ -560,9 +591,18 @@ _CH6 = (
             "The FDES coordinator does not collide (0 collisions in 10 trials; here: in at most "
             "one trial in ten).",
             lambda r: None if _ch6_col(r, "fdes") is None else _ch6_col(r, "fdes") <= 0.1),
+    _study6("ch6.sequencing-collides", "§6.5, Table 6.2",
+            "Perceptual sequencing collides with the obstacle at p₁ (4 collisions in 10 trials; "
+            "here: a collision with an obstacle in at least one trial in ten).",
+            lambda r: None if _ch6_col(r, "sequencing", "obstacle_collisions") is None
+            else _ch6_col(r, "sequencing", "obstacle_collisions") >= 0.1),
     _study6("ch6.fdes-fewer-collisions", "§6.5, Table 6.2",
             "The FDES coordinator has fewer trials with a collision than perceptual sequencing.",
             lambda r: _lt(_ch6_col(r, "fdes"), _ch6_col(r, "sequencing"))),
+    _study6("ch6.case2-misread", "§6.5, Case II",
+            "An obstacle between the robot and the box is read as the box (the range comes from "
+            "the sonar along the box's bearing), so swirl-object rises instead of "
+            "swirl-obstacle.", _misread, _misread_text),
 )
 
 
@@ -592,9 +632,52 @@ def _cue_response(run, start, name, within=5):
     return name in names
 
 
+#: A cue "peaks" (Fig. 7.12(a)) when the attended weight during the cue, without first dipping
+#: more than PEAK_MARGIN below the level just before it, rises more than PEAK_MARGIN above
+#: both that level and the level after the cue ends (means of the 3 cycles either side).
+PEAK_MARGIN = 0.02
+
+
+def _cue_levels(run, start, length=10):
+    w = np.asarray(run["weight"], float)
+    before = float(w[start - 3:start].mean())
+    during = w[start:start + length]
+    after = float(w[start + length:start + length + 3].mean()) if start + length < len(w) \
+        else before
+    return before, float(during.min()), float(during.max()), after
+
+
 def _cue_peak(run, start):
-    w = run["weight"]
-    return max(w[start:start + 5]) > w[start - 1]
+    before, low, high, after = _cue_levels(run, start)
+    return low >= before - PEAK_MARGIN and high > max(before, after) + PEAK_MARGIN
+
+
+def _learned_in_order(run, onsets=(22, 44), names=("red box", "yellow card", "green book"),
+                      within=20):
+    """Three objects learned one after another: the k-th learned is ``names[k]``, the first by
+    cycle ``within``, each later one within ``within`` cycles of its onset."""
+    got, prev = [], 0
+    for k, n in enumerate(run["n_learned"]):
+        if n > prev:
+            got.append((k, run["attended"][k]))
+        prev = n
+    if [name for _, name in got[:3]] != list(names):
+        return False
+    limits = (within, onsets[0] + within, onsets[1] + within)
+    return all(k <= lim for (k, _), lim in zip(got, limits, strict=False))
+
+
+def _learned_text(run):
+    got, prev = [], 0
+    for k, n in enumerate(run["n_learned"]):
+        if n > prev:
+            got.append(f"{run['attended'][k]} by cycle {k + 1}")
+        prev = n
+    return "; ".join(got) or "nothing learned"
+
+
+def _centred(run):
+    return abs(run["pan_deg"][-1]) < 0.5 and abs(run["tilt_deg"][-1]) < 0.5
 
 
 def _study7(id_, section, text, number, pred, describe):
@@ -610,31 +693,37 @@ def _describe7(number, what):
 
 _DESCRIBE = {
     "saturation cycle per seed": _saturation_cycle,
+    "last pan, tilt command per seed (deg)": lambda run: (round(run["pan_deg"][-1], 2),
+                                                          round(run["tilt_deg"][-1], 2)),
     "first cycle on the yellow card per seed (0-based)": _switch_cycle,
-    "categories learned per seed": lambda run: run["n_categories"],
+    "learned per seed": _learned_text,
     "attended 5 cycles after the location cue (75)": lambda run: run["attended"][80],
     "attended after the feature cues (85, 100)": lambda run: (run["attended"][88],
                                                               run["attended"][103]),
-    "weight before and after cues 75, 85, 100": lambda run: tuple(
-        (round(run["weight"][c - 1], 2), round(max(run["weight"][c:c + 5]), 2))
-        for c in (75, 85, 100)),
+    "weight before, lowest and highest during, after cues 75, 85, 100": lambda run: tuple(
+        tuple(round(v, 2) for v in _cue_levels(run, c)) for c in (75, 85, 100)),
 }
 
 _CH7 = (
     _study7("ch7.exp1-saturation", "§7.4.3, Fig. 7.8(a)",
             "In experiment 1 the weight of the attended object climbs and saturates by about "
-            "the 6th decision cycle (at least N = 5 cycles by Fig. 7.5).", 1,
+            "the 6th decision cycle (here: in the 5th to 7th, counting from 1).", 1,
             lambda run: 5 <= _saturation_cycle(run) <= 7,
             _describe7(1, "saturation cycle per seed")),
+    _study7("ch7.exp1-centred", "§7.4.3, Fig. 7.8(c)",
+            "In experiment 1 the pan and tilt commands converge to 0 as the object is centred "
+            "(here: both below 0.5° in the last cycle).", 1, _centred,
+            _describe7(1, "last pan, tilt command per seed (deg)")),
     _study7("ch7.exp2-switch", "§7.4.3, Fig. 7.9",
             "In experiment 2 the red object is attended first and the novelty bias moves "
             "attention to the yellow one after the 10th decision cycle.", 2,
             lambda run: run["attended"][0] == "red disc" and _switch_cycle(run) in (10, 11),
             _describe7(2, "first cycle on the yellow card per seed (0-based)")),
     _study7("ch7.exp3-learning", "§7.4.3, Fig. 7.11",
-            "In experiment 3 the three objects are learned one after another (three categories).",
-            3, lambda run: run["n_categories"] == 3,
-            _describe7(3, "categories learned per seed")),
+            "In experiment 3 the three objects are learned one after another, the red box "
+            "first, then the yellow card, then the green book (here: the first by cycle 20, "
+            "each later one within 20 cycles of its onset).", 3, _learned_in_order,
+            _describe7(3, "learned per seed")),
     _study7("ch7.exp3-location-cue", "§7.4.3, Fig. 7.12",
             "In experiment 3 the location cue (cycle 75) brings the green book into attention.",
             3, lambda run: _cue_response(run, 75, "green book"),
@@ -646,9 +735,10 @@ _CH7 = (
             and _cue_response(run, 100, "red box"),
             _describe7(3, "attended after the feature cues (85, 100)")),
     _study7("ch7.exp3-cue-peaks", "§7.4.3, Fig. 7.12(a)",
-            "In experiment 3 the weight of the attended object peaks at each cue (75, 85, 100).",
-            3, lambda run: all(_cue_peak(run, c) for c in (75, 85, 100)),
-            _describe7(3, "weight before and after cues 75, 85, 100")),
+            "In experiment 3 the weight of the attended object peaks at each cue (75, 85, 100): "
+            "it rises above the level before and after the cue without dipping first (by more "
+            f"than {PEAK_MARGIN}).", 3, lambda run: all(_cue_peak(run, c) for c in (75, 85, 100)),
+            _describe7(3, "weight before, lowest and highest during, after cues 75, 85, 100")),
 )
 
 

@@ -19,13 +19,15 @@ batched engine and one episode (medians; the suite is benchmarks/suite.py of the
 ``degrade --fault KIND --levels L... [--case N] [--trials T]`` runs seeded Chapter 5
 episodes of every coordinator under a sensor fault and summarises success and collisions.
 
-``attention --experiment {1,2,3} --seed S [--json] [--frames DIR]`` runs one
-visual-attention experiment of §7.4.3 and prints one line (or JSON entry) per
-decision cycle; ``--frames`` writes the camera images as PNG files.
+``attention --experiment {1,2,3} --seed S [--carry {predicted,executed}] [--json]
+[--frames DIR]`` runs one visual-attention experiment of §7.4.3 and prints one line (or
+JSON entry) per decision cycle; ``--frames`` writes the camera images as PNG files.
 
-``pull --case N --method {fdes,sequencing} --seed S [--json] [--plot FILE]`` runs
-one box-pulling episode of Chapter 6; ``reproduce table-6.2 --trials T --seed S
-[--json]`` runs Table 6.2 (Case III) over T seeded trials per method.
+``pull --case N --method {fdes,sequencing} --seed S [--carry {predicted,executed}] [--json]
+[--plot FILE]`` runs one box-pulling episode of Chapter 6; ``reproduce table-6.2 --trials T
+--seed S [--carry ...] [--json]`` runs Table 6.2 (Case III) over T seeded trials per method.
+``--carry`` is the modulator's reading of the carried-over vector (default: the
+chapter's, "predicted").
 
 ``localize --mode {ideal,odometry,localized} --seed S [--json] [--plot FILE]`` runs
 the FDES coordinator once on the large map of §5.8, with perfect odometry, drifting
@@ -86,6 +88,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
     r.add_argument("--workers", type=int, default=None,
                    help="local worker processes (default: every core; 1: no subprocesses)")
+    r.add_argument("--carry", choices=("predicted", "executed"), default=None,
+                   help="table-6.2: the carried-over vector (default: Chapter 6's)")
     r.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run the trials on the Dask cluster at ADDRESS (tcp://host:port)")
     d = sub.add_parser("degrade", help="how the Chapter 5 coordinators degrade under a sensor "
@@ -107,6 +111,8 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--json", action="store_true",
                    help="print {\"cycles\": [...]} with one entry per decision cycle")
     a.add_argument("--frames", metavar="DIR", help="write the camera images into DIR")
+    a.add_argument("--carry", choices=("predicted", "executed"), default=None,
+                   help="the carried-over vector (default: Chapter 7's)")
     a.add_argument("--force", action="store_true",
                    help="write into DIR even if it holds files this command did not create")
     b = sub.add_parser("bench", help="time the engine against a straightforward baseline")
@@ -120,6 +126,8 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
     pl.add_argument("--plot", metavar="FILE", help="save the trajectory and weights as an image")
     pl.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
+    pl.add_argument("--carry", choices=("predicted", "executed"), default=None,
+                    help="the carried-over vector (default: Chapter 6's)")
     lo = sub.add_parser("localize", help="one episode on the large map of §5.8 (odometry error "
                                          "correction by scan matching)")
     lo.add_argument("--mode", choices=("ideal", "odometry", "localized"), required=True)
@@ -289,7 +297,8 @@ def _pull(args) -> int:
 
     _episode_options(args)
     scenario = pull_case(args.case)
-    ep = run_pull(scenario, args.method, args.seed, time_limit_s=args.time_limit)
+    ep = run_pull(scenario, args.method, args.seed, time_limit_s=args.time_limit,
+                  params=_pull_params(args.carry))
     doc = {k: _clean(v) for k, v in ep.metrics.items()}
     if args.plot:
         from .plotting import plot_pull_episode
@@ -298,15 +307,30 @@ def _pull(args) -> int:
     return _print_doc(doc, args.json, width=20)
 
 
+def _pull_params(carry):
+    from dataclasses import replace
+
+    from .apps.pulling import CH6
+
+    return CH6 if carry is None else replace(CH6, carry=carry)
+
+
 def _reproduce(args) -> int:
     from .apps.nav_episode import table_5_1
     from .apps.pull_episode import table_6_2
 
     _at_least(args.seed, "--seed", 0)
     _at_least(args.workers, "--workers", 1)
-    table = table_6_2 if args.table == "table-6.2" else table_5_1
-    rows = table(args.trials, args.seed, time_limit_s=args.time_limit,
-                 workers=args.workers, scheduler=args.scheduler, progress=True)
+    if args.table == "table-6.2":
+        rows = table_6_2(args.trials, args.seed, time_limit_s=args.time_limit,
+                         params=_pull_params(args.carry), workers=args.workers,
+                         scheduler=args.scheduler, progress=True)
+    else:
+        if args.carry is not None:
+            raise FDESError("--carry: applies to table-6.2 (Table 5.1 uses Chapter 5's "
+                            "modulator options)")
+        rows = table_5_1(args.trials, args.seed, time_limit_s=args.time_limit,
+                         workers=args.workers, scheduler=args.scheduler, progress=True)
     clean = [{k: _clean(v) for k, v in row.items()} for row in rows]
     if args.json:
         print(json.dumps({"rows": clean}))
@@ -344,13 +368,17 @@ def _degrade(args) -> int:
 
 
 def _attention(args) -> int:
-    from .apps.attention import run_experiment
+    from dataclasses import replace
+
+    from .apps.attention import CH7, run_experiment
     from .apps.frames import check_frames_dir, write_frames
 
     _at_least(args.seed, "--seed", 0)
     if args.frames:
         check_frames_dir(args.frames, force=args.force)
-    run = run_experiment(args.experiment, args.seed, keep_frames="all" if args.frames else ())
+    params = CH7 if args.carry is None else replace(CH7, carry=args.carry)
+    run = run_experiment(args.experiment, args.seed, params=params,
+                         keep_frames="all" if args.frames else ())
     if args.frames:
         write_frames(args.frames, run.frames)
     if args.json:

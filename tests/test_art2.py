@@ -67,8 +67,13 @@ def test_present_does_not_learn(a, b):
 
 @given(vectors)
 def test_fast_learning_stores_u_over_one_minus_d(z):
-    """After fast learning, both weight vectors equal u/(1 − d): norm 1/(1 − d) = 10."""
-    net = ART2(6)
+    """After fast learning, both weight vectors equal u/(1 − d): norm 1/(1 − d) = 10 (and so
+    after the first presentation under the mean rule, which stores the lone u/(1 − d))."""
+    net = ART2(6, ART2Params(learning="fast"))
+    net.learn(z)
+    assert np.linalg.norm(net.top_down[0]) == pytest.approx(1 / (1 - net.params.d), rel=1e-6)
+    assert np.array_equal(net.top_down, net.bottom_up)
+    net = ART2(6, ART2Params(learning="mean"))
     net.learn(z)
     assert np.linalg.norm(net.top_down[0]) == pytest.approx(1 / (1 - net.params.d), rel=1e-6)
     assert np.array_equal(net.top_down, net.bottom_up)
@@ -121,10 +126,11 @@ def test_mean_learning_averages_the_presentations_fast_learning_follows_the_late
     b = a + np.array([0.03, -0.02, 0.01, -0.03, 0.02, 0.0])
     lone = {}
     for z in (a, b):
-        net = ART2(6, ART2Params(rho=0.99))
+        net = ART2(6, ART2Params(rho=0.99, learning="fast"))
         net.learn(z)
         lone[tuple(z)] = net.prototype(0)
-    mean, fast = ART2(6, ART2Params(rho=0.99, learning="mean")), ART2(6, ART2Params(rho=0.99))
+    mean = ART2(6, ART2Params(rho=0.99, learning="mean"))
+    fast = ART2(6, ART2Params(rho=0.99, learning="fast"))
     for net in (mean, fast):
         assert [net.learn(z).category for z in (a, b)] == [0, 0]
         assert net.presentations.tolist() == [2]

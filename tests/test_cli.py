@@ -360,8 +360,32 @@ def test_reproduce_table_6_2_json(capsys):
     assert [r["method"] for r in rows] == ["fdes", "sequencing"]
     for r in rows:
         assert {"method", "trials", "anchoring_success_rate", "collisions_total",
+                "trials_with_collision", "trials_with_collision_ci",
                 "goal_reached_rate"} <= set(r)
         assert r["trials"] == 1 and 0 <= r["anchoring_success_rate"] <= 1
+    assert [r["carry"] for r in rows] == ["predicted", None]     # sequencing has no modulator
+    code, out, _ = call(["reproduce", "table-6.2", "--trials", 1, "--time-limit", 5,
+                         "--carry", "executed", "--json"], capsys)
+    assert code == 0 and json.loads(out)["rows"][0]["carry"] == "executed"
+
+
+def test_carry_option_of_pull_and_attention(capsys):
+    docs = {}
+    for carry in ("predicted", "executed"):
+        code, out, _ = call(["pull", "--case", 3, "--method", "fdes", "--time-limit", 3,
+                             "--carry", carry, "--json"], capsys)
+        assert code == 0
+        docs[carry] = json.loads(out)
+    assert docs["predicted"]["carry"] == "predicted" and docs["executed"]["carry"] == "executed"
+    code, out, _ = call(["attention", "--experiment", 2, "--carry", "executed", "--json"],
+                        capsys)
+    assert code == 0
+    cycles = json.loads(out)["cycles"]
+    assert [c["attended"] for c in cycles[:10]] == [cycles[0]["attended"]] * 10
+    assert_one_error_line(*call(["pull", "--case", 1, "--method", "fdes", "--carry", "both"],
+                                capsys), "carry")
+    assert_one_error_line(*call(["reproduce", "table-5.1", "--trials", 1, "--carry",
+                                 "executed"], capsys), "carry")
 
 
 # --- §5.8: localize -------------------------------------------------------------------------

@@ -104,7 +104,7 @@ class AttentionParams:
     cue_location_radius_deg: float = 10.0  # "similar": angular distance of a cued object
     novel_until: str = "learned"          # novel until learned learn_cycles times, or "seen"
     clear_on_empty: bool = True           # an empty frame empties the lookup table
-    art2: ART2Params = field(default_factory=lambda: ART2Params(learning="mean"))
+    art2: ART2Params = field(default_factory=ART2Params)
     camera: CameraSpec = field(default_factory=CameraSpec)
     # chosen: the scenes of §7.4.3 (Fig. 7.7–7.11 are lost)
     exp2_yellow_deg: tuple = (10.0, 7.0)  # experiment 2's yellow object (w, h): exp. 3's card

@@ -37,7 +37,7 @@ from .pull_cases import PullCase, pull_case, route
 
 __all__ = ["METHODS", "THESIS_TABLE_6_2", "Choice", "FDESCoordinator", "PullEpisode", "Percept",
            "Sequencer", "Tracker", "coordinator", "max_time_s", "perceive", "pull_trial",
-           "run_pull", "standard_robot", "table_6_2", "table_rows"]
+           "misread", "run_pull", "standard_robot", "table_6_2", "table_rows"]
 
 METHODS = ("fdes", "sequencing")
 THESIS_TABLE_6_2 = {"fdes": (0.9, 0), "sequencing": (0.6, 4)}   # success, collisions (10 trials)
@@ -467,3 +467,41 @@ def table_6_2(trials: int, seed: int = 0, *, time_limit_s: float | None = None,
     results = sweep(_trial_task, tasks, workers=workers, scheduler=scheduler, progress=progress,
                     label="table-6.2")
     return table_rows(results)
+
+
+# --------------------------------------------------------------------------- §6.5, Case II
+
+def misread(params: pl.PullParams = pl.CH6, *, cycles: int = 12, seed: int = 3) -> dict:
+    """§6.5's Case II limitation in a controlled scene: an obstacle read as the box.
+
+    The robot stands 1.2 m from the box (its anchor on the far side) and runs
+    the anchoring modulator for ``cycles`` cycles, once with a clear view and
+    once with a 200 mm obstacle 350 mm ahead of its front, just beside the line
+    of sight: the camera sees past it, but it lies in the beam of the sonar
+    that looks along the box's bearing. Returns, for ``"clear"`` and
+    ``"obstacle"``, the believed object distance z₄₁, the nearest-obstacle
+    distance z₆₁, β₄ (swirl-object), β₆ (swirl-obstacle) and the last winner.
+
+    Examples
+    --------
+    >>> m = misread()
+    >>> m["obstacle"]["z41_mm"] < m["clear"]["z41_mm"] - 500     # the obstacle is "the box"
+    True
+    """
+    from ..sim.world import Map, MovingObstacle, box
+
+    out = {}
+    for label, obstacle in (("clear", False), ("obstacle", True)):
+        moving = (MovingObstacle(box(0, 0, 200, 200), ((2600, 3250),), 0.0),) if obstacle else ()
+        w = PullingWorld(Map(8000, 8000, moving=moving), (2000, 3000, 0), (3650, 3000, 180),
+                         seed=seed, robot=standard_robot(params))
+        ctl, tr = FDESCoordinator(params), Tracker(np.array([3650.0, 3000.0]), 1200.0)
+        mem = ctl.start()
+        for _ in range(cycles):
+            p = perceive(w, tr, w.odometry(), (7000, 7000), anchored=False, params=params)
+            c = ctl.decide(mem, p, False)
+            mem = c.memory
+        out[label] = {"z41_mm": float(p.z[(4, 1)]), "z61_mm": float(p.z[(6, 1)]),
+                      "beta4": float(c.beta[3]), "beta6": float(c.beta[5]),
+                      "winner": int(c.winner)}
+    return out

@@ -13,10 +13,11 @@ combination it tries.
 
 from __future__ import annotations
 
+from .. import choices
 from ..sweep import sweep
 
-__all__ = ["ch3_one", "ch3_study", "ch5_one", "ch5_study", "ch6_one", "ch6_study", "ch7_one",
-           "ch7_study"]
+__all__ = ["ch3_one", "ch3_study", "ch5_one", "ch5_study", "ch6_one", "ch6_settings",
+           "ch6_study", "ch7_one", "ch7_settings", "ch7_study"]
 
 _DEFAULT = {"options": {}, "default": True}
 
@@ -68,49 +69,188 @@ def ch5_study(trials=3, workers=None) -> dict:
                   _DEFAULT)
 
 
-# --- Chapter 6: Table 6.2 -------------------------------------------------------------------
+# --- Chapter 6: Table 6.2 over the open choices ------------------------------------------
+#
+# The plausible space: the carried-over vector (ch6.carry) and the lost ranges of Fig. 6.3
+# (ch6.angle_deg, ch6.far_object_pix, ch6.far_goal_pix, each with the alternatives the
+# register lists). Design: carry × angle range × object range in full (18 settings) at the
+# default goal range, plus the two other goal ranges under both readings (4 settings); the
+# default reconstruction and the other reading at its defaults run 100 trials, every other
+# setting 20. Perceptual sequencing reads none of these choices: its 100 trials are run once
+# and shared by every setting. Case III, 180 s of robot time per trial.
+
+_CH6_OPTIONS = ("carry", "angle_deg", "far_object_pix", "far_goal_pix")
+
+
+def _ch6_params(options: dict):
+    from dataclasses import replace
+
+    from .pulling import CH6
+
+    opts = {k: tuple(v) if isinstance(v, list) else v for k, v in options.items()}
+    return replace(CH6, **opts)
+
+
+def _ch6_row(method, seed, m) -> dict:
+    return {"method": method, "seed": seed, "anchoring_success": bool(m["anchoring_success"]),
+            "goal_reached": bool(m["goal_reached"]), "collisions": int(m["collisions"]),
+            "obstacle_collisions": int(m["obstacle_collisions"]),
+            "anchoring_cycles": int(m["anchoring_cycles"]),
+            "box_collisions": int(m["box_collisions"])}
+
 
 def _pull_task(task) -> dict:
     from .pull_episode import pull_trial
 
-    method, seed = task
-    m = pull_trial(3, method, seed)
-    return {"method": method, "seed": seed, "anchoring_success": bool(m["anchoring_success"]),
-            "goal_reached": bool(m["goal_reached"]), "collisions": int(m["collisions"])}
+    method, seed, options, limit = task
+    m = pull_trial(3, method, seed, params=_ch6_params(options), time_limit_s=limit)
+    return _ch6_row(method, seed, m)
 
 
-def ch6_one(setting: dict, *, trials=100, workers=None) -> dict:
-    """Table 6.2 (Case III) over ``trials`` seeds per method: one row per trial."""
-    tasks = [(m, s) for m in ("fdes", "sequencing") for s in range(trials)]
-    return {"rows": sweep(_pull_task, tasks, workers=workers, label="chapter-6")}
+def ch6_settings(*, trials=100, others=20) -> list[dict]:
+    """The settings of the Chapter 6 study (see the comment above): options, default, trials."""
+    from .pulling import CH6
+
+    alt = {name: choices.choice(f"ch6.{name}") for name in _CH6_OPTIONS}
+    values = {name: [choices.data(c.value), *choices.data(c.alternatives)]
+              for name, c in alt.items()}
+    default = {name: v[0] for name, v in values.items()}
+    combos = [dict(default, carry=c, angle_deg=a, far_object_pix=o) for c in values["carry"]
+              for a in values["angle_deg"] for o in values["far_object_pix"]]
+    combos += [dict(default, carry=c, far_goal_pix=g) for c in values["carry"]
+               for g in values["far_goal_pix"][1:]]
+    out = []
+    for o in combos:
+        at_defaults = all(o[k] == default[k] for k in _CH6_OPTIONS if k != "carry")
+        out.append({"options": o, "default": o == default,
+                    "trials": trials if at_defaults else others})
+    assert default["carry"] == CH6.carry and sum(s["default"] for s in out) == 1
+    return out
 
 
-def ch6_study(trials=100, workers=None) -> dict:
-    return _study(f"Table 6.2: Case III × 2 methods × {trials} seeds; the default "
-                  f"reconstruction only", lambda s: ch6_one(s, trials=trials, workers=workers),
-                  _DEFAULT)
+def ch6_one(setting: dict, *, seeds=None, sequencing=True, time_limit_s=180.0,
+            workers=None) -> dict:
+    """The result of one setting: FDES trials (seeds 0… or ``seeds``), perceptual
+    sequencing's (unless ``sequencing=False``), and §6.5's Case II scene (:func:`misread`)."""
+    from .pull_episode import misread
+
+    seeds = list(range(setting.get("trials", 100))) if seeds is None else list(seeds)
+    o = setting["options"]
+    tasks = [("fdes", k, o, time_limit_s) for k in seeds]
+    if sequencing:
+        tasks += [("sequencing", k, o, time_limit_s) for k in seeds]
+    rows = sweep(_pull_task, tasks, workers=workers, label="chapter-6")
+    return {"rows": rows, "misread": misread(_ch6_params(o))}
 
 
-# --- Chapter 7: the three experiments -------------------------------------------------------
+def ch6_study(trials=100, others=20, workers=None) -> dict:
+    """Table 6.2 and §6.5's claims over the Chapter 6 design (about 700 trials)."""
+    from .pull_episode import misread
+
+    settings = ch6_settings(trials=trials, others=others)
+    tasks = [("fdes", k, s["options"], 180.0) for s in settings for k in range(s["trials"])]
+    tasks += [("sequencing", k, settings[0]["options"], 180.0) for k in range(trials)]
+    rows = sweep(_pull_task, tasks, workers=workers, label="chapter-6")
+    seq = [r for r in rows if r["method"] == "sequencing"]
+    results, at = [], 0
+    for s in settings:
+        fdes = rows[at:at + s["trials"]]
+        at += s["trials"]
+        results.append({"rows": fdes + seq, "misread": misread(_ch6_params(s["options"]))})
+    design = (f"Case III, 180 s per trial. carry × angle range × object range "
+              f"({len(settings) - 4} settings) and the two other goal ranges under both "
+              f"readings (4): {len(settings)} settings; FDES {trials} trials at the default "
+              f"reconstruction and at the other reading, {others} elsewhere; perceptual "
+              f"sequencing (which reads none of these choices) {trials} trials, shared")
+    return {"design": design, "settings": settings, "results": results}
+
+
+# --- Chapter 7: the three experiments over the open choices ---------------------------------
+#
+# The plausible space: the carried-over vector (ch7.carry), ART2's learning rule
+# (ch7.art2_learning) and, for experiment 2 (the only one it enters), the yellow object's
+# size (ch7.exp2_yellow_deg): 2 × 2 × 4 = 16 settings, seeds 0–4 each. Experiments 1 and 3
+# do not depend on experiment 2's scene and are run once per (carry, learning).
+
+_CH7_SEEDS = (0, 1, 2, 3, 4)
+
+
+def _ch7_params(options: dict):
+    from dataclasses import replace
+
+    from ..art2 import ART2Params
+    from .attention import CH7
+
+    p = CH7
+    if "carry" in options:
+        p = replace(p, carry=options["carry"])
+    if "art2_learning" in options:
+        p = replace(p, art2=replace(p.art2, learning=options["art2_learning"]))
+    if "exp2_yellow_deg" in options:
+        p = replace(p, exp2_yellow_deg=tuple(options["exp2_yellow_deg"]))
+    assert isinstance(p.art2, ART2Params)
+    return p
+
 
 def _attention_task(task) -> dict:
     from .attention import run_experiment
 
-    number, seed = task
-    run = run_experiment(number, seed)
+    number, seed, options = task
+    run = run_experiment(number, seed, params=_ch7_params(options))
+    rs = run.records
     return {"experiment": number, "seed": seed,
-            "attended": [r.attended_name for r in run.records],
-            "weight": [float(r.weight) for r in run.records],
-            "bias": [r.bias for r in run.records],
-            "n_categories": int(run.records[-1].n_categories)}
+            "attended": [r.attended_name for r in rs],
+            "weight": [float(r.weight) for r in rs],
+            "bias": [r.bias for r in rs],
+            "n_learned": [int(r.n_learned) for r in rs],
+            "n_categories": int(rs[-1].n_categories),
+            "pan_deg": [float(r.pan_deg) for r in rs],
+            "tilt_deg": [float(r.tilt_deg) for r in rs]}
 
 
-def ch7_one(setting: dict, *, seeds=(0, 1, 2, 3, 4), workers=None) -> dict:
-    """Experiments 1–3 of §7.4.3 over ``seeds``: one row (the traces) per run."""
-    tasks = [(n, s) for n in (1, 2, 3) for s in seeds]
+def ch7_settings() -> list[dict]:
+    """The 16 settings of the Chapter 7 study (see the comment above)."""
+    names = {"carry": "ch7.carry", "art2_learning": "ch7.art2_learning",
+             "exp2_yellow_deg": "ch7.exp2_yellow_deg"}
+    values = {k: [choices.data(choices.value(n)),
+                  *choices.data(choices.choice(n).alternatives)] for k, n in names.items()}
+    default = {k: v[0] for k, v in values.items()}
+    out = []
+    for c in values["carry"]:
+        for learning in values["art2_learning"]:
+            for size in sorted(values["exp2_yellow_deg"]):
+                o = {"carry": c, "art2_learning": learning, "exp2_yellow_deg": size}
+                out.append({"options": o, "default": o == default})
+    return out
+
+
+def ch7_one(setting: dict, *, seeds=_CH7_SEEDS, experiments=(1, 2, 3), workers=None) -> dict:
+    """Experiments 1–3 of §7.4.3 under one setting over ``seeds``: one row (traces) per run."""
+    tasks = [(n, s, setting["options"]) for n in experiments for s in seeds]
     return {"rows": sweep(_attention_task, tasks, workers=workers, label="chapter-7")}
 
 
-def ch7_study(seeds=(0, 1, 2, 3, 4), workers=None) -> dict:
-    return _study(f"Experiments 1–3 × seeds {list(seeds)}; the default reconstruction only",
-                  lambda s: ch7_one(s, seeds=seeds, workers=workers), _DEFAULT)
+def ch7_study(seeds=_CH7_SEEDS, workers=None) -> dict:
+    """The Chapter 7 claims over carry × ART2 learning × experiment 2's yellow size."""
+    settings = ch7_settings()
+    shared = {}
+    for s in settings:
+        o = s["options"]
+        shared.setdefault((o["carry"], o["art2_learning"]), o)
+    tasks = [(n, k, o) for o in shared.values() for n in (1, 3) for k in seeds]
+    tasks += [(2, k, s["options"]) for s in settings for k in seeds]
+    rows = sweep(_attention_task, tasks, workers=workers, label="chapter-7")
+    n13 = 2 * len(seeds)
+    by_pair = {key: rows[j * n13:(j + 1) * n13] for j, key in enumerate(shared)}
+    exp2 = rows[len(shared) * n13:]
+    results = []
+    for j, s in enumerate(settings):
+        o = s["options"]
+        r13 = by_pair[(o["carry"], o["art2_learning"])]
+        results.append({"rows": [r for r in r13 if r["experiment"] == 1]
+                        + exp2[j * len(seeds):(j + 1) * len(seeds)]
+                        + [r for r in r13 if r["experiment"] == 3]})
+    design = (f"carry × ART2 learning rule × experiment 2's yellow size: {len(settings)} "
+              f"settings, seeds {list(seeds)}; experiments 1 and 3 (which the size does not "
+              f"enter) run once per carry and learning rule")
+    return {"design": design, "settings": settings, "results": results}
