@@ -34,8 +34,8 @@ import numpy as np
 from . import studies
 from .errors import FDESTypeError, FDESValueError
 
-__all__ = ["CLAIMS", "VERDICTS", "Claim", "StudyClaim", "Verdict", "claim", "evaluate",
-           "scorecard", "sensitivity"]
+__all__ = ["CLAIMS", "VERDICTS", "Claim", "StudyClaim", "Verdict", "by_option", "claim",
+           "evaluate", "scorecard", "sensitivity"]
 
 VERDICTS = ("holds", "fails", "undecided")
 
@@ -639,12 +639,9 @@ PEAK_MARGIN = 0.02
 
 
 def _cue_levels(run, start, length=10):
-    w = np.asarray(run["weight"], float)
-    before = float(w[start - 3:start].mean())
-    during = w[start:start + length]
-    after = float(w[start + length:start + length + 3].mean()) if start + length < len(w) \
-        else before
-    return before, float(during.min()), float(during.max()), after
+    from .apps.attention import cue_levels
+
+    return cue_levels(run["weight"], start, length)
 
 
 def _cue_peak(run, start):
@@ -809,24 +806,30 @@ def _study_verdict(c: StudyClaim, study: dict) -> Verdict:
     return Verdict(_word(holds), share, c.describe(default))
 
 
-def sensitivity(c: StudyClaim, study: dict, top: int = 2) -> list[tuple[str, float]]:
-    """The options of ``study`` the claim depends on most: ``[(option, spread)]``.
-
-    For each option the study varies, the spread is the largest difference, across the
-    option's values, of the share of settings in which the claim holds.
-    """
+def by_option(c: StudyClaim, study: dict) -> dict:
+    """``{option: {value: share}}``: for each option the study varies, the share of the
+    settings with that value in which the claim holds (settings it cannot decide left out)."""
     settings, results = study["settings"], study["results"]
     options = sorted({k for s in settings for k in s["options"]})
-    out = []
+    out = {}
     for opt in options:
         by = {}
         for s, r in zip(settings, results, strict=True):
             j = c.criterion(r)
             if j is not None and opt in s["options"]:
                 by.setdefault(repr(s["options"][opt]), []).append(bool(j))
-        shares = [sum(v) / len(v) for v in by.values() if v]
-        if len(shares) > 1:
-            out.append((opt, max(shares) - min(shares)))
+        out[opt] = {v: sum(x) / len(x) for v, x in by.items() if x}
+    return out
+
+
+def sensitivity(c: StudyClaim, study: dict, top: int = 2) -> list[tuple[str, float]]:
+    """The options of ``study`` the claim depends on most: ``[(option, spread)]``.
+
+    For each option the study varies, the spread is the largest difference, across the
+    option's values, of the share of settings in which the claim holds.
+    """
+    out = [(opt, max(v.values()) - min(v.values()))
+           for opt, v in by_option(c, study).items() if len(v) > 1]
     return sorted(out, key=lambda t: -t[1])[:top]
 
 

@@ -7,8 +7,9 @@ import numpy as np
 
 from .errors import fuzzy_array
 
-__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_episode", "plot_localization",
-           "plot_memberships", "plot_pull_episode", "plot_scorecard"]
+__all__ = ["draw_map", "draw_structure", "plot_actions", "plot_arbiter",
+           "plot_attention_frames", "plot_attention_traces", "plot_episode",
+           "plot_localization", "plot_memberships", "plot_pull_episode", "plot_scorecard"]
 
 
 def draw_structure(g: nx.MultiDiGraph, state=None, *, ax=None, events=None, cmap="Blues"):
@@ -253,6 +254,95 @@ def plot_pull_episode(ep, scenario, *, names=None):
     b.set_xlabel("decision cycle")
     b.set_ylabel("modulating factor")
     b.legend(fontsize=7, loc="upper right", ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+def plot_arbiter(episodes, *, titles=None, near_mm: float = 100.0):
+    """Chapter 6's anchoring cycles, one panel per FDES episode: the activity state where
+    F₂'s predicted and executed vectors and F₆'s predicted vector are largest (0 low,
+    1 medium, 2 high), the cycles in which B₂ cooperated (dots), β₂, and the cycles with the
+    anchor in view within ``near_mm`` and 15° (shaded)."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(episodes), 1, figsize=(12, 2.4 * len(episodes)), squeeze=False)
+    for ax, ep, title in zip(axes[:, 0], episodes, titles or [None] * len(episodes),
+                             strict=True):
+        a = ep.arrays()
+        k = np.flatnonzero(~a["anchored"])
+        near = np.array([ep.z[j][(2, 2)] <= near_mm and ep.z[j][(2, 1)] < 15.0 for j in k])
+        for j in np.flatnonzero(near):
+            ax.axvspan(j - 0.5, j + 0.5, color="0.9", lw=0)
+        ax.step(k, a["levels"][k, 5] + 0.06, where="mid", color="tab:gray", lw=1,
+                label="F6 predicted")
+        ax.step(k, a["levels"][k, 1], where="mid", color="tab:blue", lw=1.4,
+                label="F2 predicted")
+        ax.step(k, a["executed_levels"][k, 1] - 0.06, where="mid", color="tab:orange", lw=1,
+                ls="--", label="F2 executed")
+        coop = np.flatnonzero(a["cooperative"][k, 1])
+        ax.plot(k[coop], np.full(len(coop), 2.25), "k.", ms=3, label="B2 cooperates")
+        ax.plot(k, a["beta"][k, 1] * 2, color="tab:green", lw=0.8, label="2·β2")
+        ax.set_yticks([0, 1, 2], ["low", "medium", "high"])
+        ax.set_ylim(-0.3, 2.45)
+        ax.set_xlim(-0.5, len(k) - 0.5)
+        ax.set_title(title or f"seed {ep.seed}", fontsize=9)
+        ax.legend(fontsize=7, loc="lower right", ncol=5)
+    axes[-1, 0].set_xlabel("anchoring decision cycle (shaded: the anchor within reach)")
+    fig.tight_layout()
+    return fig
+
+
+def plot_attention_frames(run, cycles, title=""):
+    """Chapter 7: the kept camera frames of an experiment run at ``cycles``, each titled with
+    the attended object and the bias that chose it (cf. Fig. 7.7, 7.9, 7.11)."""
+    import matplotlib.pyplot as plt
+
+    frames = dict(run.frames)
+    rows = (len(cycles) + 5) // 6
+    fig, axes = plt.subplots(rows, 6, figsize=(14, 2.3 * rows), squeeze=False)
+    for ax in axes.flat[len(cycles):]:
+        ax.axis("off")
+    for ax, k in zip(axes.flat, cycles, strict=False):
+        r = run.records[k]
+        ax.imshow(frames[k])
+        ax.axis("off")
+        ax.set_title(f"{k}: {r.attended_name or '-'}\n({r.bias})", fontsize=8)
+        ax.plot([159.5], [119.5], "k+", ms=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_attention_traces(runs, title="", *, labels=None):
+    """Chapter 7: (a) the attended object's weight, (b) O_a and C_a, (c) the pan and tilt
+    commands over the decision cycles of one or more experiment runs (cf. Fig. 7.8, 7.10,
+    7.12); grey lines where the first run's attended object or bias changes."""
+    import matplotlib.pyplot as plt
+
+    runs = runs if isinstance(runs, list | tuple) else [runs]
+    labels = labels or [None] * len(runs)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 2.8))
+    for run, label in zip(runs, labels, strict=True):
+        k = np.arange(len(run.records))
+        tag = "" if label is None else f" ({label})"
+        axes[0].plot(k, run.trace("weight"), ".-", ms=3, label=label)
+        axes[1].plot(k, run.trace("Oa"), ".-", ms=3, label="$O_a$" + tag)
+        axes[1].plot(k, run.trace("Ca"), ".-", ms=3, label="$C_a$" + tag)
+        axes[2].plot(k, run.trace("pan_deg"), ".-", ms=3, label="pan" + tag)
+        axes[2].plot(k, run.trace("tilt_deg"), ".-", ms=3, label="tilt" + tag)
+    for ax, t in zip(axes, ("(a) weight of the attended object",
+                            "(b) average observability, controllability",
+                            "(c) commands (deg)"), strict=True):
+        ax.set_title(t, fontsize=9)
+        ax.set_xlabel("decision cycle", fontsize=8)
+        if ax is not axes[0] or labels[0] is not None:
+            ax.legend(fontsize=7)
+        recs = runs[0].records
+        for i in range(1, len(recs)):
+            if (recs[i].attended_name, recs[i].bias) != (recs[i - 1].attended_name,
+                                                         recs[i - 1].bias):
+                ax.axvline(i, color="0.85", lw=0.8, zorder=0)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
 

@@ -18,7 +18,7 @@ from collections import Counter
 from . import choices as ch
 
 __all__ = ["choices_table", "markdown_table", "notebook_link", "parameter_table",
-           "scorecard_counts", "scorecard_table"]
+           "scorecard_counts", "scorecard_table", "shares_table"]
 
 
 def _cell(v) -> str:
@@ -83,3 +83,22 @@ def scorecard_table(rows) -> str:
                                 "evidence", "page"],
                           ["claim", "section", "the thesis says", "verdict",
                            "share of settings", "most sensitive to", "evidence", "shown in"])
+
+
+def shares_table(chapter: int, study: dict) -> str:
+    """For each study claim of ``chapter``, the share of settings in which it holds, for each
+    value of each option the study varies (one column per option value)."""
+    from . import claims as cl
+
+    mine = [c for c in cl.CLAIMS if isinstance(c, cl.StudyClaim) and c.chapter == chapter]
+    shares = {c.id: cl.by_option(c, study) for c in mine}
+    columns = sorted({(o, v) for s in shares.values() for o, vs in s.items() for v in vs})
+    rows = []
+    for c in mine:
+        row = {"claim": f"`{c.id}`"}
+        for o, v in columns:
+            x = shares[c.id].get(o, {}).get(v)
+            row[f"{o}={v}"] = "–" if x is None else f"{x:.0%}"
+        rows.append(row)
+    keys = ["claim", *[f"{o}={v}" for o, v in columns]]
+    return markdown_table(rows, keys, ["claim", *[f"{o} = {v}" for o, v in columns]])

@@ -79,6 +79,18 @@ def test_hue_memberships_are_the_saturation_ones_reversed(z):
             assert mfs[j][e](z) == mfs[0][e](z)
 
 
+def test_F_i_event_2_sends_state_3_to_state_2_not_as_printed():
+    """§7.4.2 prints α_i² with its third row [0 0 γ 0 0] (state 3 stays in 3); F_i 'has the same
+    state-transition structure as F_i5 and F_i6', whose printed α_i5² sends 3 to 2, and Fig. 7.5's
+    legend labels an edge α^{1-2} = {α¹, α²}. The code follows the structure (errata page)."""
+    sens, overall = sensor_structures()
+    P = patterns(overall)
+    printed_row3 = [0, 0, 1, 0, 0]
+    assert P[1][2].tolist() == [0, 1, 0, 0, 0] != printed_row3
+    assert (P == patterns(sens[4])).all() and (P == patterns(sens[5])).all()
+    assert P[0][2].tolist() == [0, 1, 0, 0, 0]     # α¹ also goes 3 → 2: the edge α^{1-2}
+
+
 def test_default_state_has_five_components():
     """§7.4.2 prints [0.9 0.1 0.1 0.1 0.1 0.1] (six entries) for a 5-state FDES (errata)."""
     assert CH7.default_state == (0.9, 0.1, 0.1, 0.1, 0.1)

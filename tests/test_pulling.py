@@ -1,5 +1,7 @@
 """Chapter 6: the box, anchoring, the bearing camera, the two-level coordinator, sequencing."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -248,3 +250,108 @@ def test_velocity_law_of_section_6_5(err):
     # Ω = κ∠A (κ = 1) with ∠A wrapped to [−180, 180), and v = 180 − |Ω| ≥ 0
     v, omega = pl.velocity_command(err)
     assert -180 <= omega < 180 and v == pytest.approx(180 - abs(omega)) and v >= 0
+
+
+# --- the reconstruction's options (issue 15) ------------------------------------------------
+
+def test_example_6_splits_the_behaviours_unlike_table_6_1():
+    # §4.4.2, Example 6 (text line 1665): navigate-to-goal i = 1…3, anchoring i = 4…6. Table 6.1
+    # (§6.3) is the chapter's definition and the code's: anchoring B2…B6, navigate B1 and B6.
+    example_6 = {pl.NAVIGATE: (1, 2, 3), pl.ANCHORING: (4, 5, 6)}
+    table = {task: tuple(rows) for task, rows in pl.TABLE_6_1.items()}
+    assert table != example_6
+    assert table == {pl.ANCHORING: (2, 3, 4, 5, 6), pl.NAVIGATE: (1, 6)}
+    tree = pl.decomposition()
+    assert [[b.priority for b in m.behaviors] for m in tree.children] == [[2, 3, 4, 5, 6], [1, 6]]
+
+
+def test_chapter_6_robot_weighs_32_kg_and_chapter_5_robot_is_unchanged():
+    # §6.5 (line 2271): "The robot is weighed about 32 kg".
+    from fdes_theory.apps.pull_episode import standard_robot
+
+    assert pl.CH6.robot_mass_kg == 32.0 and standard_robot().mass_kg == 32.0
+    assert RobotSpec().mass_kg == 20.0
+    w = PullingWorld(Map(6000, 4000), (1000, 2000, 0), (2500, 2000, 0), seed=0,
+                     robot=standard_robot())
+    assert w.body.mass == pytest.approx(32.0)
+
+
+@pytest.mark.parametrize("carry", ["predicted", "executed"])
+def test_the_carried_over_vector_is_the_one_the_option_names(carry):
+    # §4.4 / §7.3: the next cycle starts from the predicted ṡ_i or the executed s̃̇_i,
+    # each rescaled to a largest possibility of 1.
+    params = replace(pl.CH6, carry=carry)
+    mod = pl.modulator(pl.ANCHORING, params)
+    assert mod.carry == carry
+    z = {k: 400.0 for k in pl.membership_sets()}
+    z[(2, 1)] = z[(3, 1)] = z[(4, 2)] = 40.0
+    _, d = pl.step(mod, initial_state(mod), z, np.array([0.0, 60.0, 60.0, 90.0, 0.0, 0.0]))
+    chosen = d.predicted if carry == "predicted" else d.executed
+    assert not d.cooperative.all()                       # some behaviour was deactivated
+    assert np.allclose(d.state.behaviors, chosen / chosen.max(axis=1, keepdims=True))
+    with pytest.raises(FDESError, match="carry: expected one of"):
+        replace(pl.CH6, carry="both")
+
+
+def test_an_unseen_anchor_is_read_at_the_chosen_angle():
+    kw = dict(subgoal_mm=1000, anchor_mm=5000, object_mm=900, obstacle_mm=3000,
+              anchor_seen=False, anchored=False)
+    angles = [0, 10, 10, 90, 0, 0]
+    assert pl.readings(angles, None, **kw)[(2, 1)] == 180.0
+    z = pl.readings(angles, None, unseen_align_deg=0.0, **kw)
+    assert z[(2, 1)] == z[(3, 1)] == z[(4, 2)] == 0.0
+    assert pl.readings(angles, None, **{**kw, "anchor_seen": True})[(2, 1)] == 10.0
+
+
+def test_the_camera_search_is_an_option():
+    # §6.2 (line 2170) assumes the box stays in view and keeps the last V5: no search.
+    from fdes_theory.apps.pull_episode import Tracker, perceive
+
+    def looked(params, lost):
+        w = world()
+        tr = Tracker(np.array([2500.0, 2000.0]), 1000.0, lost=lost)
+        perceive(w, tr, w.odometry(), (5000, 2000), anchored=False, params=params)
+        return w._pan
+
+    assert looked(pl.CH6, 1) == pytest.approx(pl.CH6.search_pan_deg[1], abs=1e-9)
+    assert looked(replace(pl.CH6, search_pan_deg=()), 1) == pytest.approx(0.0, abs=1e-9)
+    assert looked(pl.CH6, 0) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_table_rows_count_collisions_two_ways():
+    from fdes_theory.apps.pull_episode import table_rows
+
+    base = {"carry": "predicted", "anchoring_success": True, "goal_reached": True,
+            "box_collisions": 0}
+    rows = table_rows([{**base, "method": "fdes", "collisions": c, "obstacle_collisions": o}
+                       for c, o in ((0, 0), (6, 0), (1, 1), (0, 0))])
+    (r,) = rows
+    assert r["collisions_total"] == 7 and r["trials_with_collision"] == 2
+    assert r["trials_with_obstacle_collision"] == 1 and r["obstacle_collisions_total"] == 1
+    lo, hi = r["trials_with_collision_ci"]
+    assert lo < 0.5 < hi
+
+
+def test_case_ii_misread_reads_the_obstacle_as_the_box():
+    # §6.5, Case II (line 2304): "a dynamic obstacle placed in between the robot and the object
+    # leads to erroneous classification of the range data".
+    from fdes_theory.apps.pull_episode import misread
+
+    m = misread()
+    assert m["obstacle"]["z41_mm"] < m["clear"]["z41_mm"] - 500
+    assert m["obstacle"]["z61_mm"] == pytest.approx(m["clear"]["z61_mm"], abs=1.0)
+
+
+def test_the_arbiter_summary_tells_who_won_and_what_was_carried():
+    from fdes_theory.apps.pull_episode import arbiter_summary
+
+    eps = {c: run_pull(pull_case(3), "fdes", 0, time_limit_s=12.0,
+                       params=replace(pl.CH6, carry=c)) for c in ("predicted", "executed")}
+    for ep in eps.values():
+        a = ep.arrays()
+        assert set(a["winner"].tolist()) <= {2, 3, 4, 5, 6}
+        assert (a["levels"][:, 0] == -1).all()            # B1 is not in the anchoring modulator
+        s = arbiter_summary(ep)
+        assert s["anchoring_cycles"] == len(a["winner"])
+    with pytest.raises(FDESError, match="ep: expected an FDES episode"):
+        arbiter_summary(run_pull(pull_case(3), "sequencing", 0, time_limit_s=1.0))

@@ -48,6 +48,7 @@ __all__ = [
     "CycleRecord",
     "Experiment",
     "ExperimentRun",
+    "cue_levels",
     "experiment",
     "inconsistency",
     "membership_functions",
@@ -517,6 +518,36 @@ class ExperimentRun:
 
     def trace(self, key: str) -> np.ndarray:
         return np.array([getattr(r, key) for r in self.records], dtype=float)
+
+    def story(self, start: int = 0) -> list[str]:
+        """The cycles (from ``start`` on) where the attended object or the bias changed."""
+        out, prev = [], None
+        for r in self.records:
+            key = (r.attended_name, r.bias)
+            if key != prev and r.cycle >= start:
+                out.append(f"cycle {r.cycle}: {r.attended_name} ({r.bias}, weight "
+                           f"{r.weight:.3f})")
+            prev = key
+        return out
+
+
+def cue_levels(weights, start: int, length: int = 10, *, side: int = 3):
+    """The attended weight around a cue held from ``start`` for ``length`` cycles:
+    ``(before, lowest during, highest during, after)``, before and after the means of
+    ``side`` cycles either side (after = before when the run ends with the cue).
+
+    Examples
+    --------
+    >>> cue_levels([0.5] * 5 + [0.2, 0.4, 0.55, 0.55] + [0.5] * 4, 5, 4)
+    (0.5, 0.2, 0.55, 0.5)
+    """
+    w = np.asarray(weights, float)
+    count(start, "start", least=side)
+    before = float(w[start - side:start].mean())
+    during = w[start:start + length]
+    tail = w[start + length:start + length + side]
+    after = float(tail.mean()) if len(tail) else before
+    return before, float(during.min()), float(during.max()), after
 
 
 def name_at(objects, cam: Camera, centroid) -> str | None:

@@ -37,7 +37,8 @@ from .pull_cases import PullCase, pull_case, route
 
 __all__ = ["METHODS", "THESIS_TABLE_6_2", "Choice", "FDESCoordinator", "PullEpisode", "Percept",
            "Sequencer", "Tracker", "coordinator", "max_time_s", "perceive", "pull_trial",
-           "misread", "run_pull", "standard_robot", "table_6_2", "table_rows"]
+           "arbiter_summary", "misread", "run_pull", "standard_robot", "table_6_2",
+           "table_rows"]
 
 METHODS = ("fdes", "sequencing")
 THESIS_TABLE_6_2 = {"fdes": (0.9, 0), "sequencing": (0.6, 4)}   # success, collisions (10 trials)
@@ -160,8 +161,10 @@ class Choice:
 
     ``winner`` is the behaviour (1–6) that drives or wins the Arbiter; ``levels``
     the activity state (0 low, 1 medium, 2 high) where each behaviour's
-    *predicted* vector ṡ_i is largest (Step 1 of §4.4; −1 for behaviours not
-    in the active modulator, and for every behaviour under sequencing).
+    *predicted* vector ṡ_i is largest (Step 1 of §4.4), ``executed_levels`` the
+    same for the executed s̃̇_i, and ``cooperative`` which behaviours the Arbiter
+    let keep their own events (−1 and False for behaviours not in the active
+    modulator, and for every behaviour under sequencing).
     """
 
     beta: np.ndarray
@@ -171,6 +174,8 @@ class Choice:
     fire: bool
     winner: int
     levels: np.ndarray
+    executed_levels: np.ndarray
+    cooperative: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -199,11 +204,14 @@ class FDESCoordinator:
             b2 = prios.index(2)    # F_2 in its top state, and β_2 the largest
             fire = (int(np.argmax(d.executed[b2])) == d.executed.shape[1] - 1
                     and d.beta[b2] >= d.beta.max())
-        levels = np.full(6, -1)
-        levels[[k - 1 for k in prios]] = d.predicted.argmax(axis=1)
+        idx = [k - 1 for k in prios]
+        levels, executed, coop = np.full(6, -1), np.full(6, -1), np.zeros(6, bool)
+        levels[idx] = d.predicted.argmax(axis=1)
+        executed[idx] = d.executed.argmax(axis=1)
+        coop[idx] = d.cooperative
         winner = mod.behaviors[d.winner]
         return Choice(beta, heading_of(beta, p.angles), memory, f"{task}: {winner.name}", fire,
-                      winner.priority, levels)
+                      winner.priority, levels, executed, coop)
 
 
 @dataclass(frozen=True)
@@ -222,7 +230,7 @@ class Sequencer:
         beta[sq.BEHAVIOUR_OF[state] - 1] = 1.0
         fire = state == "anchor-object" and not anchored
         return Choice(beta, heading_of(beta, p.angles), state, state, fire,
-                      sq.BEHAVIOUR_OF[state], np.full(6, -1))
+                      sq.BEHAVIOUR_OF[state], np.full(6, -1), np.full(6, -1), beta > 0)
 
 
 def coordinator(method: str, params: pl.PullParams = pl.CH6):
@@ -250,13 +258,15 @@ class PullEpisode:
     label: list = field(default_factory=list)
     winner: list = field(default_factory=list)        # the behaviour (1–6) that won / drove
     levels: list = field(default_factory=list)        # predicted activity state of B1…B6
+    executed_levels: list = field(default_factory=list)   # executed activity state of B1…B6
+    cooperative: list = field(default_factory=list)   # which behaviours kept their events
     collisions: list = field(default_factory=list)    # robot collisions so far
     z: list = field(default_factory=list)
     metrics: dict = field(default_factory=dict)
 
     def arrays(self) -> dict:
         names = ("time_s", "pose", "box_pose", "beta", "t_p", "anchored", "winner", "levels",
-                 "collisions")
+                 "executed_levels", "cooperative", "collisions")
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
@@ -337,6 +347,8 @@ def run_pull(scenario: PullCase, method: str, seed: int, *, time_limit_s: float 
         ep.label.append(c.label)
         ep.winner.append(c.winner)
         ep.levels.append(c.levels)
+        ep.executed_levels.append(c.executed_levels)
+        ep.cooperative.append(c.cooperative)
         ep.collisions.append(world.collisions)
         ep.z.append(p.z)
         if not anchored:
@@ -421,7 +433,7 @@ def table_rows(results) -> list[dict]:
         col = np.array([r["collisions"] for r in got], float)
         obs = np.array([r["obstacle_collisions"] for r in got], float)
         hit, hit_obs = int((col > 0).sum()), int((obs > 0).sum())
-        rows.append({"method": m, "carry": got[0]["carry"], "trials": n,
+        rows.append({"method": m, "carry": got[0].get("carry"), "trials": n,
                      "anchoring_success_rate": ok / n,
                      "anchoring_success_ci": wilson(ok, n),
                      "collisions_total": int(col.sum()),
@@ -505,3 +517,50 @@ def misread(params: pl.PullParams = pl.CH6, *, cycles: int = 12, seed: int = 3) 
                       "beta4": float(c.beta[3]), "beta6": float(c.beta[5]),
                       "winner": int(c.winner)}
     return out
+
+
+# --------------------------------------------------------------------------- the Arbiter's story
+
+def arbiter_summary(ep: PullEpisode, *, near_mm: float = 100.0) -> dict:
+    """What the anchoring modulator's Arbiter did in one FDES episode (the lock-in story).
+
+    Over the anchoring cycles: ``wins`` (how often each of B₂–B₆ won Step 3),
+    ``b6_wins_predicted_high`` (the share of B₆'s wins in which its predicted vector
+    was largest in *high*), ``first_collision_cycle`` and ``box_moved_cycle`` (the first
+    cycle by whose end the box had been pushed more than 50 mm; None if never). Over the
+    ``near_anchor_cycles`` (anchor in view within ``near_mm`` and 15°): the share in which
+    B₂ cooperated (kept its own events), in which F₂'s predicted and its executed vector
+    were largest in *high*, and the largest β₂. Under the executed reading a behaviour that
+    does not cooperate starts the next cycle from the state the deactivating events made.
+
+    Examples
+    --------
+    >>> from fdes_theory.apps.pull_cases import pull_case
+    >>> s = arbiter_summary(run_pull(pull_case(3), "fdes", 0, time_limit_s=5.0))
+    >>> s["anchoring_cycles"], sum(s["wins"].values()) == s["anchoring_cycles"]
+    (20, True)
+    """
+    if ep.method != "fdes":
+        raise FDESValueError(f"ep: expected an FDES episode, got method {ep.method!r}")
+    a = ep.arrays()
+    k = np.flatnonzero(~a["anchored"])
+    winners = a["winner"][k]
+    b6 = winners == 6
+    hits = np.flatnonzero(np.diff(np.append(a["collisions"], ep.metrics["collisions"])) > 0)
+    box = a["box_pose"][:, :2]
+    moved = np.flatnonzero(np.hypot(*(box[k] - box[0]).T) > 50.0)
+    near = np.array([j for j in k if ep.z[j][(2, 2)] <= near_mm and ep.z[j][(2, 1)] < 15.0],
+                    dtype=int)
+
+    def share(x):
+        return float(np.mean(x)) if len(x) else None
+
+    return {"anchoring_cycles": len(k), "wins": {i: int((winners == i).sum()) for i in range(2, 7)},
+            "b6_wins_predicted_high": share(a["levels"][k][b6, 5] == 2),
+            "first_collision_cycle": int(hits[0]) if len(hits) else None,
+            "box_moved_cycle": int(moved[0]) if len(moved) else None,
+            "near_anchor_cycles": len(near),
+            "near_b2_cooperative": share(a["cooperative"][near, 1]),
+            "near_b2_predicted_high": share(a["levels"][near, 1] == 2),
+            "near_b2_executed_high": share(a["executed_levels"][near, 1] == 2),
+            "near_max_beta2": float(a["beta"][near, 1].max()) if len(near) else None}

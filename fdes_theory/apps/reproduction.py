@@ -14,9 +14,10 @@ combination it tries.
 from __future__ import annotations
 
 from .. import choices
+from ..errors import FDESValueError
 from ..sweep import sweep
 
-__all__ = ["ch3_one", "ch3_study", "ch5_one", "ch5_study", "ch6_one", "ch6_settings",
+__all__ = ["ch3_one", "ch3_study", "ch5_one", "ch5_study", "ch6_one", "ch6_result", "ch6_settings",
            "ch6_study", "ch7_one", "ch7_settings", "ch7_study"]
 
 _DEFAULT = {"options": {}, "default": True}
@@ -107,6 +108,28 @@ def _pull_task(task) -> dict:
     return _ch6_row(method, seed, m)
 
 
+def _calibration_task(task) -> dict:
+    from dataclasses import replace
+
+    from .pull_episode import pull_trial, standard_robot
+
+    seed, dropout = task
+    robot = replace(standard_robot(), dropout_prob=dropout)
+    return {**_ch6_row("sequencing", seed, pull_trial(3, "sequencing", seed, robot=robot,
+                                                       time_limit_s=180.0)),
+            "dropout_prob": dropout}
+
+
+def ch6_result(study: dict, **options) -> dict:
+    """The stored result of the setting with the default's options changed by ``options``."""
+    (default,) = [s for s in study["settings"] if s["default"]]
+    want = {**default["options"], **options}
+    for s, r in zip(study["settings"], study["results"], strict=True):
+        if s["options"] == want:
+            return r
+    raise FDESValueError(f"options: no stored setting {want!r}")
+
+
 def ch6_settings(*, trials=100, others=20) -> list[dict]:
     """The settings of the Chapter 6 study (see the comment above): options, default, trials."""
     from .pulling import CH6
@@ -143,7 +166,7 @@ def ch6_one(setting: dict, *, seeds=None, sequencing=True, time_limit_s=180.0,
     return {"rows": rows, "misread": misread(_ch6_params(o))}
 
 
-def ch6_study(trials=100, others=20, workers=None) -> dict:
+def ch6_study(trials=100, others=20, calibration=20, workers=None) -> dict:
     """Table 6.2 and §6.5's claims over the Chapter 6 design (about 700 trials)."""
     from .pull_episode import misread
 
@@ -157,12 +180,20 @@ def ch6_study(trials=100, others=20, workers=None) -> dict:
         fdes = rows[at:at + s["trials"]]
         at += s["trials"]
         results.append({"rows": fdes + seq, "misread": misread(_ch6_params(s["options"]))})
+    # The control arm (perceptual sequencing reads no FDES choice): does a sonar with more
+    # dropouts make it collide as often as the thesis's (4 collisions in 10 trials)?
+    levels = (0.1, 0.25)
+    calib = sweep(_calibration_task, [(k, d) for d in levels for k in range(calibration)],
+                  workers=workers, label="chapter-6 calibration") if calibration else []
     design = (f"Case III, 180 s per trial. carry × angle range × object range "
               f"({len(settings) - 4} settings) and the two other goal ranges under both "
               f"readings (4): {len(settings)} settings; FDES {trials} trials at the default "
               f"reconstruction and at the other reading, {others} elsewhere; perceptual "
-              f"sequencing (which reads none of these choices) {trials} trials, shared")
-    return {"design": design, "settings": settings, "results": results}
+              f"sequencing (which reads none of these choices) {trials} trials, shared; "
+              f"calibration check of the control arm: sequencing with sonar dropout "
+              f"{list(levels)}, {calibration} trials each")
+    return {"design": design, "settings": settings, "results": results,
+            "meta": {"calibration": calib}}
 
 
 # --- Chapter 7: the three experiments over the open choices ---------------------------------
