@@ -410,9 +410,11 @@ _CHOICES = (
        "prediction' (line 1579); 'the final activity state vector' (line 1592)",
        "The text names the executed vector only as an input of β; the one vector it keeps "
        "from cycle to cycle (§7.3's lookup table) is the expected ṡ. The same reading serves "
-       "Chapters 5–7. Carrying the executed vector instead locks the Arbiter's winner in: a "
-       "loser is pushed to low activity every cycle and Fig. 6.2 lets it climb one state a "
-       "cycle, so it can at best tie at medium, and ties go to the higher priority (B₆).",
+       "Chapters 5–7. Carrying the executed vector instead locks the Arbiter's choices in: a "
+       "behaviour that does not cooperate with the winner is pushed towards low every cycle "
+       "and Fig. 6.2 lets it climb one state a cycle, so its prediction reaches medium at "
+       "best; near the anchor, anchor-object then cannot reach the highest activity that "
+       "fires it (the Chapter 6 page shows the cycles).",
        [6], "reading", _PULL + "carry"),
     _c("ch6.far_goal_pix", 50.0, [30.0, 90.0],
        "§6.3, Fig. 6.3 (lost); §6.4: 'The threshold values are chosen as the peak values of "

@@ -290,7 +290,7 @@ def _anchor_object(world: PullingWorld, params: pl.PullParams) -> None:
 def _at_wall(world: PullingWorld, margin_mm: float = 30.0) -> bool:
     """Whether the robot's body is within ``margin_mm`` of the room's walls (else an obstacle)."""
     x, y, _ = world.pose
-    reach = np.hypot(world.robot.length_mm, world.robot.width_mm) / 2 + margin_mm
+    reach = math.hypot(world.robot.length_mm, world.robot.width_mm) / 2 + margin_mm
     return min(x, y, world.map.width_mm - x, world.map.height_mm - y) <= reach
 
 

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..behavior import Behavior, DecisionTree, Modulator, SensorFDES
-from . import _carry
 from ..errors import FDESValueError
 from ..membership import partition
 from ..structure import reach_structure
+from . import _carry
 
 __all__ = [
     "ANCHORING",
