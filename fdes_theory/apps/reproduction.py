@@ -168,8 +168,12 @@ def ch6_one(setting: dict, *, seeds=None, sequencing=True, time_limit_s=180.0,
 
 def ch6_study(trials=100, others=20, calibration=20, workers=None) -> dict:
     """Table 6.2 and §6.5's claims over the Chapter 6 design (about 700 trials)."""
+    import time
+
+    from ..sweep import default_workers
     from .pull_episode import misread
 
+    t0 = time.perf_counter()
     settings = ch6_settings(trials=trials, others=others)
     tasks = [("fdes", k, s["options"], 180.0) for s in settings for k in range(s["trials"])]
     tasks += [("sequencing", k, settings[0]["options"], 180.0) for k in range(trials)]
@@ -193,7 +197,9 @@ def ch6_study(trials=100, others=20, calibration=20, workers=None) -> dict:
               f"calibration check of the control arm: sequencing with sonar dropout "
               f"{list(levels)}, {calibration} trials each")
     return {"design": design, "settings": settings, "results": results,
-            "meta": {"calibration": calib}}
+            "meta": {"calibration": calib, "trials_run": len(tasks) + len(calib),
+                     "workers": workers or default_workers(),
+                     "elapsed_s": round(time.perf_counter() - t0)}}
 
 
 # --- Chapter 7: the three experiments over the open choices ---------------------------------
@@ -263,6 +269,11 @@ def ch7_one(setting: dict, *, seeds=_CH7_SEEDS, experiments=(1, 2, 3), workers=N
 
 def ch7_study(seeds=_CH7_SEEDS, workers=None) -> dict:
     """The Chapter 7 claims over carry × ART2 learning × experiment 2's yellow size."""
+    import time
+
+    from ..sweep import default_workers
+
+    t0 = time.perf_counter()
     settings = ch7_settings()
     shared = {}
     for s in settings:
@@ -284,4 +295,6 @@ def ch7_study(seeds=_CH7_SEEDS, workers=None) -> dict:
     design = (f"carry × ART2 learning rule × experiment 2's yellow size: {len(settings)} "
               f"settings, seeds {list(seeds)}; experiments 1 and 3 (which the size does not "
               f"enter) run once per carry and learning rule")
-    return {"design": design, "settings": settings, "results": results}
+    return {"design": design, "settings": settings, "results": results,
+            "meta": {"runs": len(tasks), "workers": workers or default_workers(),
+                     "elapsed_s": round(time.perf_counter() - t0)}}
