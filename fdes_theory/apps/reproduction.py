@@ -152,7 +152,7 @@ def ch6_settings(*, trials=100, others=20) -> list[dict]:
 
 
 def ch6_one(setting: dict, *, seeds=None, sequencing=True, time_limit_s=180.0,
-            workers=None) -> dict:
+            workers=None, progress=True) -> dict:
     """The result of one setting: FDES trials (seeds 0… or ``seeds``), perceptual
     sequencing's (unless ``sequencing=False``), and §6.5's Case II scene (:func:`misread`)."""
     from .pull_episode import misread
@@ -162,7 +162,7 @@ def ch6_one(setting: dict, *, seeds=None, sequencing=True, time_limit_s=180.0,
     tasks = [("fdes", k, o, time_limit_s) for k in seeds]
     if sequencing:
         tasks += [("sequencing", k, o, time_limit_s) for k in seeds]
-    rows = sweep(_pull_task, tasks, workers=workers, label="chapter-6")
+    rows = sweep(_pull_task, tasks, workers=workers, label="chapter-6", progress=progress)
     return {"rows": rows, "misread": misread(_ch6_params(o))}
 
 
@@ -261,10 +261,12 @@ def ch7_settings() -> list[dict]:
     return out
 
 
-def ch7_one(setting: dict, *, seeds=_CH7_SEEDS, experiments=(1, 2, 3), workers=None) -> dict:
+def ch7_one(setting: dict, *, seeds=_CH7_SEEDS, experiments=(1, 2, 3), workers=None,
+            progress=True) -> dict:
     """Experiments 1–3 of §7.4.3 under one setting over ``seeds``: one row (traces) per run."""
     tasks = [(n, s, setting["options"]) for n in experiments for s in seeds]
-    return {"rows": sweep(_attention_task, tasks, workers=workers, label="chapter-7")}
+    return {"rows": sweep(_attention_task, tasks, workers=workers, label="chapter-7",
+                          progress=progress)}
 
 
 def ch7_study(seeds=_CH7_SEEDS, workers=None) -> dict:
