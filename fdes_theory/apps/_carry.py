@@ -27,11 +27,12 @@ CARRY = ("predicted", "executed")
 ENGINE_HAS_CARRY = "carry" in {f.name for f in fields(Modulator)}
 
 
-@dataclass(frozen=True)
-class _CarryModulator(Modulator):
-    """A Modulator that also records which vector it carries (engines without ``carry``)."""
+if not ENGINE_HAS_CARRY:
+    @dataclass(frozen=True)
+    class _CarryModulator(Modulator):
+        """A Modulator that also records which vector it carries (engines without ``carry``)."""
 
-    carry: str = "executed"
+        carry: str = "executed"
 
 
 def modulator(behaviors, *, carry: str, **options) -> Modulator:
@@ -46,8 +47,9 @@ def modulator(behaviors, *, carry: str, **options) -> Modulator:
     if carry not in CARRY:
         raise FDESValueError(f"carry: expected one of {', '.join(map(repr, CARRY))}, "
                              f"got {carry!r}")
-    cls = Modulator if ENGINE_HAS_CARRY else _CarryModulator
-    return cls(tuple(behaviors), carry=carry, **options)
+    if ENGINE_HAS_CARRY:
+        return Modulator(tuple(behaviors), carry=carry, **options)
+    return _CarryModulator(tuple(behaviors), carry=carry, **options)
 
 
 def decide(mod: Modulator, state, readings, angles):
