@@ -11,11 +11,15 @@ that carries its own seed. :func:`sweep` runs them
 
 and returns the results in task order, so the result does not depend on
 where or in which order the tasks ran: the same tasks give the same list,
-whatever the number of workers. Progress is shown on stderr.
+whatever the number of workers. A tqdm progress bar shows how far it is (on stderr,
+or as a widget in Jupyter).
 
-"The same numbers" holds between machines with the same :func:`fingerprint`:
-numpy runs its transcendental functions in SIMD code chosen by the CPU, and
-those agree with other CPUs' results only to the last bit or so.
+"The same numbers" holds across machines too, wherever :func:`reproducibility_key`
+agrees: the simulation loops use none of numpy's CPU-dispatched functions (its SIMD
+sin, arctan2, hypot, ... whose last bits differ between CPUs, see :func:`fingerprint`),
+so a seeded study re-runs bit for bit on any x86-64 CPU with AVX2 and FMA, AVX-512 or
+not, given the same locked numpy, scipy, pymunk and networkx and the same C library
+(``tests/sim/test_cpu_independence.py``).
 
 Examples
 --------
@@ -29,25 +33,24 @@ import hashlib
 import math
 import os
 import sys
-import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from .errors import FDESTypeError, FDESValueError, count
 
-__all__ = ["default_workers", "fingerprint", "sweep"]
+__all__ = ["default_workers", "fingerprint", "reproducibility_key", "sweep"]
 
 CONNECT_TIMEOUT = "10s"   # how long to wait for a Dask scheduler
 
 
 def fingerprint() -> str:
-    """A digest of this machine's floating point: numpy's and libm's transcendental
-    functions on a fixed sample of inputs.
+    """A digest of this machine's numpy floating point: its SIMD transcendental functions
+    (and libm's) on a fixed sample of inputs.
 
-    Seeded runs give the same numbers to the last digit on machines with the same
-    fingerprint. numpy picks SIMD code by CPU (AVX-512 or not, for example), and the
-    physics engine calls the C library's functions; both may differ elsewhere in the
-    last bit, and a long trajectory then drifts apart in its last digits.
+    It changes with the CPU features numpy dispatches to (AVX-512 or not, for example).
+    Seeded simulations no longer depend on it: their loops call none of these numpy
+    functions (see :func:`reproducibility_key`, which is what a stored study records).
+    It stays as a diagnostic of the machine.
 
     Examples
     --------
@@ -66,6 +69,44 @@ def fingerprint() -> str:
     return digest.hexdigest()[:16]
 
 
+def reproducibility_key() -> str:
+    """A digest of what a seeded run's numbers depend on; equal keys, equal numbers.
+
+    The machine's architecture, Python's minor version, the versions of numpy (its random
+    generators), scipy, pymunk (chipmunk) and networkx, and the C library's ``math``
+    functions on a fixed sample (glibc picks FMA code for them on CPUs with AVX2 and FMA,
+    and chipmunk calls them too). Not numpy's SIMD code: the simulation does not use it,
+    so two x86-64 machines with and without AVX-512 and the locked packages share a key.
+    A stored study records it (``degrade --json``), and the book re-runs stored trials
+    expecting identical results wherever the key matches.
+
+    Examples
+    --------
+    >>> len(reproducibility_key()), reproducibility_key() == reproducibility_key()
+    (16, True)
+    """
+    import importlib.metadata as md
+    import platform
+    import random
+    import struct
+
+    def version(name):
+        try:
+            return md.version(name)
+        except md.PackageNotFoundError:  # pragma: no cover - not installed
+            return "-"
+
+    parts = [platform.machine(), "{}.{}".format(*sys.version_info[:2]),
+             *(f"{n} {version(n)}" for n in ("numpy", "scipy", "pymunk", "networkx"))]
+    xs = [random.Random(20061215).uniform(-50.0, 50.0) for _ in range(4096)]
+    values = [f(x) for x in xs for f in (math.sin, math.cos, math.atan, math.exp)]
+    values += [math.atan2(a, b) for a, b in zip(xs, xs[::-1], strict=True)]
+    values += [math.log(abs(x) + 1.0) for x in xs] + [math.asin(x / 50.0) for x in xs]
+    digest = hashlib.sha256("|".join(parts).encode())
+    digest.update(struct.pack(f"{len(values)}d", *values))
+    return digest.hexdigest()[:16]
+
+
 def default_workers() -> int:
     """The number of CPU cores this process may use."""
     try:
@@ -75,27 +116,38 @@ def default_workers() -> int:
 
 
 class _Progress:
-    """``label: done/total`` on stderr: rewritten in place on a terminal, else every ~10 %."""
+    """A tqdm progress bar of ``total`` tasks, ``label: done/total tasks |bar| time``.
+
+    :mod:`tqdm.auto` draws a widget in Jupyter and a bar on a terminal (or any stream,
+    ``stderr`` by default); closed, it leaves its last state on a line of its own.
+    Disabled (or with no task) it draws nothing.
+    """
 
     def __init__(self, total: int, label: str, enabled: bool, stream=None):
-        self.total, self.label, self.enabled = total, label, enabled and total > 0
-        self.stream = sys.stderr if stream is None else stream
-        self.tty = getattr(self.stream, "isatty", lambda: False)()
-        self.done, self.start, self.shown = 0, time.monotonic(), -1
+        from tqdm.auto import tqdm
+
+        self.total, self.label, self.done = total, label, 0
+        self.enabled = enabled and total > 0
+        self.bar = tqdm(total=total, desc=label, unit="task", disable=not self.enabled,
+                        file=sys.stderr if stream is None else stream, leave=True,
+                        dynamic_ncols=True,
+                        bar_format="{desc}: {n_fmt}/{total_fmt} tasks |{bar}| "
+                                   "{elapsed}<{remaining}")
 
     def update(self, k: int = 1):
         self.done += k
-        if not self.enabled:
-            return
-        tenth = self.done * 10 // self.total
-        if self.tty or tenth != self.shown or self.done == self.total:
-            self.shown = tenth
-            elapsed = time.monotonic() - self.start
-            end = "" if self.tty and self.done < self.total else "\n"
-            start = "\r" if self.tty else ""
-            self.stream.write(f"{start}{self.label}: {self.done}/{self.total} tasks, "
-                              f"{elapsed:.1f} s{end}")
-            self.stream.flush()
+        self.bar.update(k)
+        if self.done >= self.total:
+            self.close()
+
+    def close(self):
+        self.bar.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
@@ -121,7 +173,8 @@ def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
         The address of a running Dask distributed scheduler, such as
         ``"tcp://10.0.0.5:8786"``: the tasks run on that cluster.
     progress
-        Show ``label: done/total tasks`` on stderr.
+        Show a progress bar (tqdm: ``label: done/total tasks``, elapsed and remaining
+        time) on stderr, or as a widget in Jupyter; ``False``: nothing.
 
     Returns
     -------
@@ -142,22 +195,23 @@ def sweep(func: Callable, tasks: Iterable, *, workers: int | None = None,
         if not isinstance(scheduler, str) or "://" not in scheduler:
             raise FDESValueError(f"scheduler: expected a Dask scheduler address such as "
                                  f"'tcp://host:8786', got {scheduler!r}")
-        return _dask(func, tasks, scheduler, _Progress(len(tasks), label, progress))
+        with _Progress(len(tasks), label, progress) as bar:
+            return _dask(func, tasks, scheduler, bar)
     workers = default_workers() if workers is None else count(workers, "workers", least=1)
-    bar = _Progress(len(tasks), label, progress)
-    if workers == 1 or len(tasks) <= 1:
-        out = []
-        for t in tasks:
-            out.append(func(t))
-            bar.update()
-        return out
-    results = [None] * len(tasks)
-    with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
-        futures = {pool.submit(func, t): k for k, t in enumerate(tasks)}
-        for f in as_completed(futures):
-            results[futures[f]] = f.result()
-            bar.update()
-    return results
+    with _Progress(len(tasks), label, progress) as bar:
+        if workers == 1 or len(tasks) <= 1:
+            out = []
+            for t in tasks:
+                out.append(func(t))
+                bar.update()
+            return out
+        results = [None] * len(tasks)
+        with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
+            futures = {pool.submit(func, t): k for k, t in enumerate(tasks)}
+            for f in as_completed(futures):
+                results[futures[f]] = f.result()
+                bar.update()
+        return results
 
 
 def _dask(func, tasks, address, bar) -> list:
