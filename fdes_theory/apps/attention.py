@@ -25,8 +25,15 @@ import numpy as np
 from ..algebra import max_product
 from ..art2 import ART2, ART2Params
 from ..automaton import controllability, normalize, observability
-from ..behavior import arbitrate, combine_outputs, deactivating_events, defuzzify
-from ..errors import FDESTypeError, FDESValueError, boolean, count, real_array
+from ..behavior import (
+    CARRY,
+    RESCALE,
+    arbitrate,
+    combine_outputs,
+    deactivating_events,
+    defuzzify,
+)
+from ..errors import FDESTypeError, FDESUnderflowError, FDESValueError, boolean, count, real_array
 from ..membership import memberships, partition
 from ..sim.camera import Camera, CameraSpec, SceneObject
 from ..sim.geometry import hypot
@@ -38,7 +45,6 @@ from ..structure import (
     undesired_transitions,
 )
 from ..vision import Detection, detect
-from ._carry import CARRY
 
 __all__ = [
     "CH7",
@@ -102,6 +108,7 @@ class AttentionParams:
     cue_cycles: int = 10                  # how long a working-memory cue is held
     # chosen: readings of §7.3 the text leaves open (registered in fdes_theory.choices)
     carry: str = "predicted"              # which F_i state the lookup table keeps
+    rescale: str = "per_behavior"         # how kept states are rescaled (as Modulator.rescale)
     cue_match: str = "nearest"            # "nearest": the best match only; "similar": all close
     cue_feature_radius: float = 0.25      # "similar": feature distance of a cued object
     cue_location_radius_deg: float = 10.0  # "similar": angular distance of a cued object
@@ -114,7 +121,8 @@ class AttentionParams:
     exp3_onsets: tuple = (22, 44)         # cycles at which the yellow card, the green book appear
 
     def __post_init__(self):
-        for name, allowed in (("carry", CARRY), ("cue_match", ("nearest", "similar")),
+        for name, allowed in (("carry", CARRY), ("rescale", RESCALE),
+                              ("cue_match", ("nearest", "similar")),
                               ("novel_until", ("learned", "seen"))):
             if getattr(self, name) not in allowed:
                 raise FDESValueError(f"{name}: expected one of {', '.join(map(repr, allowed))}, "
@@ -169,17 +177,37 @@ def _model(params: AttentionParams) -> _Model:
                   tuple(undesired_transitions(g) for g in sens), undesired_transitions(overall))
 
 
-def _sensor_steps(model: _Model, sensor_states, z):
-    """Prediction of one object's six F_ij: outputs (6, N), O_ij and C_ij (6,)."""
-    outs, obs, ctl = [], [], []
+def _rescaled(states, rescale: str, what: str):
+    """States rescaled as the modulator keeps them (``Modulator.rescale``): ``states`` (K, N)
+    are one behaviour's F_ij outputs (or one F_i state, K = 1)."""
+    if rescale == "per_sensor":
+        return normalize(states)
+    top = float(states.max())
+    if rescale == "per_behavior":
+        return states / top if top > 0 else states
+    if 0 < top < _TINY:
+        raise FDESUnderflowError(f"{what}: the states fell below 2**-511 with rescale='none'")
+    return states
+
+
+_TINY = math.ldexp(1.0, -511)
+
+
+def _sensor_steps(model: _Model, sensor_states, z, rescale: str = "per_behavior"):
+    """Prediction of one object's six F_ij: kept outputs (6, N), O_ij and C_ij (6,).
+
+    The outputs are rescaled as ``rescale`` says (:class:`AttentionParams`); C_ij is
+    measured on the output before rescaling, as the modulator measures it.
+    """
+    raw, obs, ctl = [], [], []
     for j, (p, mfs) in enumerate(zip(model.sensor_patterns, model.mfs, strict=True)):
         ev = event_matrices(p, memberships(mfs, float(z[j])))
         per_event = max_product(sensor_states[j][None, :], ev)
-        nxt = normalize(per_event.max(axis=0))
-        outs.append(nxt)
+        nxt = per_event.max(axis=0)
+        raw.append(nxt)
         obs.append(float(observability(per_event, model.L)))
         ctl.append(float(controllability(sensor_states[j], nxt, model.W[j])))
-    return np.stack(outs), np.array(obs), np.array(ctl)
+    return _rescaled(np.stack(raw), rescale, "F_ij"), np.array(obs), np.array(ctl)
 
 
 def saliency(feature_vectors, *, cycles: int = 1, params: AttentionParams = CH7) -> np.ndarray:
@@ -192,7 +220,7 @@ def saliency(feature_vectors, *, cycles: int = 1, params: AttentionParams = CH7)
     Examples
     --------
     >>> saliency([[0.9, 0.5, 0.0, 0.6, 0.2, 0.5], [0.1, 0.5, 0.9, 0.1, 0.0, 0.1]]).round(3)
-    array([0.32 , 0.156])
+    array([0.314, 0.153])
     """
     z = real_array(feature_vectors, "feature_vectors", "rows of six feature values")
     if z.ndim != 2 or z.shape[1] != 6:
@@ -205,12 +233,12 @@ def saliency(feature_vectors, *, cycles: int = 1, params: AttentionParams = CH7)
     for zi in z:
         sens, state = np.tile(s0, (6, 1)), s0.copy()
         for _ in range(cycles):
-            sens, _, _ = _sensor_steps(model, sens, zi)
+            sens, _, _ = _sensor_steps(model, sens, zi, params.rescale)
             gamma = combine_outputs(sens)
             executed = max_product(state[None, :],
                                    event_matrices(model.overall_pattern, gamma)).max(axis=0)
             beta = float(defuzzify(executed))
-            state = normalize(executed)
+            state = _rescaled(executed[None, :], params.rescale, "F_i")[0]
         out.append(beta)
     return np.array(out)
 
@@ -378,7 +406,7 @@ class AttentionSystem:
         prios = np.empty(len(dets), int)
         prios[order] = np.arange(1, len(dets) + 1)
         # Prediction: every F_ij, then F_i
-        steps = [_sensor_steps(model, t.sensors, t.features) for t in tracks]
+        steps = [_sensor_steps(model, t.sensors, t.features, p.rescale) for t in tracks]
         gamma = np.stack([combine_outputs(out) for out, _, _ in steps])
         states = np.stack([t.state for t in tracks])
         own = event_matrices(model.overall_pattern, gamma)           # (M, E, N, N)
@@ -414,7 +442,9 @@ class AttentionSystem:
                         deactivating_events(model.overall_pattern, predicted[i])).max(axis=0)
             for i in range(len(dets))])
         beta = defuzzify(executed)
-        kept = normalize(predicted if p.carry == "predicted" else executed)
+        chosen = predicted if p.carry == "predicted" else executed
+        # every F_i by its own largest possibility (rescale "none": as they are)
+        kept = _rescaled(chosen, "none", "F_i") if p.rescale == "none" else normalize(chosen)
         o_a = float(np.mean(steps[winner][1]))
         c_a = float(np.mean(steps[winner][2]))
         ang_pan = _weighted_angle(beta, a_pan)        # eq. 7.1

@@ -23,17 +23,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..behavior import Behavior, DecisionTree, Modulator, SensorFDES
+from ..behavior import CARRY, RESCALE, Behavior, DecisionTree, Modulator, SensorFDES, decide
 from ..errors import FDESValueError
 from ..membership import partition
 from ..sim.geometry import hypot
 from ..structure import reach_structure
-from . import _carry
 
 __all__ = [
     "ANCHORING",
     "BEHAVIORS",
-    "CARRY",
     "CH6",
     "NAVIGATE",
     "PIX_MM",
@@ -62,7 +60,6 @@ TABLE_6_1 = {ANCHORING: {2: (1, 2), 3: (1,), 4: (1, 2), 5: (1,), 6: (1, 2)},
              NAVIGATE: {1: (1,), 6: (1, 2)}}
 
 
-CARRY = _carry.CARRY   # the readings of the carried-over vector (§4.4, §7.3)
 #: Pan offsets (degrees) tried in turn, around the remembered bearing, while the box is lost.
 SEARCH_PAN_DEG = (0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 160.0, -160.0)
 
@@ -101,6 +98,7 @@ class PullParams:
     W: tuple = ((0, 0, 1), (0, 0, 0), (1, 0, 0))
     # chosen: the modulator's reading of the carried-over vector (§4.4, §7.3)
     carry: str = "predicted"
+    rescale: str = "per_behavior"            # how the kept states are rescaled (core.rescale)
     # chosen: perception where the thesis is silent
     unseen_align_deg: float = 180.0          # z21 = z31 = z42 while the anchor is not in view
     anchor_memory_s: float = 1.0             # a sighting of the anchor is trusted this long
@@ -109,9 +107,10 @@ class PullParams:
     sonar_rays: int = 3                      # rays per sonar beam (Chapter 5 uses 5): cheaper
 
     def __post_init__(self):
-        if self.carry not in CARRY:
-            raise FDESValueError(f"carry: expected one of {', '.join(map(repr, CARRY))}, "
-                                 f"got {self.carry!r}")
+        for name, allowed in (("carry", CARRY), ("rescale", RESCALE)):
+            if getattr(self, name) not in allowed:
+                raise FDESValueError(f"{name}: expected one of {', '.join(map(repr, allowed))}, "
+                                     f"got {getattr(self, name)!r}")
 
     @property
     def goal_mm(self) -> tuple[float, float]:
@@ -164,14 +163,14 @@ def modulator(task: str, params: PullParams = CH6) -> Modulator:
     """The FDES modulator of one abstract behaviour (Table 6.1, Fig. 6.4)."""
     if task not in TABLE_6_1:
         raise FDESValueError(f"task: expected {ANCHORING!r} or {NAVIGATE!r}, got {task!r}")
-    return _carry.modulator([behavior(i, params) for i in TABLE_6_1[task]],
-                            delta=params.delta_deg, carry=params.carry)
+    return Modulator(tuple(behavior(i, params) for i in TABLE_6_1[task]),
+                     delta=params.delta_deg, carry=params.carry, rescale=params.rescale)
 
 
 def single_level(params: PullParams = CH6) -> Modulator:
     """All six behaviours under one modulator (the single-level decomposition, Fig. 4.6)."""
-    return _carry.modulator([behavior(i, params) for i in range(1, 7)], delta=params.delta_deg,
-                            carry=params.carry)
+    return Modulator(tuple(behavior(i, params) for i in range(1, 7)), delta=params.delta_deg,
+                     carry=params.carry, rescale=params.rescale)
 
 
 def decomposition(params: PullParams = CH6) -> DecisionTree:
@@ -278,7 +277,7 @@ def modulator_readings(mod: Modulator, z: dict):
 def step(mod: Modulator, memory, z: dict, angles):
     """One decision of an abstract behaviour's modulator: (β over B1…B6, Decision)."""
     idx = [b.priority - 1 for b in mod.behaviors]
-    d = _carry.decide(mod, memory, modulator_readings(mod, z), [float(angles[k]) for k in idx])
+    d = decide(mod, memory, modulator_readings(mod, z), [float(angles[k]) for k in idx])
     beta = np.zeros(6)
     beta[idx] = d.beta
     return beta, d

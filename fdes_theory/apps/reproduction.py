@@ -72,15 +72,16 @@ def ch5_study(trials=3, workers=None) -> dict:
 
 # --- Chapter 6: Table 6.2 over the open choices ------------------------------------------
 #
-# The plausible space: the carried-over vector (ch6.carry) and the lost ranges of Fig. 6.3
+# The plausible space: the carried-over vector (ch6.carry), the lost ranges of Fig. 6.3
 # (ch6.angle_deg, ch6.far_object_pix, ch6.far_goal_pix, each with the alternatives the
-# register lists). Design: carry × angle range × object range in full (18 settings) at the
-# default goal range, plus the two other goal ranges under both readings (4 settings); the
+# register lists) and the rescaling (ch6.rescale). Design: carry × angle range × object range
+# in full (18 settings) at the default goal range, plus the two other goal ranges and the
+# other rescaling under both readings (6 settings); the
 # default reconstruction and the other reading at its defaults run 100 trials, every other
 # setting 20. Perceptual sequencing reads none of these choices: its 100 trials are run once
 # and shared by every setting. Case III, 180 s of robot time per trial.
 
-_CH6_OPTIONS = ("carry", "angle_deg", "far_object_pix", "far_goal_pix")
+_CH6_OPTIONS = ("carry", "angle_deg", "far_object_pix", "far_goal_pix", "rescale")
 
 
 def _ch6_params(options: dict):
@@ -142,6 +143,8 @@ def ch6_settings(*, trials=100, others=20) -> list[dict]:
               for a in values["angle_deg"] for o in values["far_object_pix"]]
     combos += [dict(default, carry=c, far_goal_pix=g) for c in values["carry"]
                for g in values["far_goal_pix"][1:]]
+    combos += [dict(default, carry=c, rescale=r) for c in values["carry"]
+               for r in values["rescale"][1:]]
     out = []
     for o in combos:
         at_defaults = all(o[k] == default[k] for k in _CH6_OPTIONS if k != "carry")
@@ -190,8 +193,9 @@ def ch6_study(trials=100, others=20, calibration=20, workers=None) -> dict:
     calib = sweep(_calibration_task, [(k, d) for d in levels for k in range(calibration)],
                   workers=workers, label="chapter-6 calibration") if calibration else []
     design = (f"Case III, 180 s per trial. carry × angle range × object range "
-              f"({len(settings) - 4} settings) and the two other goal ranges under both "
-              f"readings (4): {len(settings)} settings; FDES {trials} trials at the default "
+              f"({len(settings) - 6} settings), the two other goal ranges and the other "
+              f"rescaling (per_sensor) under both readings (6): {len(settings)} settings; FDES "
+              f"{trials} trials at the default "
               f"reconstruction and at the other reading, {others} elsewhere; perceptual "
               f"sequencing (which reads none of these choices) {trials} trials, shared; "
               f"calibration check of the control arm: sequencing with sonar dropout "
@@ -204,10 +208,11 @@ def ch6_study(trials=100, others=20, calibration=20, workers=None) -> dict:
 
 # --- Chapter 7: the three experiments over the open choices ---------------------------------
 #
-# The plausible space: the carried-over vector (ch7.carry), ART2's learning rule
-# (ch7.art2_learning) and, for experiment 2 (the only one it enters), the yellow object's
-# size (ch7.exp2_yellow_deg): 2 × 2 × 4 = 16 settings, seeds 0–4 each. Experiments 1 and 3
-# do not depend on experiment 2's scene and are run once per (carry, learning).
+# The plausible space: the carried-over vector (ch7.carry), the rescaling (ch7.rescale:
+# per_behavior or per_sensor; 'none' underflows), ART2's learning rule (ch7.art2_learning)
+# and, for experiment 2 (the only one it enters), the yellow object's size
+# (ch7.exp2_yellow_deg): 2 × 2 × 2 × 4 = 32 settings, seeds 0–4 each. Experiments 1 and 3
+# do not depend on experiment 2's scene and are run once per (carry, rescale, learning).
 
 _CH7_SEEDS = (0, 1, 2, 3, 4)
 
@@ -225,6 +230,8 @@ def _ch7_params(options: dict):
         p = replace(p, art2=replace(p.art2, learning=options["art2_learning"]))
     if "exp2_yellow_deg" in options:
         p = replace(p, exp2_yellow_deg=tuple(options["exp2_yellow_deg"]))
+    if "rescale" in options:
+        p = replace(p, rescale=options["rescale"])
     assert isinstance(p.art2, ART2Params)
     return p
 
@@ -247,17 +254,19 @@ def _attention_task(task) -> dict:
 
 def ch7_settings() -> list[dict]:
     """The 16 settings of the Chapter 7 study (see the comment above)."""
-    names = {"carry": "ch7.carry", "art2_learning": "ch7.art2_learning",
-             "exp2_yellow_deg": "ch7.exp2_yellow_deg"}
+    names = {"carry": "ch7.carry", "rescale": "ch7.rescale",
+             "art2_learning": "ch7.art2_learning", "exp2_yellow_deg": "ch7.exp2_yellow_deg"}
     values = {k: [choices.data(choices.value(n)),
                   *choices.data(choices.choice(n).alternatives)] for k, n in names.items()}
     default = {k: v[0] for k, v in values.items()}
     out = []
     for c in values["carry"]:
-        for learning in values["art2_learning"]:
-            for size in sorted(values["exp2_yellow_deg"]):
-                o = {"carry": c, "art2_learning": learning, "exp2_yellow_deg": size}
-                out.append({"options": o, "default": o == default})
+        for r in values["rescale"][:2]:              # 'none' underflows: not run
+            for learning in values["art2_learning"]:
+                for size in sorted(values["exp2_yellow_deg"]):
+                    o = {"carry": c, "rescale": r, "art2_learning": learning,
+                         "exp2_yellow_deg": size}
+                    out.append({"options": o, "default": o == default})
     return out
 
 
@@ -280,7 +289,7 @@ def ch7_study(seeds=_CH7_SEEDS, workers=None) -> dict:
     shared = {}
     for s in settings:
         o = s["options"]
-        shared.setdefault((o["carry"], o["art2_learning"]), o)
+        shared.setdefault((o["carry"], o["rescale"], o["art2_learning"]), o)
     tasks = [(n, k, o) for o in shared.values() for n in (1, 3) for k in seeds]
     tasks += [(2, k, s["options"]) for s in settings for k in seeds]
     rows = sweep(_attention_task, tasks, workers=workers, label="chapter-7")
@@ -290,13 +299,14 @@ def ch7_study(seeds=_CH7_SEEDS, workers=None) -> dict:
     results = []
     for j, s in enumerate(settings):
         o = s["options"]
-        r13 = by_pair[(o["carry"], o["art2_learning"])]
+        r13 = by_pair[(o["carry"], o["rescale"], o["art2_learning"])]
         results.append({"rows": [r for r in r13 if r["experiment"] == 1]
                         + exp2[j * len(seeds):(j + 1) * len(seeds)]
                         + [r for r in r13 if r["experiment"] == 3]})
-    design = (f"carry × ART2 learning rule × experiment 2's yellow size: {len(settings)} "
-              f"settings, seeds {list(seeds)}; experiments 1 and 3 (which the size does not "
-              f"enter) run once per carry and learning rule")
+    design = (f"carry × rescale (per_behavior, per_sensor) × ART2 learning rule × experiment "
+              f"2's yellow size: {len(settings)} settings, seeds {list(seeds)}; experiments 1 "
+              f"and 3 (which the size does not enter) run once per carry, rescale and learning "
+              f"rule")
     return {"design": design, "settings": settings, "results": results,
             "meta": {"runs": len(tasks), "workers": workers or default_workers(),
                      "elapsed_s": round(time.perf_counter() - t0)}}
