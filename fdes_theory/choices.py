@@ -418,9 +418,9 @@ _CHOICES = (
        "from cycle to cycle (§7.3's lookup table) is the expected ṡ. The same reading serves "
        "Chapters 5–7. Carrying the executed vector instead locks the Arbiter's choices in: a "
        "behaviour that does not cooperate with the winner is pushed towards low every cycle "
-       "and Fig. 6.2 lets it climb one state a cycle, so its prediction reaches medium at "
-       "best; near the anchor, anchor-object then cannot reach the highest activity that "
-       "fires it (the Chapter 6 page shows the cycles).",
+       "and Fig. 6.2 lets it climb one state a cycle, so its prediction seldom reaches high; "
+       "near the anchor, anchor-object then seldom reaches the highest activity that fires it "
+       "(the Chapter 6 page shows the cycles).",
        [6], "reading", _PULL + "carry"),
     _c("ch6.rescale", "per_behavior", ["per_sensor"],
        "silent (see core.rescale)",
