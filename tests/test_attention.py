@@ -2,6 +2,8 @@
 saliency of Table 7.1's objects, tracking (§7.3), the biases, the commands of eq. 7.1–7.4,
 the experiments of §7.4.3 and determinism."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -77,6 +79,18 @@ def test_hue_memberships_are_the_saturation_ones_reversed(z):
             assert mfs[j][e](z) == mfs[0][e](z)
 
 
+def test_F_i_event_2_sends_state_3_to_state_2_not_as_printed():
+    """§7.4.2 prints α_i² with its third row [0 0 γ 0 0] (state 3 stays in 3); F_i 'has the same
+    state-transition structure as F_i5 and F_i6', whose printed α_i5² sends 3 to 2, and Fig. 7.5's
+    legend labels an edge α^{1-2} = {α¹, α²}. The code follows the structure (errata page)."""
+    sens, overall = sensor_structures()
+    P = patterns(overall)
+    printed_row3 = [0, 0, 1, 0, 0]
+    assert P[1][2].tolist() == [0, 1, 0, 0, 0] != printed_row3
+    assert (P == patterns(sens[4])).all() and (P == patterns(sens[5])).all()
+    assert P[0][2].tolist() == [0, 1, 0, 0, 0]     # α¹ also goes 3 → 2: the edge α^{1-2}
+
+
 def test_default_state_has_five_components():
     """§7.4.2 prints [0.9 0.1 0.1 0.1 0.1 0.1] (six entries) for a 5-state FDES (errata)."""
     assert CH7.default_state == (0.9, 0.1, 0.1, 0.1, 0.1)
@@ -85,11 +99,12 @@ def test_default_state_has_five_components():
 
 # --- saliency of Table 7.1 -------------------------------------------------------------------
 
-def _reference_saliency(z, cycles):
+def _reference_saliency(z, cycles, rescale="per_behavior"):
     """A plain-loop recomputation of §7.4.2 (eq. 4.11–4.13, 4.16) for one object.
 
     Triangles peaking at k/4 with half-width 1/4 (λ = 0.5 at the crossings); structures by
-    the clamp rule of Fig. 7.5; max-product steps; states rescaled to a top of 1.
+    the clamp rule of Fig. 7.5; max-product steps; the six F_ij outputs rescaled by their
+    joint largest component (per_behavior) or each by its own (per_sensor), F_i by its own.
     """
     def mf(e, x):
         return max(0.0, 1 - abs(x - e / 4) * 4) if 0 < e < 4 else (
@@ -108,10 +123,12 @@ def _reference_saliency(z, cycles):
     state = list(CH7.default_state)
     beta = None
     for _ in range(cycles):
+        raw = []
         for j in range(6):
             poss = [mf(N - 1 - e, z[j]) if j == 2 else mf(e, z[j]) for e in range(N)]
-            nxt = step(sens[j], poss, ups[j])
-            sens[j] = [v / max(nxt) for v in nxt]
+            raw.append(step(sens[j], poss, ups[j]))
+        top = max(max(r) for r in raw)
+        sens = [[v / (max(r) if rescale == "per_sensor" else top) for v in r] for r in raw]
         gamma = [sum(sens[j][e] for j in range(6)) / 6 for e in range(N)]
         nxt = step(state, gamma, 1)
         beta = sum(v * k / 4 for k, v in enumerate(nxt)) / sum(nxt)
@@ -119,19 +136,21 @@ def _reference_saliency(z, cycles):
     return beta
 
 
+@pytest.mark.parametrize("rescale", ["per_behavior", "per_sensor"])
 @pytest.mark.parametrize("cycles", [1, N, 10])
-def test_saliency_of_table_7_1_matches_a_plain_recomputation(cycles):
-    got = saliency(TABLE_7_1, cycles=cycles)
-    want = [_reference_saliency(z, cycles) for z in TABLE_7_1]
+def test_saliency_of_table_7_1_matches_a_plain_recomputation(cycles, rescale):
+    got = saliency(TABLE_7_1, cycles=cycles, params=replace(CH7, rescale=rescale))
+    want = [_reference_saliency(z, cycles, rescale) for z in TABLE_7_1]
     assert np.abs(got - want).max() < 1e-12
 
 
 def test_saliency_ordering_of_table_7_1():
-    """After N cycles: orange > golden apple > red apple > green apple (the thesis prints no
-    ordering; this pins the model's). After one cycle the green apple leads: the ordering
-    depends on the state, as §7.3 intends."""
-    assert np.argsort(-saliency(TABLE_7_1, cycles=N)).tolist() == [3, 2, 0, 1]
-    assert int(np.argmax(saliency(TABLE_7_1, cycles=1))) == 1
+    """After N cycles: green apple > orange > red apple > golden apple, and after one cycle
+    green apple > orange > golden > red (the thesis prints no ordering; this pins the model's,
+    with the default rescale='per_behavior'): the ordering depends on the state, as §7.3
+    intends."""
+    assert np.argsort(-saliency(TABLE_7_1, cycles=N)).tolist() == [1, 3, 0, 2]
+    assert np.argsort(-saliency(TABLE_7_1, cycles=1)).tolist() == [1, 3, 2, 0]
 
 
 @given(st.lists(st.floats(0, 1), min_size=6, max_size=6), st.integers(1, 8))
@@ -281,13 +300,75 @@ def test_experiment_1_centres_the_object_and_the_weight_needs_cycles_to_saturate
     assert {r.attended_name for r in run.records} == {"red disc"}
 
 
-def test_experiment_2_attention_moves_to_the_novel_object_once_the_first_is_learned(exp2):
-    names = [r.attended_name for r in exp2.records]
+def test_experiment_2_under_the_executed_reading_the_first_winner_is_held_until_learned():
+    """§7.4.3: the red object is focused first and, once learned (2N = 10 times), the
+    novelty bias moves attention to the yellow one. Carrying the executed vector, the
+    Arbiter's first choice (the red disc, nearer the centre: the higher priority of §7.2)
+    is held because the loser is pushed to low activity every cycle."""
+    run = run_experiment(2, 0, params=replace(CH7, carry="executed"))
+    names = [r.attended_name for r in run.records]
     k = CH7.learn_cycles
     assert names[:k] == ["red disc"] * k
-    assert names[k] == "yellow card" and exp2.records[k].bias == "novelty"
-    assert names[-1] == "yellow card"
-    assert abs(exp2.records[-1].camera_pan_deg - (-15.0)) < 1.0   # yellow card at az −15°
+    assert names[k] == "yellow card" and run.records[k].bias == "novelty"
+
+
+def test_experiment_2_under_the_predicted_reading_bottom_up_strength_decides(exp2):
+    """Carrying the predicted vector, an unattended object keeps its bottom-up strength: with
+    no object learned yet (no top-down bias: both are novel) the Arbiter picks, each cycle,
+    the object whose predicted state is highest (§4.4 Steps 1-3), so the yellow card takes
+    attention before the red disc is learned, against §7.4.3's story."""
+    names = [r.attended_name for r in exp2.records]
+    biases = [r.bias for r in exp2.records]
+    assert exp2.experiment.objects[1].width_deg == CH7.exp2_yellow_deg[0]
+    assert names[0] == "red disc" and "yellow card" in names[1:10]
+    assert set(biases[:10]) == {"none"}
+    k = next(i for i, r in enumerate(exp2.records) if r.n_learned == 1)
+    assert biases[k + 1] == "novelty" and names[k + 1] != exp2.records[k].attended_name
+
+
+def test_carry_decides_what_an_unattended_object_keeps():
+    """The lookup table of §7.3 keeps ṡ_i(k−1) (predicted) or s̃̇_i(k−1) (executed): for the
+    object that lost, the first keeps its rising bottom-up state, the second the state the
+    deactivating events (eq. 4.14–4.15) pushed towards state 1."""
+    kept = {}
+    for carry in ("predicted", "executed"):
+        sys_ = AttentionSystem(replace(CH7, carry=carry))
+        for _ in range(3):
+            r = sys_.cycle([det(RED, x=165), det(RED * 0.9, x=40)])
+        loser = next(t for t in sys_.table if t.track_id != r["attended"])
+        kept[carry] = int(np.argmax(loser.state))
+    assert kept["predicted"] >= 1 and kept["executed"] == 0
+
+
+def test_a_cue_favours_the_best_match_or_every_similar_object():
+    """§7.3: 'The best match is determined by calculating the Euclidean distance' against
+    'The objects similar to the user defined specification are considered by the Arbiter'."""
+    dets = [det(RED, x=250), det(RED + 0.02, x=60), det(YELLOW, x=160)]
+    cue = Cue(0, "feature", tuple(RED))
+    near = AttentionSystem(replace(CH7, cue_match="nearest"))
+    similar = AttentionSystem(replace(CH7, cue_match="similar", cue_feature_radius=0.1))
+    assert near.cycle(dets, cue=cue)["index"] == 0
+    r = similar.cycle(dets, cue=cue)
+    assert r["bias"] == "feature" and r["index"] in (0, 1)
+    far = Cue(0, "feature", (0.0, 0.0, 1.0, 0.0, 1.0, 0.0))      # nothing similar: no bias
+    assert AttentionSystem(replace(CH7, cue_match="similar")).cycle(dets, cue=far)["bias"] \
+        == "none"
+
+
+def test_an_empty_frame_clears_the_lookup_table_or_not():
+    for clear, kept in ((True, 0), (False, 1)):
+        sys_ = AttentionSystem(replace(CH7, clear_on_empty=clear))
+        sys_.cycle([det(RED)])
+        sys_.cycle([])
+        assert len(sys_.table) == kept
+
+
+def test_novelty_lasts_until_the_object_is_learned_or_only_until_it_is_first_seen():
+    for until, switch in (("learned", CH7.learn_cycles), ("seen", 1)):
+        sys_ = AttentionSystem(replace(CH7, novel_until=until, carry="executed"))
+        att = [sys_.cycle([det(RED, x=170), det(YELLOW, x=40)])["attended"]
+               for _ in range(CH7.learn_cycles + 1)]
+        assert att[:switch] == [att[0]] * switch and att[switch] != att[0]
 
 
 def test_experiment_3_follows_the_cues():
