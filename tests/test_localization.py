@@ -205,7 +205,7 @@ def test_the_matcher_explains_each_scan_at_least_as_well_as_the_truth(short_loca
     errors = short_localized.fix_errors()
     assert errors.shape == (len(short_localized.fixes), 3)
     f, spec, cap = loc._field(loc.LOC), RobotSpec(), loc.LOC.range_cap_mm
-    for fix, (loc_err, _, after) in zip(short_localized.fixes, errors):
+    for fix, (loc_err, _, _) in zip(short_localized.fixes, errors):
         assert loc_err == pytest.approx(np.hypot(fix.localized[0] - fix.true[0],
                                                  fix.localized[1] - fix.true[1]))
         assert len(fix.ranges) == spec.n_sonars
