@@ -7,7 +7,8 @@ at import by what the CPU supports (``__cpu_features__``), among those it was bu
 AVX-512 targets, whatever ``__cpu_dispatch__`` lists.
 
 ``python tests/cpu.py`` prints the value for ``NPY_DISABLE_CPU_FEATURES`` (``make
-test-noavx512`` uses it). numpy accepts only names of targets it dispatches, and switching
+test-noavx512`` uses it); ``python tests/cpu.py --in-use`` says which of them this CPU runs
+(CI prints it, so a run's log says which kind of machine it was). numpy accepts only names of targets it dispatches, and switching
 off a target the CPU lacks changes nothing, so the same value serves both kinds of CPU.
 """
 
@@ -34,4 +35,9 @@ def avx512_in_use() -> list[str]:
 
 
 if __name__ == "__main__":
-    print(" ".join(avx512_targets()))
+    import sys
+
+    if sys.argv[1:] == ["--in-use"]:
+        print("numpy's AVX-512 code this CPU runs:", " ".join(avx512_in_use()) or "none")
+    else:
+        print(" ".join(avx512_targets()))
