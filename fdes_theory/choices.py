@@ -359,6 +359,15 @@ _CHOICES = (
        "§5.6.1: the unmodulated robot reached the goal in every case",
        "Every metric counts alike; a lab the unmodulated robot cannot cross is out.", [3, 5],
        "study", "fdes_theory.apps.calibration:loss"),
+    _c("ch5.d_obs_reading", "the nearest sonar reading, from the robot's position",
+       ["the distance from the robot's position to the nearest obstacle the case adds "
+        "(§5.5's box, U or passage; walls and furniture left out), from the map"],
+       "§5.5 (line 1909): D_obs(k) is 'the distance to the nearest obstacle in the k-th "
+       "decision cycle'; §3.2: obstacles are sensed by the sonar ring",
+       "What the thesis's robot could measure itself. The other reading fits Table 5.1's "
+       "unmodulated D_obs better on the calibrated lab (the Chapter 5 page gives both); the "
+       "lab was calibrated under this one.", [3, 5], "counting",
+       "fdes_theory.apps.nav_episode:run_episode"),
 
     # ------------------------------------------------------------------ Chapter 5
     _c("ch5.subgoal_pick", "nearest", ["route (the next two in route order: a misreading)"],
@@ -500,7 +509,8 @@ _CHOICES = (
        "noise", _ROBOT + "odo_slip"),
     _c("sim.contact_gap_s", 0.1, ["one collision per obstacle and trial"],
        "Table 5.1, Table 6.2 count collisions (COL); §5.5, §6.5 describe them at points p₁, p₂",
-       "A new contact counts after 0.1 s of separation; under review (issues 14, 15).",
+       "A new contact counts after 0.1 s of separation; the tables also give the trials "
+       "with any collision, the count closest to the thesis's events at p₁, p₂.",
        [3, 5, 6], "counting", "fdes_theory.sim.world:_EPISODE_GAP_S"),
     _c("sim.wall_thickness_mm", 200.0, [], "—", "The room's walls are solid 200 mm slabs.",
        [3, 5, 6], "map", "fdes_theory.sim.world:_WALL_THICKNESS_MM"),

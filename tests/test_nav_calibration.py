@@ -2,6 +2,7 @@
 
 import dataclasses
 import os
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -180,3 +181,17 @@ def test_a_ch3_result_keeps_its_episodes_and_their_summary():
     got = ch3_study._result(iter(rows))        # a mapper may hand back an iterator
     assert len(got["episodes"]) == 3 and [r["method"] for r in got["rows"]] == [
         "schema", "unmodulated", "fuzzy"]
+
+
+def test_the_case_obstacle_reading_of_d_obs_never_reads_nearer():
+    # ch5.d_obs_reading's alternative counts a subset of the surfaces, so every distance is
+    # at least the all-surface one, along the route and along a run
+    for n in (1, 2, 3):
+        assert cal.route_clearance(n, surfaces="case") >= cal.route_clearance(n)
+    c = cases.ch5_case(1)
+    ep = SimpleNamespace(pose=[(*c.start[:2], 0.0), (4500.0, 6000.0, 90.0)])
+    from fdes_theory.sim.planner import static_clearance
+    everything = static_clearance(c.world, np.asarray(ep.pose)[:, :2]).mean()
+    assert cal.case_obstacle_distance(1, ep) >= everything
+    with pytest.raises(FDESValueError, match="surfaces"):
+        cal.route_clearance(1, surfaces="walls")

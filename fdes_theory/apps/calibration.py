@@ -45,8 +45,8 @@ from . import nav_episode as _ne
 from .cases import LAB, LabParams, ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
-__all__ = ["GRIDS", "TARGETS", "TOLERANCE", "achieved", "loss", "radius_slope", "search",
-           "within"]
+__all__ = ["GRIDS", "TARGETS", "TOLERANCE", "achieved", "case_obstacle_distance", "loss",
+           "radius_slope", "route_clearance", "search", "unmodulated_episode", "within"]
 
 #: Table 5.1, the unmodulated coordinator: D_obs (mm), D_tra (mm), t_nav (s), COL.
 TARGETS = {
@@ -80,11 +80,17 @@ GRIDS = {
 _NUMBER = {"I": 1, "II": 2, "III": 3}
 
 
-def _episode(task):
-    lab, n, seed = task
+def unmodulated_episode(n: int, seed: int, *, lab: LabParams = LAB):
+    """The control arm's episode of case ``n`` (1–3) on ``lab``, as the calibration runs it
+    (the time limit is twice the case's longest success in Table 5.1, never shortened)."""
     ctl = Ch5Controller("unmodulated")
     limit = ctl.params.time_limit_factor * _ne.LONGEST_SUCCESS_S[("I", "II", "III")[n - 1]]
-    m = run_episode(ch5_case(n, lab), ctl, seed, time_limit_s=limit).metrics
+    return run_episode(ch5_case(n, lab), ctl, seed, time_limit_s=limit)
+
+
+def _episode(task):
+    lab, n, seed = task
+    m = unmodulated_episode(n, seed, lab=lab).metrics
     return {"D_obs_mm": m["D_obs_mm"], "D_obs_body_mm": m["D_obs_body_mm"],
             "D_tra_mm": m["D_tra_mm"], "t_nav_s": m["t_nav_ms"] / 1000.0,
             "COL": float(m["COL"]), "reached": bool(m["reached"]), "seed": seed}
@@ -273,30 +279,65 @@ def from_rows(rows) -> dict:
     return out
 
 
-def route_clearance(n: int, *, lab: LabParams = LAB, step_mm: float = 20.0) -> float:
+def _case_segments(c) -> np.ndarray:
+    """The edges (E, 2, 2) of the obstacles case ``c`` adds to the lab (walls and furniture
+    left out)."""
+    return np.concatenate([o.edges for o in c.world.obstacles[len(c.known.obstacles):]])
+
+
+def route_clearance(n: int, *, lab: LabParams = LAB, step_mm: float = 20.0,
+                    surfaces: str = "all") -> float:
     """The mean distance from the planned route to the nearest wall or obstacle of case
     ``n``'s world, sampled every ``step_mm`` along the route from the start.
 
     What a perfect range sensor, seeing every surface however far, would average on a robot
     that follows the route exactly; the unmodulated robot's D_obs is near it (it weaves
     about the route). It shows how far a lab can go towards Table 5.1's D_obs.
+    ``surfaces="case"`` counts only the obstacles the case adds (§5.5's box, U or
+    passage), the other reading of §5.5's "distance to the nearest obstacle".
 
     Examples
     --------
     >>> round(route_clearance(1) / 100) > 10
     True
+    >>> route_clearance(1, surfaces="case") > route_clearance(1)
+    True
     """
+    from ..sim.geometry import distance_to_segments
     from ..sim.planner import static_clearance
     from .cases import route
 
+    if surfaces not in ("all", "case"):
+        raise FDESValueError(f"surfaces: expected 'all' or 'case', got {surfaces!r}")
     c = ch5_case(n, lab)
     pts = np.vstack([c.start[:2], route(c.known, lab)])
     seg = np.diff(pts, axis=0)
     length = hypot(*seg.T)
-    samples = [pts[k] + t[:, None] * seg[k]
-               for k in range(len(seg))
-               for t in [np.arange(0.0, 1.0, step_mm / length[k])]]
-    return float(static_clearance(c.world, np.vstack(samples)).mean())
+    samples = np.vstack([pts[k] + t[:, None] * seg[k]
+                         for k in range(len(seg))
+                         for t in [np.arange(0.0, 1.0, step_mm / length[k])]])
+    if surfaces == "case":
+        return float(distance_to_segments(samples, _case_segments(c)).mean())
+    return float(static_clearance(c.world, samples).mean())
+
+
+def case_obstacle_distance(n: int, episode, *, lab: LabParams = LAB) -> float:
+    """The mean distance (mm) from the robot's true position to the nearest obstacle that
+    case ``n`` adds to the lab, over the episode's decision cycles: D_obs under the reading
+    that counts the case's obstacles only (the map's, not the sonar's).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> c = ch5_case(1)
+    >>> ep = SimpleNamespace(pose=[(*c.start[:2], 0.0)])
+    >>> case_obstacle_distance(1, ep) > 1000
+    True
+    """
+    from ..sim.geometry import distance_to_segments
+
+    p = np.asarray(episode.pose, dtype=float)[:, :2]
+    return float(distance_to_segments(p, _case_segments(ch5_case(n, lab))).mean())
 
 
 def _odometry_episode(task):

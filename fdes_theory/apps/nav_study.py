@@ -372,3 +372,27 @@ def calibration_markdown(achieved: dict) -> str:
         lines.append(f"| {c} | reached | every run | {got['reached']:.0%} of trials | – | "
                      f"{'yes' if got['reached'] == 1 else '**no**'} |")
     return "\n".join(lines)
+
+
+def d_obs_bounds_markdown(achieved: dict, *, seed: int = 0) -> str:
+    """Table 5.1's unmodulated D_obs against what the calibrated lab allows, under both
+    readings of ``ch5.d_obs_reading``: every surface the sonar sees (the route's mean
+    clearance, the stored achieved mean) and the case's own obstacles only (the route's
+    mean distance to them, and the unmodulated robot's on ``seed``), with whether the
+    last meets the D_obs tolerance."""
+    from . import calibration as cal
+
+    tol = cal.TOLERANCE["D_obs_mm"]
+    lines = ["| case | Table 5.1 D_obs (mm) | route, every surface (mm) | "
+             "achieved, nearest sonar reading (mm) | route, case obstacles only (mm) | "
+             f"unmodulated robot, case obstacles only (seed {seed}, mm) | within ± {tol:.0%} |",
+             "|---|---|---|---|---|---|---|"]
+    for c, n in (("I", 1), ("II", 2), ("III", 3)):
+        target = cal.TARGETS[c]["D_obs_mm"]
+        robot = cal.case_obstacle_distance(n, cal.unmodulated_episode(n, seed))
+        ok = abs(robot - target) <= tol * target
+        lines.append(f"| {c} | {target:.0f} | {cal.route_clearance(n):.0f} | "
+                     f"{achieved[c]['achieved']['D_obs_mm']:.0f} | "
+                     f"{cal.route_clearance(n, surfaces='case'):.0f} | {robot:.0f} | "
+                     f"{'yes' if ok else '**no**'} |")
+    return "\n".join(lines)
