@@ -8,8 +8,9 @@ AVX-512 targets, whatever ``__cpu_dispatch__`` lists.
 
 ``python tests/cpu.py`` prints the value for ``NPY_DISABLE_CPU_FEATURES`` (``make
 test-noavx512`` uses it); ``python tests/cpu.py --in-use`` says which of them this CPU runs
-(CI prints it, so a run's log says which kind of machine it was). numpy accepts only names of targets it dispatches, and switching
-off a target the CPU lacks changes nothing, so the same value serves both kinds of CPU.
+(CI prints it, so a run's log says which kind of machine it was). numpy accepts only
+names of targets it dispatches, and switching off a target the CPU lacks changes nothing,
+so the same value serves both kinds of CPU.
 """
 
 from __future__ import annotations

@@ -40,7 +40,7 @@ import math
 import numpy as np
 
 from ..errors import FDESValueError
-from ..sim.geometry import hypot
+from ..sim.geometry import distance_to_segments, hypot
 from . import nav_episode as _ne
 from .cases import LAB, LabParams, ch5_case
 from .nav_episode import Ch5Controller, run_episode
@@ -303,7 +303,6 @@ def route_clearance(n: int, *, lab: LabParams = LAB, step_mm: float = 20.0,
     >>> route_clearance(1, surfaces="case") > route_clearance(1)
     True
     """
-    from ..sim.geometry import distance_to_segments
     from ..sim.planner import static_clearance
     from .cases import route
 
@@ -334,8 +333,6 @@ def case_obstacle_distance(n: int, episode, *, lab: LabParams = LAB) -> float:
     >>> case_obstacle_distance(1, ep) > 1000
     True
     """
-    from ..sim.geometry import distance_to_segments
-
     p = np.asarray(episode.pose, dtype=float)[:, :2]
     return float(distance_to_segments(p, _case_segments(ch5_case(n, lab))).mean())
 
