@@ -472,8 +472,12 @@ _CHOICES = (
     _c("robot.max_omega_deg_s", 300.0, [], "ARIA's rotational limit",
        "Admits the thesis's Ω = θ up to 180°/s.", [3, 5, 6], "robot",
        _ROBOT + "max_omega_deg_s"),
-    _c("robot.sonar_mounts", None, [], "§5.5: the P3-AT's 16-sonar ring",
-       "None: ARIA's P3-AT mounts, pushed onto the body edge.", [3, 5, 6], "robot",
+    _c("robot.sonar_mounts", None, ["the 8 front sonars only"],
+       "§5.5 (line 1887): a Pioneer 3-AT 'equipped with a sonar ring'; the ring's size is "
+       "not printed",
+       "None: ARIA's P3-AT mounts (8 front, 8 rear), pushed onto the body edge. The front 8 "
+       "alone were measured on the unmodulated row (the Chapter 5 issue's note): Case III's "
+       "D_obs fits, Case II's U behind the start goes unseen.", [3, 5, 6], "robot",
        _ROBOT + "sonar_mounts"),
     _c("robot.sonar_aria", ((147, -136, -90), (193, -119, -50), (227, -79, -30),
                             (245, -27, -10), (245, 27, 10), (227, 79, 30), (193, 119, 50),
