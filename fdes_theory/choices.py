@@ -476,8 +476,9 @@ _CHOICES = (
        "§5.5 (line 1887): a Pioneer 3-AT 'equipped with a sonar ring'; the ring's size is "
        "not printed",
        "None: ARIA's P3-AT mounts (8 front, 8 rear), pushed onto the body edge. The front 8 "
-       "alone were measured on the unmodulated row (the Chapter 5 issue's note): Case III's "
-       "D_obs fits, Case II's U behind the start goes unseen.", [3, 5, 6], "robot",
+       "alone were tried on the calibrated lab's unmodulated row (seeds 0-2): D_obs I 1867, "
+       "II 1702, III 2567 mm against Table 5.1's 2388, 878, 2671; Case II's U behind the "
+       "start goes unseen.", [3, 5, 6], "robot",
        _ROBOT + "sonar_mounts"),
     _c("robot.sonar_aria", ((147, -136, -90), (193, -119, -50), (227, -79, -30),
                             (245, -27, -10), (245, 27, 10), (227, 79, 30), (193, 119, 50),
