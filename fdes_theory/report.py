@@ -85,6 +85,29 @@ def scorecard_table(rows) -> str:
                            "share of settings", "most sensitive to", "evidence", "shown in"])
 
 
+def verdicts_table(verdicts, *, section: bool = True) -> str:
+    """A chapter's claims as :func:`fdes_theory.claims.evaluate` gives them: the claim, its
+    section (``section=False`` leaves it out), the verdict on the default reconstruction,
+    the share of settings in which it holds, and the evidence.
+
+    Examples
+    --------
+    >>> v = [{"text": "x holds", "section": "§1", "verdict": "holds",
+    ...       "share_of_settings": 0.5, "evidence": "2 of 4"}]
+    >>> print(verdicts_table(v))
+    | claim | section | default | share of settings | evidence |
+    |---|---|---|---|---|
+    | x holds | §1 | **holds** | 50% | 2 of 4 |
+    """
+    rows = [{"text": v["text"], "section": v["section"], "verdict": f"**{v['verdict']}**",
+             "share": "–" if v["share_of_settings"] is None else f"{v['share_of_settings']:.0%}",
+             "evidence": v["evidence"]} for v in verdicts]
+    keys = ["text", *(["section"] if section else []), "verdict", "share", "evidence"]
+    heads = ["claim", *(["section"] if section else []), "default", "share of settings",
+             "evidence"]
+    return markdown_table(rows, keys, heads)
+
+
 def shares_table(chapter: int, study: dict) -> str:
     """For each study claim of ``chapter``, the share of settings in which it holds, for each
     value of each option the study varies (one column per option value)."""
