@@ -191,20 +191,15 @@ _CHOICES = (
        "fdes_theory.behavior:decide"),
 
     # ------------------------------------------------------------------ Chapter 3
-    _c("ch3.wall_follow_side", "chosen afresh every cycle: the perpendicular of V̂_O with the "
-       "larger component along V̂_R; on an exact tie the one nearer the heading",
-       ["kept while near a tie (|component| < sin 15°, the half-beam), else chosen afresh",
-        "chosen once, when wall-follow first engages, and kept"],
+    _c("ch3.wall_follow_keep_deg", 0.0, [15.0, 90.0],
        "§3.2 (line 958): V̂_W ⟂ V̂_O 'directed towards the safe heading direction to the "
        "target'; Fig. 3.4(b): wall-follow lets the robot escape a U-shaped obstacle. How the "
-       "side is kept from cycle to cycle is not said",
-       "The plain reading of the sentence, with no memory the text does not give. Measured on "
-       "Chapter 3's Case I (the U, seeds 0-1, Method 3): at the U's base V̂_R and V̂_O are "
-       "nearly opposite, so the side flips with sonar noise (Ω alternates about ±125°/s) and the "
-       "robot stays (174-202 contact episodes); kept near a tie: stays (61-62); kept once "
-       "chosen: reaches the target with no contact, but Method 2 then fails Case II and "
-       "Method 3 one run of Case III. Not an option of the code yet.", [3], "reading",
-       "fdes_theory.apps.fuzzy_schemas:wall_follow"),
+       "side carries from cycle to cycle is not said",
+       "0: the side chosen afresh every cycle, the plain reading, with no memory the text "
+       "does not give. At the base of a U, V̂_R and V̂_O point almost opposite ways and "
+       "sonar noise then flips the side from cycle to cycle. 15 (the sonar's half-beam) "
+       "keeps the side near such a tie; 90 keeps it once chosen. The ch3 study runs all "
+       "three.", [3], "reading", _CH3 + "wall_follow_keep_deg"),
     _c("ch3.obstacle_distance", partition(0, 2000, 3), ["partition(0, 1500, 3)",
                                                          "partition(0, 3000, 3)"],
        "§3.4.1, Fig. 3.10(a) (lost); sonar range 5 m",

@@ -509,6 +509,48 @@ def test_wall_follow_tie_breaks():
     assert wall_follow([0, 0], [0, 1]).tolist() == [0.0, 0.0]
 
 
+@given(st.floats(0, 360), POINT, st.floats(-180, 180), st.sampled_from([1, -1]),
+       st.floats(0, 90))
+def test_wall_follow_keeps_its_side_exactly_inside_the_band(a, r, heading, side, keep):
+    # Ch3Params.wall_follow_keep_deg: the side of the cycle before is kept while V̂_R lies
+    # within keep_deg of the line of V̂_O, and only then; keep_deg = 0 is the plain rule
+    o = np.array([np.cos(np.radians(a)), np.sin(np.radians(a))])
+    assume(norm(r) > 1e-3)
+    r = r / norm(r)
+    plain = wall_follow(o, r, heading)
+    w = wall_follow(o, r, heading, side=side, keep_deg=keep)
+    assert abs(w @ o) < 1e-12 and norm(w) == pytest.approx(1)
+    inside = keep >= 90 or abs(o[0] * r[1] - o[1] * r[0]) < np.sin(np.radians(keep))
+    if keep > 0 and inside:
+        assert fz.wall_side(o, w) == side
+    else:
+        assert w.tolist() == plain.tolist()
+    assert wall_follow(o, r, heading, side=None, keep_deg=keep).tolist() == plain.tolist()
+
+
+def test_wall_follow_side_arguments_are_checked():
+    with pytest.raises(FDESValueError, match="side"):
+        wall_follow([1, 0], [0, 1], side=2)
+    with pytest.raises(FDESValueError, match="keep_deg"):
+        wall_follow([1, 0], [0, 1], keep_deg=120)
+    with pytest.raises(FDESValueError, match="wall_follow_keep_deg"):
+        fz.Ch3Params(wall_follow_keep_deg=-1)
+
+
+def test_the_chapter_3_controller_carries_wall_follow_s_side():
+    from fdes_theory.apps.nav_episode import Ch3Controller
+    from fdes_theory.apps.sensitivity import ch3_params
+
+    # at a U's base: V̂_O points back, V̂_R ahead, the heading straight on: a tie
+    args = (np.array([0.0, 0.0, 90.0]), [0.0, 3000.0], [0.0, 4000.0], np.array(
+        [[-300.0, 300.0], [0.0, 300.0], [300.0, 300.0]]), None)
+    for side in (1, -1):
+        kept = Ch3Controller("fuzzy", params=ch3_params(wall_follow_keep_deg=15.0))
+        assert kept.decide(side, *args)[2] == side
+    fresh = Ch3Controller("fuzzy")
+    assert fresh.decide(1, *args)[2] == fresh.decide(-1, *args)[2]
+
+
 @given(POINT, st.floats(-180, 180), POINT, POINT, OBSTACLES)
 def test_motor_schemas_are_unit_and_wall_follow_is_normal_to_avoid(p, h, s1, s2, obs):
     assume(min(norm(s1 - p), norm(s2 - p)) > 1 and np.hypot(*(obs - p).T).min() > 1)

@@ -148,7 +148,7 @@ def test_the_claims_design_spans_the_plausible_ranges():
 
 def test_ch3_design_and_its_default():
     s = ch3_study.design(3)
-    assert s[0]["options"] == ch3_study.DEFAULT and len(s) == 4
+    assert s[0]["options"] == ch3_study.DEFAULT and len(s) == 4 + 2    # + the two readings
     from fdes_theory.apps.fuzzy_schemas import CH3_PARAMS
     from fdes_theory.apps.sensitivity import ch3_params
 

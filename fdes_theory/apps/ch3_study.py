@@ -18,7 +18,8 @@ from .cases import ch3_case
 from .nav_episode import Ch3Controller, run_episode
 from .sensitivity import ch3_params
 
-__all__ = ["CASES", "DEFAULT", "FACTORS", "design", "one", "rerun", "study", "summary"]
+__all__ = ["CASES", "DEFAULT", "FACTORS", "READINGS", "design", "one", "rerun", "study",
+           "summary"]
 
 #: The choices varied and their plausible ranges
 #: (see :class:`~fdes_theory.apps.fuzzy_schemas.Ch3Params`).
@@ -28,16 +29,22 @@ FACTORS = {
     "overlap": (0.25, 0.75),                 # λ of every input
 }
 DEFAULT = {"obstacle_range_mm": 2000.0, "subgoal_range_mm": 3000.0, "overlap": 0.5}
+#: The open readings run beside the default set (one setting per value; every method reads
+#: them): how wall-follow's side carries over (``Ch3Params.wall_follow_keep_deg``).
+READINGS = {"wall_follow_keep_deg": (15.0, 90.0)}
 CASES = (1, 2, 3, 4)
 
 
 def design(n: int, *, seed: int = 20062) -> list[dict]:
-    """The default first, then an ``n``-point Latin hypercube over :data:`FACTORS`.
+    """The default first, then an ``n``-point Latin hypercube over :data:`FACTORS`, then
+    the default set under each value of :data:`READINGS`.
 
     Examples
     --------
     >>> [s["default"] for s in design(2)]
-    [True, False, False]
+    [True, False, False, False, False]
+    >>> design(0)[-1]["options"]["wall_follow_keep_deg"]
+    90.0
     """
     from scipy.stats import qmc
 
@@ -48,13 +55,16 @@ def design(n: int, *, seed: int = 20062) -> list[dict]:
                                     for x, (k, (lo, hi)) in zip(row, FACTORS.items(),
                                                                 strict=True)},
                         "default": False})
+    out += [{"options": {**DEFAULT, name: v}, "default": False}
+            for name, values in READINGS.items() for v in values]
     return out
 
 
 def _task(task):
     options, n, method, seed = task
-    ctl = Ch3Controller(method, params=ch3_params(**options)) if method == "fuzzy" \
-        else Ch3Controller(method)
+    # Methods 1 and 2 read no membership function, only the readings
+    mine = options if method == "fuzzy" else {k: options[k] for k in READINGS if k in options}
+    ctl = Ch3Controller(method, params=ch3_params(**mine))
     ep = run_episode(ch3_case(n), ctl, seed, time_limit_s=_ne.CH3_TIME_LIMIT_S)  # never QUICK
     m = ep.metrics
     return {"n": n, "case": ep.case, "coordinator": method, "seed": seed,
@@ -108,15 +118,24 @@ def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
 
     settings = design(n)
     seeds = list(seeds)
-    fixed = list(mapper(_task, [(DEFAULT, c, m, s) for c in CASES for m in ("schema", "unmodulated")
-                                for s in seeds]))
-    tasks = [(s["options"], c, "fuzzy", sd) for s in settings for c in CASES for sd in seeds]
-    fuzzy = list(mapper(_task, tasks))
+    readings = sorted({tuple((k, s["options"][k]) for k in READINGS if k in s["options"])
+                       for s in settings})
+    tasks = [(dict(r), c, m, sd) for r in readings for c in CASES
+             for m in ("schema", "unmodulated") for sd in seeds]
+    tasks += [(s["options"], c, "fuzzy", sd) for s in settings for c in CASES for sd in seeds]
+    done = list(mapper(_task, tasks))
     k = len(CASES) * len(seeds)
-    results = [_result(fuzzy[i * k:(i + 1) * k] + fixed) for i in range(len(settings))]
-    text = (f"the default set and a {n}-point Latin hypercube (scipy.stats.qmc, seed 20062) "
-            f"over {', '.join(FACTORS)}; Cases I–IV × Methods 1–3 × seeds {seeds} "
-            f"(Methods 1 and 2 read no membership function: run once, shared)")
+    fixed = {r: done[i * 2 * k:(i + 1) * 2 * k] for i, r in enumerate(readings)}
+    fuzzy = done[len(readings) * 2 * k:]
+    results = [_result(fuzzy[i * k:(i + 1) * k]
+                       + fixed[tuple((key, s["options"][key]) for key in READINGS
+                                     if key in s["options"])])
+               for i, s in enumerate(settings)]
+    text = (f"the default set, a {n}-point Latin hypercube (scipy.stats.qmc, seed 20062) "
+            f"over {', '.join(FACTORS)}, and the default set under "
+            + ", ".join(f"{k} = {v:g}" for k, vs in READINGS.items() for v in vs)
+            + f"; Cases I–IV × Methods 1–3 × seeds {seeds} (Methods 1 and 2 read no "
+            f"membership function: run once per reading, shared)")
     return {"design": text, "settings": settings, "results": results}
 
 

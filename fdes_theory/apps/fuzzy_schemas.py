@@ -43,6 +43,7 @@ import numpy as np
 from ..errors import FDESTypeError, FDESValueError, real_array
 from ..fis import FIS, infer, rules_fs_o, rules_fs_r, rules_fs_t, rules_fs_w
 from ..membership import PiecewiseLinear, partition
+from ..sim import _checks
 from ..sim.geometry import hypot, libm, wrap_deg
 
 __all__ = [
@@ -62,6 +63,7 @@ __all__ = [
     "route_follow",
     "unmodulated_weights",
     "wall_follow",
+    "wall_side",
 ]
 
 SCHEMAS = ("R", "T", "O", "W")
@@ -112,6 +114,11 @@ class Ch3Params:
         The universe of every β: (0, 1), a modulating factor.
     sonar_range
         5000 mm: the closest-obstacle distance when nothing is sensed.
+    wall_follow_keep_deg
+        How V̂_W's side carries over (:func:`wall_follow`): 0, chosen afresh every
+        cycle, the plain reading of §3.2; 15 (the sonar's half-beam) keeps it near a
+        tie; 90 keeps it once chosen. The text does not decide; the ``ch3`` study
+        runs all three.
 
     The four FISs ``fs_r, fs_t, fs_o, fs_w`` are built from these sets and the
     generated rule tables when the parameter set is made; ``dataclasses.replace``
@@ -135,6 +142,7 @@ class Ch3Params:
     beta_strategic: tuple = partition(0, 1, 7)
     beta_range: tuple = (0.0, 1.0)
     sonar_range: float = 5000.0
+    wall_follow_keep_deg: float = 0.0
     fs_r: FIS = field(init=False, repr=False, compare=False)
     fs_t: FIS = field(init=False, repr=False, compare=False)
     fs_o: FIS = field(init=False, repr=False, compare=False)
@@ -145,6 +153,7 @@ class Ch3Params:
                 0 < self.sonar_range < np.inf):
             raise FDESValueError(f"sonar_range: expected a positive distance, "
                                  f"got {self.sonar_range!r}")
+        _checks.real(self.wall_follow_keep_deg, "wall_follow_keep_deg", low=0, high=90)
         for name in ("obstacle_distance", "obstacle_angle", "subgoal_distance",
                      "target_distance", "cooperation_angle", "beta_reactive", "beta_strategic"):
             mfs = getattr(self, name)
@@ -227,7 +236,8 @@ def avoid_obstacle(position, obstacles) -> np.ndarray:
     return _unit(obstacle_force(position, obstacles))
 
 
-def wall_follow(v_o, v_r, heading: float = 0.0) -> np.ndarray:
+def wall_follow(v_o, v_r, heading: float = 0.0, *, side=None,
+                keep_deg: float = 0.0) -> np.ndarray:
     """V̂_W: a unit vector ⟂ V̂_O, turned towards the safe path (§3.2).
 
     Of the two perpendiculars of ``v_o`` it returns the one with the larger
@@ -236,25 +246,54 @@ def wall_follow(v_o, v_r, heading: float = 0.0) -> np.ndarray:
     to ``heading`` (degrees), so the robot keeps turning the way it faces; on a
     second tie ``v_o`` turned counter-clockwise. ``v_o = 0`` gives 0.
 
+    How the side carries from one cycle to the next is a reading the text leaves
+    open (``Ch3Params.wall_follow_keep_deg``): ``side`` is the side of the cycle
+    before (+1: ``v_o`` turned counter-clockwise, −1: clockwise; :func:`wall_side`),
+    kept while V̂_R lies within ``keep_deg`` of the line of V̂_O. ``keep_deg = 0``
+    chooses afresh every cycle, 90 keeps the side once chosen.
+
     Examples
     --------
     >>> wall_follow([1.0, 0.0], [0.6, 0.8]).tolist()     # turn towards the route
     [0.0, 1.0]
     >>> wall_follow([-1.0, 0.0], [1.0, 0.0], heading=-80).tolist()   # tie: heading decides
     [0.0, -1.0]
+    >>> wall_follow([1.0, 0.0], [0.6, 0.8], side=-1, keep_deg=90).tolist()   # side kept
+    [0.0, -1.0]
     """
     o, r = _vector(v_o, "v_o"), _vector(v_r, "v_r")
     h = np.deg2rad(_angle(heading, "heading"))
+    keep = _checks.real(keep_deg, "keep_deg", low=0, high=90)
+    if side not in (None, 1, -1):
+        raise FDESValueError(f"side: expected None, 1 or -1, got {side!r}")
     ccw = np.array([-o[1], o[0]])
     cx, cy = float(ccw[0]), float(ccw[1])      # scalar products in plain floats, cos/sin by math
     score = [cx * float(r[0]) + cy * float(r[1]), cx * math.cos(h) + cy * math.sin(h)]
+    if side is not None and keep > 0 and (
+            keep >= 90 or abs(score[0]) < math.sin(math.radians(keep)) * hypot(*o) * hypot(*r)):
+        return _unit(float(side) * ccw)
     eps = 1e-12 * max(1.0, hypot(*o))
     sign = next((np.sign(s) for s in score if abs(s) > eps), 1.0)
     return _unit(sign * ccw)
 
 
-def motor_schemas(position, heading, subgoal1, subgoal2, obstacles) -> np.ndarray:
-    """The four schemas as rows ``[V̂_R, V̂_T, V̂_O, V̂_W]``, shape (4, 2).
+def wall_side(v_o, v_w):
+    """The side of ``v_w`` about ``v_o`` (+1: counter-clockwise, −1: clockwise), None if
+    either is zero: the ``side`` :func:`wall_follow` keeps.
+
+    Examples
+    --------
+    >>> wall_side([1.0, 0.0], [0.0, -1.0]), wall_side([0.0, 0.0], [0.0, 0.0])
+    (-1, None)
+    """
+    s = -float(v_o[1]) * float(v_w[0]) + float(v_o[0]) * float(v_w[1])
+    return None if s == 0 else (1 if s > 0 else -1)
+
+
+def motor_schemas(position, heading, subgoal1, subgoal2, obstacles, *, side=None,
+                  keep_deg: float = 0.0) -> np.ndarray:
+    """The four schemas as rows ``[V̂_R, V̂_T, V̂_O, V̂_W]``, shape (4, 2); ``side`` and
+    ``keep_deg`` as for :func:`wall_follow`.
 
     Examples
     --------
@@ -263,7 +302,8 @@ def motor_schemas(position, heading, subgoal1, subgoal2, obstacles) -> np.ndarra
     """
     v_r = route_follow(position, subgoal1)
     v_o = avoid_obstacle(position, obstacles)
-    return np.stack([v_r, go_to_target(position, subgoal2), v_o, wall_follow(v_o, v_r, heading)])
+    return np.stack([v_r, go_to_target(position, subgoal2), v_o,
+                     wall_follow(v_o, v_r, heading, side=side, keep_deg=keep_deg)])
 
 
 # --- FIS inputs and the three coordination methods (§3.3.2, §3.4.2) --------------------------

@@ -122,11 +122,13 @@ class Ch3Controller:
         return None
 
     def decide(self, memory, est, nearest, second, points, sensed):
+        # memory: wall-follow's side of the cycle before (Ch3Params.wall_follow_keep_deg)
         args = (est[:2], est[2], nearest, second, points)
         weights = fs.METHODS[CH3_CONTROLLERS[self.name]](*args, params=self.params)
-        v = (weights[:, None] * fs.motor_schemas(*args)).sum(axis=0)
+        schemas = fs.motor_schemas(*args, side=memory, keep_deg=self.params.wall_follow_keep_deg)
+        v = (weights[:, None] * schemas).sum(axis=0)
         heading = None if not v.any() else math.degrees(math.atan2(float(v[1]), float(v[0])))
-        return heading, 1.0, None, weights, -1
+        return heading, 1.0, fs.wall_side(schemas[2], schemas[3]), weights, -1
 
 
 def controller(chapter: int, name: str, *, trace: bool = False):

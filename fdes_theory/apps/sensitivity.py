@@ -45,8 +45,9 @@ CH3_VARIATIONS = {
 
 
 def ch3_params(*, obstacle_range_mm: float = 2000.0, subgoal_range_mm: float = 3000.0,
-               overlap: float = 0.5) -> fs.Ch3Params:
-    """:data:`~fdes_theory.apps.fuzzy_schemas.CH3_PARAMS`'s recipe with its three choices open.
+               overlap: float = 0.5, wall_follow_keep_deg: float = 0.0) -> fs.Ch3Params:
+    """:data:`~fdes_theory.apps.fuzzy_schemas.CH3_PARAMS`'s recipe with its three choices open
+    (and the reading ``wall_follow_keep_deg``, :class:`~fdes_theory.apps.fuzzy_schemas.Ch3Params`).
 
     Every input is split into three equal triangles (§4.5.5) crossing at ``overlap``
     (λ, §4.5.3): the closest-obstacle distance (z₁ᴼ = z₁ᵂ = z₂ᴿ = z₂ᵀ) on
@@ -67,7 +68,8 @@ def ch3_params(*, obstacle_range_mm: float = 2000.0, subgoal_range_mm: float = 3
     return dataclasses.replace(
         fs.CH3_PARAMS, obstacle_distance=d, obstacle_angle=a, cooperation_angle=a,
         subgoal_distance=partition(0, float(subgoal_range_mm), 3, overlap=overlap),
-        target_distance=partition(0, float(subgoal_range_mm) + 1000.0, 3, overlap=overlap))
+        target_distance=partition(0, float(subgoal_range_mm) + 1000.0, 3, overlap=overlap),
+        wall_follow_keep_deg=wall_follow_keep_deg)
 
 
 def _chapter(chapter):
