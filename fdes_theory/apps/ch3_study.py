@@ -139,3 +139,26 @@ def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
     return {"design": text, "settings": settings, "results": results}
 
 
+
+
+def readings_markdown(stored: dict) -> str:
+    """The default set under each value of :data:`READINGS`, from a stored study: per case
+    and method, the episodes that reached the target and the contact episodes per run."""
+    names = list(_ne.CH3_CONTROLLERS)
+    lines = ["| reading | case | " + " | ".join(f"Method {i + 1} ({m})" for i, m in
+                                               enumerate(names)) + " |",
+             "|---|---|" + "---|" * len(names)]
+    for s, r in zip(stored["settings"], stored["results"], strict=True):
+        o = s["options"]
+        if any(o.get(k, v) != v for k, v in DEFAULT.items()):
+            continue
+        label = ", ".join(f"{k} = {o.get(k, 0.0):g}" for k in READINGS)
+        for n in CASES:
+            cells = []
+            for m in names:
+                eps = [e for e in r["episodes"] if e["n"] == n and e["coordinator"] == m]
+                cells.append(f"{sum(e['reached'] for e in eps)}/{len(eps)} reached, "
+                             f"{sum(e['COL'] for e in eps) / max(len(eps), 1):.1f} contacts per run")
+            lines.append(f"| {label} | {('I', 'II', 'III', 'IV')[n - 1]} | "
+                         + " | ".join(cells) + " |")
+    return "\n".join(lines)
