@@ -157,8 +157,9 @@ def readings_markdown(stored: dict) -> str:
             cells = []
             for m in names:
                 eps = [e for e in r["episodes"] if e["n"] == n and e["coordinator"] == m]
+                contacts = sum(e["COL"] for e in eps) / max(len(eps), 1)
                 cells.append(f"{sum(e['reached'] for e in eps)}/{len(eps)} reached, "
-                             f"{sum(e['COL'] for e in eps) / max(len(eps), 1):.1f} contacts per run")
+                             f"{contacts:.1f} contacts per run")
             lines.append(f"| {label} | {('I', 'II', 'III', 'IV')[n - 1]} | "
                          + " | ".join(cells) + " |")
     return "\n".join(lines)
