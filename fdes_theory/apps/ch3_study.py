@@ -28,10 +28,11 @@ FACTORS = {
     "subgoal_range_mm": (2000.0, 4000.0),    # z1^R's range: 2 … 4 subgoal spacings
     "overlap": (0.25, 0.75),                 # λ of every input
 }
-DEFAULT = {"obstacle_range_mm": 2000.0, "subgoal_range_mm": 3000.0, "overlap": 0.5}
 #: The open readings run beside the default set (one setting per value; every method reads
 #: them): how wall-follow's side carries over (``Ch3Params.wall_follow_keep_deg``).
 READINGS = {"wall_follow_keep_deg": (15.0, 90.0)}
+DEFAULT = {"obstacle_range_mm": 2000.0, "subgoal_range_mm": 3000.0, "overlap": 0.5,
+           "wall_follow_keep_deg": 0.0}
 CASES = (1, 2, 3, 4)
 
 
@@ -51,10 +52,9 @@ def design(n: int, *, seed: int = 20062) -> list[dict]:
     out = [{"options": dict(DEFAULT), "default": True}]
     if n >= 1:
         for row in qmc.LatinHypercube(d=len(FACTORS), seed=seed).random(n):
-            out.append({"options": {k: round(float(lo + x * (hi - lo)), 3)
-                                    for x, (k, (lo, hi)) in zip(row, FACTORS.items(),
-                                                                strict=True)},
-                        "default": False})
+            point = {k: round(float(lo + x * (hi - lo)), 3)
+                     for x, (k, (lo, hi)) in zip(row, FACTORS.items(), strict=True)}
+            out.append({"options": {**DEFAULT, **point}, "default": False})
     out += [{"options": {**DEFAULT, name: v}, "default": False}
             for name, values in READINGS.items() for v in values]
     return out
@@ -118,8 +118,10 @@ def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
 
     settings = design(n)
     seeds = list(seeds)
-    readings = sorted({tuple((k, s["options"][k]) for k in READINGS if k in s["options"])
-                       for s in settings})
+    def reading(options):
+        return tuple((k, options[k]) for k in READINGS)
+
+    readings = sorted({reading(s["options"]) for s in settings})
     tasks = [(dict(r), c, m, sd) for r in readings for c in CASES
              for m in ("schema", "unmodulated") for sd in seeds]
     tasks += [(s["options"], c, "fuzzy", sd) for s in settings for c in CASES for sd in seeds]
@@ -127,9 +129,7 @@ def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
     k = len(CASES) * len(seeds)
     fixed = {r: done[i * 2 * k:(i + 1) * 2 * k] for i, r in enumerate(readings)}
     fuzzy = done[len(readings) * 2 * k:]
-    results = [_result(fuzzy[i * k:(i + 1) * k]
-                       + fixed[tuple((key, s["options"][key]) for key in READINGS
-                                     if key in s["options"])])
+    results = [_result(fuzzy[i * k:(i + 1) * k] + fixed[reading(s["options"])])
                for i, s in enumerate(settings)]
     text = (f"the default set, a {n}-point Latin hypercube (scipy.stats.qmc, seed 20062) "
             f"over {', '.join(FACTORS)}, and the default set under "
@@ -150,9 +150,9 @@ def readings_markdown(stored: dict) -> str:
              "|---|---|" + "---|" * len(names)]
     for s, r in zip(stored["settings"], stored["results"], strict=True):
         o = s["options"]
-        if any(o.get(k, v) != v for k, v in DEFAULT.items()):
+        if any(o[k] != v for k, v in DEFAULT.items() if k not in READINGS):
             continue
-        label = ", ".join(f"{k} = {o.get(k, 0.0):g}" for k in READINGS)
+        label = ", ".join(f"{k} = {o[k]:g}" for k in READINGS)
         for n in CASES:
             cells = []
             for m in names:
