@@ -257,12 +257,17 @@ def bench_episode(*, repeat) -> dict:
     replayed (``World.step``: the same physics steps, no sensing, no decision); the
     replay must retrace the episode's poses exactly. The sonar alone is a fresh world's
     sonar read at each cycle's logged pose estimate. CPU times (``process_time``): other
-    work on the machine slows the wall clock, not these."""
+    work on the machine slows the wall clock, not these. A one-second episode runs first,
+    untimed: what a process pays once (loading numba's compiled kernels from their cache,
+    planning the case's route, which every later episode of the process reuses) is not
+    a cost per cycle; ``--quick`` times a single episode, which would otherwise carry it
+    all (the full run's median of three does not)."""
     from fdes_theory.apps.cases import case
     from fdes_theory.apps.nav_episode import max_time_s, run
     from fdes_theory.sim.robot import _checked_pose
     from fdes_theory.sim.world import World
 
+    run(5, 1, "fdes", 0, time_limit_s=1.0)      # untimed: the once-per-process costs
     times, cpu, ep = [], [], None
     for _ in range(repeat):
         t, c = time.perf_counter(), time.process_time()

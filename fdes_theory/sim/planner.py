@@ -295,6 +295,7 @@ class Subgoals:
         if pick not in self.PICKS:
             raise FDESValueError(f"pick: expected one of {', '.join(self.PICKS)}, got {pick!r}")
         self.pick = pick
+        self._points = self._route.tolist()     # the same numbers, as Python floats
         self._next = 0
 
     @property
@@ -321,32 +322,40 @@ class Subgoals:
         k = min(self._next, len(self._route) - 1)
         return self._route[k].copy(), self._route[min(k + 1, len(self._route) - 1)].copy()
 
-    def _nearest_two(self, p, k):
-        """The nearest and second nearest of the subgoals from index ``k`` on, seen from
-        ``p`` (§3.2, §5.2); the goal stands in for a missing second one."""
-        rest = self._route[k:]
-        if len(rest) == 1:
-            return rest[0].copy(), rest[0].copy()
-        order = np.argsort(hypot(*(rest - p).T), kind="stable")
-        return rest[order[0]].copy(), rest[order[1]].copy()
+    def _nearest_two(self, k, dist):
+        """The nearest and second nearest of the subgoals from index ``k`` on (§3.2, §5.2),
+        ``dist`` their distances from the robot; the first on a tie (a stable argsort's
+        first two). The goal stands in for a missing second one."""
+        if len(dist) == 1:
+            return self._route[k].copy(), self._route[k].copy()
+        first = min(range(len(dist)), key=dist.__getitem__)
+        second = min((i for i in range(len(dist)) if i != first), key=dist.__getitem__)
+        return self._route[k + first].copy(), self._route[k + second].copy()
 
     def update(self, position) -> tuple[np.ndarray, np.ndarray]:
-        """Discard the subgoals reached from ``position``; return :meth:`current`."""
+        """Discard the subgoals reached from ``position``; return :meth:`current`.
+
+        The distances are √(dx² + dy²) of Python floats (the same IEEE operations as
+        :func:`~fdes_theory.sim.geometry.hypot` on arrays): a route has a few subgoals,
+        for which numpy's calls cost more than the arithmetic."""
         if (type(position) is tuple and len(position) == 2      # World.odometry()[:2]
                 and type(position[0]) is float and type(position[1]) is float
                 and math.isfinite(position[0]) and math.isfinite(position[1])):
-            p = np.array(position)
+            x, y = position
         else:
-            p = np.array(_checks.point(position, "position"))
-        route, k = self._route, self._next
-        near = hypot(*(route[k:] - p).T) <= self.radius_mm
-        if near.any():
-            k = self._next = k + int(np.flatnonzero(near)[-1]) + 1
-        last = len(route) - 1               # current(), without its checks
-        k = min(k, last)
+            x, y = _checks.point(position, "position")
+        sqrt, k, radius = math.sqrt, self._next, self.radius_mm
+        dist = [sqrt((px - x) * (px - x) + (py - y) * (py - y)) for px, py in self._points[k:]]
+        reached = [i for i, d in enumerate(dist) if d <= radius]
+        if reached:
+            k = self._next = k + reached[-1] + 1
+            dist = dist[reached[-1] + 1:]
+        last = len(self._points) - 1        # current(), without its checks
+        if k > last:                        # the goal reached: it stands in for both
+            return self._route[last].copy(), self._route[last].copy()
         if self.pick == "nearest":
-            return self._nearest_two(p, k)
-        return route[k].copy(), route[min(k + 1, last)].copy()
+            return self._nearest_two(k, dist)
+        return self._route[k].copy(), self._route[min(k + 1, last)].copy()
 
 
 def thin(route, spacing_mm: float) -> np.ndarray:
