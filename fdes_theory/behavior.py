@@ -726,14 +726,9 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
     True
     """
     if form == "auto":
-        lay = modulator.__dict__.get("_layout") if type(modulator) is Modulator else None
-        if lay is not None and type(state) is ModulatorState:
-            s = _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"),
-                      check=False)
-            if s is not None:
-                raw = packed.cycle(lay, s, readings, angles)
-                if raw is not None:
-                    return _packed_decision(lay, raw)
+        fast = _fast_cycle(modulator, state, readings, angles)
+        if fast is not None:
+            return _packed_decision(modulator._layout, *fast)
     elif form != "reference":
         choice(form, "form", ("auto", "reference"))
     _check_inputs(modulator, state, readings)
@@ -742,6 +737,23 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
 
 
 _pack = packed.pack
+
+
+def _fast_cycle(modulator, state, readings, angles):
+    """The packed form of :func:`decide` on plainly valid float input: ``(raw, memory)``,
+    the :class:`~fdes_theory.packed.Raw` results and the next :class:`ModulatorState`;
+    None where decide() runs the reference instead. For callers that need only some of a
+    Decision's fields every cycle (:func:`_behavior_forms` gives O_i and C_i)."""
+    lay = modulator.__dict__.get("_layout") if type(modulator) is Modulator else None
+    if lay is None or type(state) is not ModulatorState:
+        return None
+    s = _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"), check=False)
+    if s is None:
+        return None
+    raw = packed.cycle(lay, s, readings, angles)
+    if raw is None:
+        return None
+    return raw, _packed_state(lay, raw.memory)
 
 
 # --- The reference cycle ------------------------------------------------------------------
@@ -879,23 +891,34 @@ def _reference_cycle(modulator: Modulator, state, readings, angles) -> Decision:
 # --- The packed form's results as a Decision ------------------------------------------------
 
 
-def _packed_decision(lay: packed.Layout, raw: packed.Raw) -> Decision:
-    """The Decision of a packed cycle; its memory is views of the packed (N, A) array, so
-    the next cycle reads it without copying."""
-    n, m, per, counts = lay.n, lay.m, lay.per, lay.counts
+def _packed_state(lay: packed.Layout, new) -> ModulatorState:
+    """The memory of a packed cycle as a ModulatorState of views of the packed (N, A)
+    array ``new``, so that the next cycle reads it without copying."""
+    n, m, per = lay.n, lay.m, lay.per
     j = m * per
-    new = raw.memory
     views = new[:, :j].reshape(n, per, m).transpose(2, 1, 0)        # (M, per, N)
     sensors = (tuple(views) if lay.equal_counts
-               else tuple(v[:k] for v, k in zip(views, counts, strict=True)))
+               else tuple(v[:k] for v, k in zip(views, lay.counts, strict=True)))
     memory = _new(ModulatorState, (sensors, new[:, j:].T))
     memory.__dict__["_packed"] = (new, lay.key)
+    return memory
+
+
+def _behavior_forms(lay: packed.Layout, raw: packed.Raw):
+    """(O_i, C_i) of the behaviours from a packed cycle, as Decision.observability and
+    Decision.controllability (None where some behaviour has no L, or no W)."""
+    j, o, c = lay.m * lay.per, raw.observability, raw.controllability
+    return (None if o is None or not lay.behaviors_have_L else o[j:],
+            None if c is None or not lay.behaviors_have_W else c[j:])
+
+
+def _packed_decision(lay: packed.Layout, raw: packed.Raw, memory: ModulatorState) -> Decision:
+    """The Decision of a packed cycle, ``memory`` its :func:`_packed_state`."""
+    counts = lay.counts
     o, c = raw.observability, raw.controllability
     return _new(Decision, (
-        memory, sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,
-        raw.executed.T, raw.beta,
-        None if o is None or not lay.behaviors_have_L else o[j:],
-        None if c is None or not lay.behaviors_have_W else c[j:],
+        memory, memory.sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,
+        raw.executed.T, raw.beta, *_behavior_forms(lay, raw),
         _nones(counts) if o is None else _per_behavior(list(o), lay.has_L, lay),
         _nones(counts) if c is None else _per_behavior(list(c), lay.has_W, lay)))
 

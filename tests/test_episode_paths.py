@@ -69,11 +69,7 @@ def test_heading_and_oc_in_floats():
             im = np.cumsum(beta * libm(math.sin, t))[-1]
             assert nav.heading(beta, nav.Schemas(*angles)) == math.degrees(math.atan2(im, re))
         o, c = rng.uniform(0, 1, (2, 3))
-
-        class D:  # the two fields _oc reads
-            observability, controllability = o, c
-
-        assert nav._oc(D) == float(np.mean(o) * np.mean(c))
+        assert nav._oc(o, c) == float(np.mean(o) * np.mean(c))
         e = float(rng.uniform(-720, 720))
         omega = 0.7 * nav.CH5.kappa * float(nav.wrap(np.float64(e)))   # wrap() in numpy
         assert nav.velocity_command(e, 0.7)[1] == omega

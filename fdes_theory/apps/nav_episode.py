@@ -94,8 +94,7 @@ class Ch5Controller:
 
     def decide(self, memory, est, nearest, second, points, sensed):
         angles, z = self._situation(est, nearest, second, points, sensed)
-        beta, oc, memory, d = nav.step(self.coord, memory, angles, z)
-        winner = -1 if d is None else d.winner
+        beta, oc, memory, winner = nav.step(self.coord, memory, angles, z)
         oc = oc if self.modulate else 1.0
         heading = nav._heading(beta, angles) if beta.any() else None
         return heading, oc, memory, beta, winner

@@ -33,7 +33,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..behavior import Behavior, Modulator, SensorFDES, arbitration, decide, des, initial_state
+from ..behavior import (
+    Behavior,
+    Modulator,
+    SensorFDES,
+    _behavior_forms,
+    _fast_cycle,
+    arbitration,
+    decide,
+    des,
+    initial_state,
+)
 from ..errors import FDESValueError
 from ..membership import partition
 from ..sim.geometry import hypot
@@ -379,18 +389,24 @@ def start(coord):
 
 def step(coord, memory, angles, readings):
     """One decision on the schemas' headings ``angles`` (∠V1, ∠V2, ∠V3) and the readings
-    z_ij: (β, O_a·C_a, new memory, Decision or None)."""
+    z_ij: (β, O_a·C_a, new memory, index of B̂); (1, 1, 1), 1, None, −1 unmodulated.
+
+    :func:`~fdes_theory.behavior.decide`'s numbers; where its packed form runs, without
+    making the Decision (an episode reads four of its fields)."""
     if coord is None:
-        return np.ones(3), 1.0, None, None
-    d = decide(coord, memory, readings, angles)
-    return d.beta, _oc(d), d.state, d
+        return np.ones(3), 1.0, None, -1
+    fast = _fast_cycle(coord, memory, readings, angles)
+    if fast is None:
+        d = decide(coord, memory, readings, angles)
+        return d.beta, _oc(d.observability, d.controllability), d.state, d.winner
+    raw, state = fast
+    return raw.beta, _oc(*_behavior_forms(coord._layout, raw)), state, raw.winner
 
 
-def _oc(d) -> float:
-    """O_a·C_a of a Decision: the mean O_i times the mean C_i, as np.mean computes them
-    (for three values, ((0 + a0) + a1) + a2 over 3; numpy's sum of so few numbers runs
-    in order from 0), in plain floats."""
-    o, c = d.observability, d.controllability
+def _oc(o, c) -> float:
+    """O_a·C_a from a Decision's O_i and C_i: the mean O_i times the mean C_i, as np.mean
+    computes them (for three values, ((0 + a0) + a1) + a2 over 3; numpy's sum of so few
+    numbers runs in order from 0), in plain floats."""
     if type(o) is np.ndarray and type(c) is np.ndarray and o.shape == c.shape == (3,):
         o0, o1, o2 = o.tolist()
         c0, c1, c2 = c.tolist()

@@ -322,10 +322,19 @@ class Subgoals:
         k = min(self._next, len(self._route) - 1)
         return self._route[k].copy(), self._route[min(k + 1, len(self._route) - 1)].copy()
 
-    def _nearest_two(self, k, dist):
-        """The nearest and second nearest of the subgoals from index ``k`` on (§3.2, §5.2),
-        ``dist`` their distances from the robot; the first on a tie (a stable argsort's
-        first two). The goal stands in for a missing second one."""
+    def _distances(self, x, y, k):
+        """√(dx² + dy²) from (x, y) to each subgoal from index ``k`` on, in Python floats
+        (the same IEEE operations as :func:`~fdes_theory.sim.geometry.hypot` on arrays:
+        a route has a few subgoals, for which numpy's calls cost more than the arithmetic)."""
+        sqrt = math.sqrt
+        return [sqrt((px - x) * (px - x) + (py - y) * (py - y)) for px, py in self._points[k:]]
+
+    def _nearest_two(self, p, k, dist=None):
+        """The nearest and second nearest of the subgoals from index ``k`` on, seen from
+        ``p`` (§3.2, §5.2), ``dist`` their distances if known; the first on a tie (a stable
+        argsort's first two). The goal stands in for a missing second one."""
+        if dist is None:
+            dist = self._distances(float(p[0]), float(p[1]), k)
         if len(dist) == 1:
             return self._route[k].copy(), self._route[k].copy()
         first = min(range(len(dist)), key=dist.__getitem__)
@@ -333,19 +342,15 @@ class Subgoals:
         return self._route[k + first].copy(), self._route[k + second].copy()
 
     def update(self, position) -> tuple[np.ndarray, np.ndarray]:
-        """Discard the subgoals reached from ``position``; return :meth:`current`.
-
-        The distances are √(dx² + dy²) of Python floats (the same IEEE operations as
-        :func:`~fdes_theory.sim.geometry.hypot` on arrays): a route has a few subgoals,
-        for which numpy's calls cost more than the arithmetic."""
+        """Discard the subgoals reached from ``position``; return :meth:`current`."""
         if (type(position) is tuple and len(position) == 2      # World.odometry()[:2]
                 and type(position[0]) is float and type(position[1]) is float
                 and math.isfinite(position[0]) and math.isfinite(position[1])):
             x, y = position
         else:
             x, y = _checks.point(position, "position")
-        sqrt, k, radius = math.sqrt, self._next, self.radius_mm
-        dist = [sqrt((px - x) * (px - x) + (py - y) * (py - y)) for px, py in self._points[k:]]
+        k, radius = self._next, self.radius_mm
+        dist = self._distances(x, y, k)
         reached = [i for i, d in enumerate(dist) if d <= radius]
         if reached:
             k = self._next = k + reached[-1] + 1
@@ -354,7 +359,7 @@ class Subgoals:
         if k > last:                        # the goal reached: it stands in for both
             return self._route[last].copy(), self._route[last].copy()
         if self.pick == "nearest":
-            return self._nearest_two(k, dist)
+            return self._nearest_two(None, k, dist)
         return self._route[k].copy(), self._route[min(k + 1, last)].copy()
 
 
