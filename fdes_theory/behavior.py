@@ -726,9 +726,10 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
     True
     """
     if form == "auto":
-        fast = _fast_cycle(modulator, state, readings, angles)
-        if fast is not None:
-            return _packed_decision(modulator._layout, *fast)
+        s = _packed_memory(modulator, state)
+        raw = None if s is None else packed.cycle(modulator._layout, s, readings, angles)
+        if raw is not None:
+            return _packed_decision(modulator._layout, raw)
     elif form != "reference":
         choice(form, "form", ("auto", "reference"))
     _check_inputs(modulator, state, readings)
@@ -739,21 +740,14 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
 _pack = packed.pack
 
 
-def _fast_cycle(modulator, state, readings, angles):
-    """The packed form of :func:`decide` on plainly valid float input: ``(raw, memory)``,
-    the :class:`~fdes_theory.packed.Raw` results and the next :class:`ModulatorState`;
-    None where decide() runs the reference instead. For callers that need only some of a
-    Decision's fields every cycle (:func:`_behavior_forms` gives O_i and C_i)."""
+def _packed_memory(modulator, state):
+    """``state`` as the packed (N, A) array of ``modulator``'s fast form (no copy if it is
+    a packed cycle's memory), or None: an exact model, or not plainly a float state of
+    this modulator (the range [0, 1] is left to :func:`~fdes_theory.packed.cycle`)."""
     lay = modulator.__dict__.get("_layout") if type(modulator) is Modulator else None
     if lay is None or type(state) is not ModulatorState:
         return None
-    s = _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"), check=False)
-    if s is None:
-        return None
-    raw = packed.cycle(lay, s, readings, angles)
-    if raw is None:
-        return None
-    return raw, _packed_state(lay, raw.memory)
+    return _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"), check=False)
 
 
 # --- The reference cycle ------------------------------------------------------------------
@@ -912,9 +906,10 @@ def _behavior_forms(lay: packed.Layout, raw: packed.Raw):
             None if c is None or not lay.behaviors_have_W else c[j:])
 
 
-def _packed_decision(lay: packed.Layout, raw: packed.Raw, memory: ModulatorState) -> Decision:
-    """The Decision of a packed cycle, ``memory`` its :func:`_packed_state`."""
+def _packed_decision(lay: packed.Layout, raw: packed.Raw) -> Decision:
+    """The Decision of a packed cycle; its memory is :func:`_packed_state`."""
     counts = lay.counts
+    memory = _packed_state(lay, raw.memory)
     o, c = raw.observability, raw.controllability
     return _new(Decision, (
         memory, memory.sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,

@@ -33,7 +33,6 @@ from fdes_theory.behavior import (
     ModulatorState,
     SensorFDES,
     _packed_decision,
-    _packed_state,
     arbitration,
     decide,
     des,
@@ -106,7 +105,7 @@ def packed_form(form, mod, state, z, angles):
     flat = [float(v) for v in packed._flat(lay, z)]
     raw = packed._run(lay, s, flat, [float(a) for a in angles],
                       _compiled if form == "numba" else None)
-    return None if raw is None else _packed_decision(lay, raw, _packed_state(lay, raw.memory))
+    return None if raw is None else _packed_decision(lay, raw)
 
 
 def reference(mod, state, z, angles):

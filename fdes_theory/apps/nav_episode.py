@@ -107,7 +107,8 @@ class Ch5Controller:
         from ..explain import explain_decision
 
         angles, z = self._situation(est, nearest, second, points, sensed)
-        return explain_decision(self.coord, memory, z, np.array(angles))
+        return explain_decision(self.coord, nav.memory_state(self.coord, memory), z,
+                                np.array(angles))
 
 
 @dataclass(frozen=True)

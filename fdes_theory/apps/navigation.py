@@ -33,12 +33,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import packed
 from ..behavior import (
     Behavior,
     Modulator,
     SensorFDES,
     _behavior_forms,
-    _fast_cycle,
+    _packed_memory,
+    _packed_state,
     arbitration,
     decide,
     des,
@@ -391,16 +393,26 @@ def step(coord, memory, angles, readings):
     """One decision on the schemas' headings ``angles`` (∠V1, ∠V2, ∠V3) and the readings
     z_ij: (β, O_a·C_a, new memory, index of B̂); (1, 1, 1), 1, None, −1 unmodulated.
 
-    :func:`~fdes_theory.behavior.decide`'s numbers; where its packed form runs, without
-    making the Decision (an episode reads four of its fields)."""
+    :func:`~fdes_theory.behavior.decide`'s numbers. Where its packed form runs, without
+    making the Decision (an episode reads four of its fields), and the new memory is the
+    packed cycle's own array (:func:`memory_state` turns it into a ModulatorState); else
+    it is the Decision's ModulatorState. ``memory`` is either."""
     if coord is None:
         return np.ones(3), 1.0, None, -1
-    fast = _fast_cycle(coord, memory, readings, angles)
-    if fast is None:
-        d = decide(coord, memory, readings, angles)
+    lay = coord._layout
+    s = memory if type(memory) is np.ndarray else _packed_memory(coord, memory)
+    raw = None if s is None else packed.cycle(lay, s, readings, angles)
+    if raw is None:
+        d = decide(coord, memory_state(coord, memory), readings, angles)
         return d.beta, _oc(d.observability, d.controllability), d.state, d.winner
-    raw, state = fast
-    return raw.beta, _oc(*_behavior_forms(coord._layout, raw)), state, raw.winner
+    return raw.beta, _oc(*_behavior_forms(lay, raw)), raw.memory, raw.winner
+
+
+def memory_state(coord, memory):
+    """:func:`step`'s memory as a :class:`~fdes_theory.behavior.ModulatorState`."""
+    if type(memory) is np.ndarray:
+        return _packed_state(coord._layout, memory)
+    return memory
 
 
 def _oc(o, c) -> float:
