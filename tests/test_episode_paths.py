@@ -120,3 +120,14 @@ def test_direct_physics_step_is_space_step(where):
         assert a.pose == b.pose and a.odometry() == b.odometry()
         assert a.collisions == b.collisions
     assert where == "moving" or a.collisions > 0
+
+
+def test_reading_distances_in_floats():
+    from fdes_theory.sim.robot import RobotSpec
+
+    rng = np.random.default_rng(5)
+    spec = RobotSpec()
+    for _ in range(500):
+        r = rng.uniform(0, spec.sonar_range_mm, spec.n_sonars)
+        r[rng.random(spec.n_sonars) < 0.3] = spec.sonar_range_mm
+        assert nav._reading_distances(spec, r) == nav.reading_distances(spec, r).tolist()

@@ -82,21 +82,24 @@ class Ch5Controller:
     def _situation(self, est, nearest, second, points, sensed):
         """The schemas' headings (∠V1, ∠V2, ∠V3) and the readings z_ij of one cycle.
 
-        ``sensed`` is ``(ranges, distances)``: the raw sonar ranges and the distances
-        from the robot's position to where each reading ends (:func:`nav.reading_distances`);
-        z₁₁ is the least of one or the other (``params.obstacle_origin``)."""
-        if self.params.detect_mm != _INF:
-            points = nav.detected(points, est, self.params)
+        ``sensed`` is ``(ranges, distances)``: the raw sonar ranges (an array) and the
+        distances from the robot's position to where each reading ends
+        (:func:`nav.reading_distances`, a list); z₁₁ is the least of one or the other
+        (``params.obstacle_origin``)."""
+        params = self.params
+        if params.detect_mm != _INF:
+            points = nav.detected(points, est, params)
         angles, d1, d2 = nav._situation(est, nearest, second, points)
         ranges, dist = sensed
-        z11 = float((dist if self.params.obstacle_origin == "robot" else ranges).min())
+        z11 = min(dist) if params.obstacle_origin == "robot" else float(ranges.min())
         return angles, nav._readings(angles, z11, d1, d2)
 
     def decide(self, memory, est, nearest, second, points, sensed):
         angles, z = self._situation(est, nearest, second, points, sensed)
         beta, oc, memory, winner = nav.step(self.coord, memory, angles, z)
         oc = oc if self.modulate else 1.0
-        heading = nav._heading(beta, angles) if beta.any() else None
+        b = beta.tolist()
+        heading = nav._heading(b, angles) if any(b) else None
         return heading, oc, memory, beta, winner
 
     def explain(self, memory, est, nearest, second, points, sensed):
@@ -251,6 +254,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     ep = Episode(scenario.name, ctl.name, int(seed), route)
     moving = []         # where the moving obstacles were at each cycle, for the clearances
     travelled, last = 0.0, None
+    tracing, has_moving = getattr(ctl, "trace", False), bool(world.map.moving)
     while world.time_s < limit:
         est = world.odometry() if pose is None else pose(world, goals)
         if slope:       # §5.8: the radius of uncertainty grows with the distance travelled
@@ -265,9 +269,9 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
             break
         # world.sonar() and world.sonar_points(ranges, est), with one trigonometry
         ranges, points = world._sonar(_checked_pose(est))
-        dist = nav.reading_distances(world.robot, ranges)
+        dist = nav._reading_distances(world.robot, ranges)    # reading_distances(), a list
         sensed = (ranges, dist)
-        if getattr(ctl, "trace", False):  # "why did this behaviour win at cycle k?"
+        if tracing:     # "why did this behaviour win at cycle k?"
             ep.trace.append(ctl.explain(memory, est, nearest, second, points, sensed))
         heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,
                                                        sensed)
@@ -281,9 +285,9 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         ep.omega.append(omega)
         ep.v.append(v)
         ep.t_p.append(t_p)
-        ep.d_obs.append(float(dist.min()))
+        ep.d_obs.append(min(dist))
         ep.radius.append(goals.radius_mm)
-        if world.map.moving:
+        if has_moving:
             moving.append(world.moving_positions)
         ep.winner.append(winner)
         world.step(v, omega, t_p)

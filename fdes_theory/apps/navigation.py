@@ -277,7 +277,9 @@ def _situation(pose, nearest, second, points):
     qx, qy = float(nearest[0]) - x, float(nearest[1]) - y
     fx = fy = 0.0
     k = 0
-    for px, py in np.asarray(points, dtype=float).reshape(-1, 2).tolist():
+    pts = (points if type(points) is np.ndarray and points.dtype == np.float64
+           and points.ndim == 2 else np.asarray(points, dtype=float).reshape(-1, 2))
+    for px, py in pts.tolist():
         dx, dy = x - px, y - py
         r = sqrt(dx * dx + dy * dy)
         k += 1
@@ -315,6 +317,21 @@ def reading_distances(robot, ranges) -> np.ndarray:
     mx, my, ux, uy = _mount_geometry(robot)
     r = np.asarray(ranges, dtype=float)
     return hypot(mx + r * ux, my + r * uy)
+
+
+def _reading_distances(robot, ranges) -> list:
+    """:func:`reading_distances` of a float array, as a list of Python floats: the same
+    + × and √ one number at a time (for sixteen sonars numpy's calls cost more)."""
+    sqrt = math.sqrt
+    return [sqrt((x * x) + (y * y)) for x, y in
+            ((mx + r * ux, my + r * uy) for mx, my, ux, uy, r in
+             zip(*_mount_lists(robot), ranges.tolist()))]
+
+
+@functools.lru_cache(maxsize=8)
+def _mount_lists(robot):
+    """:func:`_mount_geometry` as lists of Python floats."""
+    return tuple(a.tolist() for a in _mount_geometry(robot))
 
 
 @functools.lru_cache(maxsize=8)
@@ -434,16 +451,16 @@ def heading(beta, s: Schemas) -> float:
     >>> heading([1.0, 1.0, 0.0], Schemas(0.0, 90.0, 180.0))
     45.0
     """
-    return _heading(np.asarray(beta, dtype=float), s.angles.tolist())
+    return _heading(np.asarray(beta, dtype=float).tolist(), s.angles.tolist())
 
 
 def _heading(beta, angles) -> float:
-    """:func:`heading` for β (an array) and the headings (floats), in plain floats:
+    """:func:`heading` for β and the headings (lists of floats), in plain floats:
     ∠Σ β_i (cos θ_i, sin θ_i), the C library's cos, sin and atan2 (through
     :mod:`math`), the sum in order from 0."""
     re = im = 0.0
     cos, sin, radians = math.cos, math.sin, math.radians
-    for b, a in zip(beta.tolist(), angles, strict=True):
+    for b, a in zip(beta, angles, strict=True):
         t = radians(a)
         re, im = re + b * cos(t), im + b * sin(t)
     return math.degrees(math.atan2(im, re))
