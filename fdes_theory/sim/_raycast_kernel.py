@@ -11,17 +11,42 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 _DBL_MIN = 2.2250738585072014e-308
 
 
 @njit(cache=True, nogil=True)
-def first_hit(data, a_x, a_y, b_x, b_y):  # pragma: no cover - compiled
-    """The first hit's alpha of one ray (inf: none), as raycast.first_hits_numpy."""
+def bounds(data):  # pragma: no cover - compiled
+    """Each polygon's vertex bounds (S, 4), x min, y min, x max, y max, widened by 1 mm."""
+    out = np.empty((data.shape[0], 4))
+    for s in range(data.shape[0]):
+        lo_x = hi_x = data[s, 0, 5]
+        lo_y = hi_y = data[s, 0, 6]
+        for i in range(1, data.shape[1]):
+            lo_x, hi_x = min(lo_x, data[s, i, 5]), max(hi_x, data[s, i, 5])
+            lo_y, hi_y = min(lo_y, data[s, i, 6]), max(hi_y, data[s, i, 6])
+        out[s, 0], out[s, 1], out[s, 2], out[s, 3] = lo_x - 1.0, lo_y - 1.0, hi_x + 1.0, hi_y + 1.0
+    return out
+
+
+@njit(cache=True, nogil=True)
+def first_hit(data, box, a_x, a_y, b_x, b_y):  # pragma: no cover - compiled
+    """The first hit's alpha of one ray (inf: none), as raycast.first_hits_numpy.
+
+    A polygon whose ``bounds`` the ray's own bounding box misses is skipped: a hit
+    lies on the ray (0 ≤ t ≤ 1) and on an edge (the crossing between the edge's ends),
+    and a start inside the polygon lies within its vertices' bounds, each up to
+    rounding, far less than the 1 mm margin; so the polygon's alpha would be inf, which
+    leaves the least alpha as it is. (NaN compares false: nothing is skipped.)"""
     n_shapes, m = data.shape[0], data.shape[1]
+    lo_x, hi_x = min(a_x, b_x), max(a_x, b_x)
+    lo_y, hi_y = min(a_y, b_y), max(a_y, b_y)
     best = math.inf
     for s in range(n_shapes):
+        if box[s, 0] > hi_x or box[s, 2] < lo_x or box[s, 1] > hi_y or box[s, 3] < lo_y:
+            continue
         outside = False
         alpha = math.inf
         for i in range(m):
@@ -51,13 +76,15 @@ def first_hit(data, a_x, a_y, b_x, b_y):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True)
 def kernel(data, counts, ax, ay, bx, by, out):  # pragma: no cover - compiled
+    box = bounds(data)
     for k in range(ax.shape[0]):
-        out[k] = first_hit(data, ax[k], ay[k], bx[k], by[k])
+        out[k] = first_hit(data, box, ax[k], ay[k], bx[k], by[k])
 
 
 @njit(cache=True, nogil=True)
 def sonar(data, x, y, c, s, mx, my, ux, uy, back, reach, max_range, out):  # pragma: no cover
     """raycast.sonar_ranges: the same operations in the same order."""
+    box = bounds(data)
     for i in range(ux.shape[0]):
         ox = (c * mx[i, 0] - s * my[i, 0]) + x
         oy = (s * mx[i, 0] + c * my[i, 0]) + y
@@ -67,7 +94,7 @@ def sonar(data, x, y, c, s, mx, my, ux, uy, back, reach, max_range, out):  # pra
             dy = s * ux[i, j] + c * uy[i, j]
             ax = ox - back * dx
             ay = oy - back * dy
-            alpha = first_hit(data, ax, ay, ax + reach * dx, ay + reach * dy)
+            alpha = first_hit(data, box, ax, ay, ax + reach * dx, ay + reach * dy)
             r = alpha * reach - back
             r = r if r > 0.0 else 0.0         # np.maximum(0.0, r): r is never NaN here
             if r < least:

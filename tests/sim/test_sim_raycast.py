@@ -92,3 +92,34 @@ def test_no_polygon_no_hit():
     empty = Planes.join()
     assert first_hits_numpy(empty, np.zeros(3), np.zeros(3), np.ones(3), np.ones(3)).tolist() \
         == [math.inf] * 3
+
+
+def test_rays_that_graze_a_polygons_bounds():
+    """The compiled cast skips a polygon whose bounds (widened by 1 mm) the ray's box
+    misses: rays ending at, just short of and just past the vertices and edges of boxes
+    (square and turned), and running along their edges, give the numpy form's answers
+    and chipmunk's. (Rays 10⁻⁶ mm long at a corner are compared with the numpy form
+    only: both forms, with or without the skipping, see a hit there where chipmunk
+    does not.)"""
+    rng = np.random.default_rng(12)
+    lab = Map(obstacles=(box(3000, 4000, 1000, 600), box(6000, 8000, 800, 800, 30.0)))
+    w = World(lab, (8500, 300, 0), seed=0)
+    corners = np.concatenate([np.asarray(o.points) for o in lab.obstacles])
+    ends = np.repeat(corners, 40, axis=0)
+    ends = ends + rng.choice([0.0, 1e-9, -1e-9, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 3.0],
+                             ends.shape) * (rng.random(ends.shape) < 0.7)
+    toward = rng.integers(0, 4, len(ends))              # along an axis, or anywhere
+    length = rng.uniform(10, 3000, len(ends))
+    starts = ends.copy()
+    starts[toward == 0, 0] -= length[toward == 0]
+    starts[toward == 1, 1] -= length[toward == 1]
+    starts[toward == 2] += rng.uniform(-2000, 2000, (int((toward == 2).sum()), 2))
+    starts[toward == 3] = ends[toward == 3] + rng.choice([-1.0, 1.0], (int((toward == 3).sum()),
+                                                                       2)) * 1e-6
+    planes, tiny = w._scene_planes(), toward == 3
+    for a, b in ((starts, ends), (ends, starts)):
+        a, b = a.T.reshape(2, 1, -1), b.T.reshape(2, 1, -1)
+        ours, ref = w._first_hits(a, b)[0], w._first_hits_chipmunk(a, b)[0]
+        assert np.isfinite(ref).any() and np.isinf(ref).any()
+        assert np.array_equal(ours[~tiny], ref[~tiny])
+        assert np.array_equal(ours, first_hits_numpy(planes, a[0, 0], a[1, 0], b[0, 0], b[1, 0]))
