@@ -130,4 +130,5 @@ def test_reading_distances_in_floats():
     for _ in range(500):
         r = rng.uniform(0, spec.sonar_range_mm, spec.n_sonars)
         r[rng.random(spec.n_sonars) < 0.3] = spec.sonar_range_mm
-        assert nav._reading_distances(spec, r) == nav.reading_distances(spec, r).tolist()
+        assert (nav._reading_distances(nav._mount_lists(spec), r)
+                == nav.reading_distances(spec, r).tolist())

@@ -198,6 +198,11 @@ def _subgoal_settings(ctl):
     return CH3_SUBGOAL_PICK, SUBGOAL_RADIUS_MM, 0.0
 
 
+#: The fields of an Episode that run_episode logs once per cycle, in its order.
+_ROW = ("time_s", "pose", "estimate", "beta", "oc", "omega", "v", "t_p", "d_obs", "radius",
+        "winner")
+
+
 def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
                 robot=None, velocity=None, route=None, pose=None) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
@@ -255,6 +260,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     moving = []         # where the moving obstacles were at each cycle, for the clearances
     travelled, last = 0.0, None
     tracing, has_moving = getattr(ctl, "trace", False), bool(world.map.moving)
+    rows = []           # one tuple per cycle, of the fields _ROW names
+    mounts = nav._mount_lists(world.robot)
     while world.time_s < limit:
         est = world.odometry() if pose is None else pose(world, goals)
         if slope:       # §5.8: the radius of uncertainty grows with the distance travelled
@@ -267,9 +274,10 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         if goals.done:
             ep.reached = True
             break
-        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry
-        ranges, points = world._sonar(_checked_pose(est))
-        dist = nav._reading_distances(world.robot, ranges)    # reading_distances(), a list
+        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry (the
+        # odometry is the world's own tuple of floats; a pose hook's answer is checked)
+        ranges, points = world._sonar(est if pose is None else _checked_pose(est))
+        dist = nav._reading_distances(mounts, ranges)    # reading_distances(), as a list
         sensed = (ranges, dist)
         if tracing:     # "why did this behaviour win at cycle k?"
             ep.trace.append(ctl.explain(memory, est, nearest, second, points, sensed))
@@ -277,20 +285,13 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
                                                        sensed)
         err = 0.0 if heading is None else heading - est[2]
         v, omega, t_p = nav.velocity_command(err, oc, velocity)
-        ep.time_s.append(world.time_s)
-        ep.pose.append(world.pose)
-        ep.estimate.append(est)
-        ep.beta.append(np.asarray(beta, float))
-        ep.oc.append(oc)
-        ep.omega.append(omega)
-        ep.v.append(v)
-        ep.t_p.append(t_p)
-        ep.d_obs.append(min(dist))
-        ep.radius.append(goals.radius_mm)
+        rows.append((world.time_s, world.pose, est, np.asarray(beta, float), oc, omega, v, t_p,
+                     min(dist), goals.radius_mm, winner))
         if has_moving:
             moving.append(world.moving_positions)
-        ep.winner.append(winner)
         world.step(v, omega, t_p)
+    for name, values in zip(_ROW, zip(*rows), strict=False):   # none when no cycle ran
+        setattr(ep, name, list(values))
     # the body's clearance of every cycle at once: world.clearance() at each logged pose
     if ep.pose:
         ep.clearance = world.clearances(ep.pose, moving if moving else None).tolist()

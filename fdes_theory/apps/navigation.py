@@ -319,13 +319,15 @@ def reading_distances(robot, ranges) -> np.ndarray:
     return hypot(mx + r * ux, my + r * uy)
 
 
-def _reading_distances(robot, ranges) -> list:
+def _reading_distances(mounts, ranges) -> list:
     """:func:`reading_distances` of a float array, as a list of Python floats: the same
-    + × and √ one number at a time (for sixteen sonars numpy's calls cost more)."""
-    sqrt = math.sqrt
-    return [sqrt((x * x) + (y * y)) for x, y in
-            ((mx + r * ux, my + r * uy) for mx, my, ux, uy, r in
-             zip(*_mount_lists(robot), ranges.tolist()))]
+    + × and √ one number at a time (for sixteen sonars numpy's calls cost more);
+    ``mounts`` is the robot's :func:`_mount_lists`."""
+    sqrt, out = math.sqrt, []
+    for mx, my, ux, uy, r in zip(*mounts, ranges.tolist()):
+        x, y = mx + r * ux, my + r * uy
+        out.append(sqrt(x * x + y * y))
+    return out
 
 
 @functools.lru_cache(maxsize=8)

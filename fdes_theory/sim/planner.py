@@ -332,13 +332,12 @@ class Subgoals:
     def _nearest_two(self, p, k, dist=None):
         """The nearest and second nearest of the subgoals from index ``k`` on, seen from
         ``p`` (§3.2, §5.2), ``dist`` their distances if known; the first on a tie (a stable
-        argsort's first two). The goal stands in for a missing second one."""
+        sort's first two). The goal stands in for a missing second one."""
         if dist is None:
             dist = self._distances(float(p[0]), float(p[1]), k)
         if len(dist) == 1:
             return self._route[k].copy(), self._route[k].copy()
-        first = min(range(len(dist)), key=dist.__getitem__)
-        second = min((i for i in range(len(dist)) if i != first), key=dist.__getitem__)
+        first, second = sorted(range(len(dist)), key=dist.__getitem__)[:2]   # stable
         return self._route[k + first].copy(), self._route[k + second].copy()
 
     def update(self, position) -> tuple[np.ndarray, np.ndarray]:
