@@ -823,11 +823,13 @@ class World:
         static = self._static_planes[1]
         flt = self._query_filter
         moving = []
-        for sh in space.shapes:
-            body = sh.body
-            if (body is None or body is space.static_body or body is self._body
-                    or not isinstance(sh, pymunk.Poly) or sh.sensor or _rejects(sh.filter, flt)):
+        # the shapes of the space's other bodies (the static body is not among them),
+        # body by body: in a Chapter 5 lab the robot and its control body only
+        for sh in (sh for body in space.bodies if body is not self._body for sh in body.shapes):
+            if (sh.space is not space or not isinstance(sh, pymunk.Poly) or sh.sensor
+                    or _rejects(sh.filter, flt)):
                 continue
+            body = sh.body
             local = self._local_planes.get(sh)
             if local is None:
                 local = self._local_planes[sh] = Planes.of([[tuple(v)
