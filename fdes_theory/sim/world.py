@@ -364,7 +364,7 @@ class Map:
 
 # --------------------------------------------------------------------------- world
 
-_CHUNK = 256                    # poses per block in World.clearances (bounds the memory)
+_CHUNK = 512                    # poses per block in World.clearances (bounds the memory)
 
 
 def _after_step(space):
