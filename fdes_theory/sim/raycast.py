@@ -82,7 +82,8 @@ class Planes:
         if not parts:
             return Planes(np.zeros((0, 1, _FIELDS)), np.zeros(0, dtype=np.int64))
         m = max(p.data.shape[1] for p in parts)
-        data = [np.concatenate([p.data, np.repeat(p.data[:, -1:], m - p.data.shape[1], 1)], 1)
+        data = [p.data if p.data.shape[1] == m else
+                np.concatenate([p.data, np.repeat(p.data[:, -1:], m - p.data.shape[1], 1)], 1)
                 for p in parts]
         return Planes(np.concatenate(data), np.concatenate([p.counts for p in parts]))
 
@@ -101,22 +102,22 @@ def transformed(local: Planes, rot_x: float, rot_y: float, tx: float, ty: float)
     """``local`` planes of a body's polygons moved as chipmunk moves them: vertices
     ``(rx·x + (−ry)·y) + tx``, ``(ry·x + rx·y) + ty``, normals rotated alike (the body's
     transform with rotation (rx, ry) and translation (tx, ty)); the v0·n and cross
-    products follow from those."""
-    d = local.data
-    nx0, ny0, vx0, vy0 = d[..., 0], d[..., 1], d[..., 5], d[..., 6]
-    nx, ny = rot_x * nx0 + (-rot_y) * ny0, rot_y * nx0 + rot_x * ny0
-    vx, vy = rot_x * vx0 + (-rot_y) * vy0 + tx, rot_y * vx0 + rot_x * vy0 + ty
-    prev = np.empty_like(vx), np.empty_like(vy)
-    for arr, v in zip(prev, (vx, vy), strict=True):
-        arr[:, 1:] = v[:, :-1]
-        arr[np.arange(len(v)), 0] = v[np.arange(len(v)), local.counts - 1]
-    px, py = prev
-    out = np.stack([nx, ny, vx * nx + vy * ny, nx * py - ny * px, nx * vy - ny * vx, vx, vy],
-                   axis=-1)
-    # the padding repeats the last real edge (recomputed above from a wrong neighbour)
-    for k, c in enumerate(local.counts.tolist()):
-        out[k, c:] = out[k, c - 1]
-    return Planes(out, local.counts)
+    products follow from those. In Python floats, edge by edge (a body has a few
+    polygons of a few edges: numpy's calls would cost more than the arithmetic), the
+    same + − × in the same order as on arrays."""
+    m = local.data.shape[1]
+    rows = []
+    for poly, count in zip(local.data.tolist(), local.counts.tolist(), strict=True):
+        edges = poly[:count]
+        vs = [(rot_x * e[5] + (-rot_y) * e[6] + tx, rot_y * e[5] + rot_x * e[6] + ty)
+              for e in edges]
+        for i, e in enumerate(edges):
+            nx, ny = rot_x * e[0] + (-rot_y) * e[1], rot_y * e[0] + rot_x * e[1]
+            (vx, vy), (px, py) = vs[i], vs[i - 1]       # v_prev of edge 0: the last vertex
+            rows.append((nx, ny, vx * nx + vy * ny, nx * py - ny * px, nx * vy - ny * vx,
+                         vx, vy))
+        rows.extend([rows[-1]] * (m - count))         # the padding repeats the last edge
+    return Planes(np.array(rows).reshape(local.data.shape), local.counts)
 
 
 def first_hits(planes: Planes, ax, ay, bx, by) -> np.ndarray:

@@ -123,3 +123,37 @@ def test_rays_that_graze_a_polygons_bounds():
         assert np.isfinite(ref).any() and np.isinf(ref).any()
         assert np.array_equal(ours[~tiny], ref[~tiny])
         assert np.array_equal(ours, first_hits_numpy(planes, a[0, 0], a[1, 0], b[0, 0], b[1, 0]))
+
+
+def _transformed_numpy(local, rot_x, rot_y, tx, ty):
+    """raycast.transformed on arrays (its form before it went edge by edge)."""
+    d = local.data
+    nx0, ny0, vx0, vy0 = d[..., 0], d[..., 1], d[..., 5], d[..., 6]
+    nx, ny = rot_x * nx0 + (-rot_y) * ny0, rot_y * nx0 + rot_x * ny0
+    vx, vy = rot_x * vx0 + (-rot_y) * vy0 + tx, rot_y * vx0 + rot_x * vy0 + ty
+    prev = np.empty_like(vx), np.empty_like(vy)
+    for arr, v in zip(prev, (vx, vy), strict=True):
+        arr[:, 1:] = v[:, :-1]
+        arr[np.arange(len(v)), 0] = v[np.arange(len(v)), local.counts - 1]
+    px, py = prev
+    out = np.stack([nx, ny, vx * nx + vy * ny, nx * py - ny * px, nx * vy - ny * vx, vx, vy],
+                   axis=-1)
+    for k, c in enumerate(local.counts.tolist()):
+        out[k, c:] = out[k, c - 1]
+    return out
+
+
+def test_transformed_planes_are_the_array_form():
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        polys = []
+        for _ in range(int(rng.integers(1, 4))):                 # unequal edge counts: padding
+            ang = np.sort(rng.uniform(0, 2 * np.pi, int(rng.integers(3, 7))))
+            r = rng.uniform(50, 500)
+            polys.append(np.column_stack([r * np.cos(ang) + rng.uniform(-300, 300),
+                                          r * np.sin(ang)]))
+        local, a = Planes.of(polys), float(rng.uniform(-np.pi, np.pi))
+        args = (math.cos(a), math.sin(a), float(rng.uniform(0, 9000)), float(rng.uniform(0, 9000)))
+        moved = raycast.transformed(local, *args)
+        assert np.array_equal(moved.counts, local.counts)
+        assert np.array_equal(moved.data, _transformed_numpy(local, *args))
