@@ -132,3 +132,29 @@ def test_reading_distances_in_floats():
         r[rng.random(spec.n_sonars) < 0.3] = spec.sonar_range_mm
         assert (nav._reading_distances(nav._mount_lists(spec), r)
                 == nav.reading_distances(spec, r).tolist())
+
+
+@pytest.mark.parametrize("name", ["fdes", "des", "arbitration"])
+def test_step_is_decide(name):
+    """nav.step (the packed cycle's raw results, its array as the memory) against decide()
+    and its Decision, cycle after cycle, and against the reference cycle."""
+    from fdes_theory.behavior import ModulatorState, decide
+
+    coord = nav.coordinator(name)
+    rng = np.random.default_rng(3)
+    memory = state = ref = nav.start(coord)
+    for _ in range(60):
+        angles = tuple(rng.uniform(-180, 180, 3).tolist())
+        z = nav._readings(angles, float(rng.uniform(0, 3000)), *sorted(rng.uniform(0, 3000, 2)))
+        beta, oc, memory, winner = nav.step(coord, memory, angles, z)
+        d = decide(coord, state, z, angles)
+        r = decide(coord, ref, z, angles, form="reference")
+        for x in (d, r):
+            assert beta.tolist() == x.beta.tolist() and winner == x.winner
+            assert oc == float(np.mean(x.observability) * np.mean(x.controllability))
+        as_state = nav.memory_state(coord, memory)
+        assert type(as_state) is ModulatorState
+        for a, b in ((as_state, d.state), (as_state, r.state)):
+            assert np.array_equal(a.behaviors, b.behaviors)
+            assert all(np.array_equal(u, v) for u, v in zip(a.sensors, b.sensors, strict=True))
+        state, ref = d.state, r.state
