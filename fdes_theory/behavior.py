@@ -726,14 +726,10 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
     True
     """
     if form == "auto":
-        lay = modulator.__dict__.get("_layout") if type(modulator) is Modulator else None
-        if lay is not None and type(state) is ModulatorState:
-            s = _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"),
-                      check=False)
-            if s is not None:
-                raw = packed.cycle(lay, s, readings, angles)
-                if raw is not None:
-                    return _packed_decision(lay, raw)
+        s = _packed_memory(modulator, state)
+        raw = None if s is None else packed.cycle(modulator._layout, s, readings, angles)
+        if raw is not None:
+            return _packed_decision(modulator._layout, raw)
     elif form != "reference":
         choice(form, "form", ("auto", "reference"))
     _check_inputs(modulator, state, readings)
@@ -742,6 +738,16 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
 
 
 _pack = packed.pack
+
+
+def _packed_memory(modulator, state):
+    """``state`` as the packed (N, A) array of ``modulator``'s fast form (no copy if it is
+    a packed cycle's memory), or None: an exact model, or not plainly a float state of
+    this modulator (the range [0, 1] is left to :func:`~fdes_theory.packed.cycle`)."""
+    lay = modulator.__dict__.get("_layout") if type(modulator) is Modulator else None
+    if lay is None or type(state) is not ModulatorState:
+        return None
+    return _pack(state.sensors, state.behaviors, lay, state.__dict__.get("_packed"), check=False)
 
 
 # --- The reference cycle ------------------------------------------------------------------
@@ -879,23 +885,35 @@ def _reference_cycle(modulator: Modulator, state, readings, angles) -> Decision:
 # --- The packed form's results as a Decision ------------------------------------------------
 
 
-def _packed_decision(lay: packed.Layout, raw: packed.Raw) -> Decision:
-    """The Decision of a packed cycle; its memory is views of the packed (N, A) array, so
-    the next cycle reads it without copying."""
-    n, m, per, counts = lay.n, lay.m, lay.per, lay.counts
+def _packed_state(lay: packed.Layout, new) -> ModulatorState:
+    """The memory of a packed cycle as a ModulatorState of views of the packed (N, A)
+    array ``new``, so that the next cycle reads it without copying."""
+    n, m, per = lay.n, lay.m, lay.per
     j = m * per
-    new = raw.memory
     views = new[:, :j].reshape(n, per, m).transpose(2, 1, 0)        # (M, per, N)
     sensors = (tuple(views) if lay.equal_counts
-               else tuple(v[:k] for v, k in zip(views, counts, strict=True)))
+               else tuple(v[:k] for v, k in zip(views, lay.counts, strict=True)))
     memory = _new(ModulatorState, (sensors, new[:, j:].T))
     memory.__dict__["_packed"] = (new, lay.key)
+    return memory
+
+
+def _behavior_forms(lay: packed.Layout, raw: packed.Raw):
+    """(O_i, C_i) of the behaviours from a packed cycle, as Decision.observability and
+    Decision.controllability (None where some behaviour has no L, or no W)."""
+    j, o, c = lay.m * lay.per, raw.observability, raw.controllability
+    return (None if o is None or not lay.behaviors_have_L else o[j:],
+            None if c is None or not lay.behaviors_have_W else c[j:])
+
+
+def _packed_decision(lay: packed.Layout, raw: packed.Raw) -> Decision:
+    """The Decision of a packed cycle; its memory is :func:`_packed_state`."""
+    counts = lay.counts
+    memory = _packed_state(lay, raw.memory)
     o, c = raw.observability, raw.controllability
     return _new(Decision, (
-        memory, sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,
-        raw.executed.T, raw.beta,
-        None if o is None or not lay.behaviors_have_L else o[j:],
-        None if c is None or not lay.behaviors_have_W else c[j:],
+        memory, memory.sensors, raw.gamma.T, raw.predicted.T, raw.winner, raw.cooperative,
+        raw.executed.T, raw.beta, *_behavior_forms(lay, raw),
         _nones(counts) if o is None else _per_behavior(list(o), lay.has_L, lay),
         _nones(counts) if c is None else _per_behavior(list(c), lay.has_W, lay)))
 

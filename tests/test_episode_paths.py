@@ -69,11 +69,7 @@ def test_heading_and_oc_in_floats():
             im = np.cumsum(beta * libm(math.sin, t))[-1]
             assert nav.heading(beta, nav.Schemas(*angles)) == math.degrees(math.atan2(im, re))
         o, c = rng.uniform(0, 1, (2, 3))
-
-        class D:  # the two fields _oc reads
-            observability, controllability = o, c
-
-        assert nav._oc(D) == float(np.mean(o) * np.mean(c))
+        assert nav._oc(o, c) == float(np.mean(o) * np.mean(c))
         e = float(rng.uniform(-720, 720))
         omega = 0.7 * nav.CH5.kappa * float(nav.wrap(np.float64(e)))   # wrap() in numpy
         assert nav.velocity_command(e, 0.7)[1] == omega
@@ -124,3 +120,41 @@ def test_direct_physics_step_is_space_step(where):
         assert a.pose == b.pose and a.odometry() == b.odometry()
         assert a.collisions == b.collisions
     assert where == "moving" or a.collisions > 0
+
+
+def test_reading_distances_in_floats():
+    from fdes_theory.sim.robot import RobotSpec
+
+    rng = np.random.default_rng(5)
+    spec = RobotSpec()
+    for _ in range(500):
+        r = rng.uniform(0, spec.sonar_range_mm, spec.n_sonars)
+        r[rng.random(spec.n_sonars) < 0.3] = spec.sonar_range_mm
+        assert (nav._reading_distances(nav._mount_lists(spec), r)
+                == nav.reading_distances(spec, r).tolist())
+
+
+@pytest.mark.parametrize("name", ["fdes", "des", "arbitration"])
+def test_step_is_decide(name):
+    """nav.step (the packed cycle's raw results, its array as the memory) against decide()
+    and its Decision, cycle after cycle, and against the reference cycle."""
+    from fdes_theory.behavior import ModulatorState, decide
+
+    coord = nav.coordinator(name)
+    rng = np.random.default_rng(3)
+    memory = state = ref = nav.start(coord)
+    for _ in range(60):
+        angles = tuple(rng.uniform(-180, 180, 3).tolist())
+        z = nav._readings(angles, float(rng.uniform(0, 3000)), *sorted(rng.uniform(0, 3000, 2)))
+        beta, oc, memory, winner = nav.step(coord, memory, angles, z)
+        d = decide(coord, state, z, angles)
+        r = decide(coord, ref, z, angles, form="reference")
+        for x in (d, r):
+            assert beta.tolist() == x.beta.tolist() and winner == x.winner
+            assert oc == float(np.mean(x.observability) * np.mean(x.controllability))
+        as_state = nav.memory_state(coord, memory)
+        assert type(as_state) is ModulatorState
+        for a, b in ((as_state, d.state), (as_state, r.state)):
+            assert np.array_equal(a.behaviors, b.behaviors)
+            assert all(np.array_equal(u, v) for u, v in zip(a.sensors, b.sensors, strict=True))
+        state, ref = d.state, r.state

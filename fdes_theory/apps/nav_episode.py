@@ -82,22 +82,24 @@ class Ch5Controller:
     def _situation(self, est, nearest, second, points, sensed):
         """The schemas' headings (∠V1, ∠V2, ∠V3) and the readings z_ij of one cycle.
 
-        ``sensed`` is ``(ranges, distances)``: the raw sonar ranges and the distances
-        from the robot's position to where each reading ends (:func:`nav.reading_distances`);
-        z₁₁ is the least of one or the other (``params.obstacle_origin``)."""
-        if self.params.detect_mm != _INF:
-            points = nav.detected(points, est, self.params)
+        ``sensed`` is ``(ranges, distances)``: the raw sonar ranges (an array) and the
+        distances from the robot's position to where each reading ends
+        (:func:`nav.reading_distances`, a list); z₁₁ is the least of one or the other
+        (``params.obstacle_origin``)."""
+        params = self.params
+        if params.detect_mm != _INF:
+            points = nav.detected(points, est, params)
         angles, d1, d2 = nav._situation(est, nearest, second, points)
         ranges, dist = sensed
-        z11 = float((dist if self.params.obstacle_origin == "robot" else ranges).min())
+        z11 = min(dist) if params.obstacle_origin == "robot" else float(ranges.min())
         return angles, nav._readings(angles, z11, d1, d2)
 
     def decide(self, memory, est, nearest, second, points, sensed):
         angles, z = self._situation(est, nearest, second, points, sensed)
-        beta, oc, memory, d = nav.step(self.coord, memory, angles, z)
-        winner = -1 if d is None else d.winner
+        beta, oc, memory, winner = nav.step(self.coord, memory, angles, z)
         oc = oc if self.modulate else 1.0
-        heading = nav._heading(beta, angles) if beta.any() else None
+        b = beta.tolist()
+        heading = nav._heading(b, angles) if any(b) else None
         return heading, oc, memory, beta, winner
 
     def explain(self, memory, est, nearest, second, points, sensed):
@@ -108,7 +110,8 @@ class Ch5Controller:
         from ..explain import explain_decision
 
         angles, z = self._situation(est, nearest, second, points, sensed)
-        return explain_decision(self.coord, memory, z, np.array(angles))
+        return explain_decision(self.coord, nav.memory_state(self.coord, memory), z,
+                                np.array(angles))
 
 
 @dataclass(frozen=True)
@@ -197,6 +200,11 @@ def _subgoal_settings(ctl):
     return CH3_SUBGOAL_PICK, SUBGOAL_RADIUS_MM, 0.0
 
 
+#: The fields of an Episode that run_episode logs once per cycle, in its order.
+_ROW = ("time_s", "pose", "estimate", "beta", "oc", "omega", "v", "t_p", "d_obs", "radius",
+        "winner")
+
+
 def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = None,
                 robot=None, velocity=None, route=None, pose=None) -> Episode:
     """Run one episode and return its log with ``metrics`` filled in.
@@ -253,6 +261,9 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     ep = Episode(scenario.name, ctl.name, int(seed), route)
     moving = []         # where the moving obstacles were at each cycle, for the clearances
     travelled, last = 0.0, None
+    tracing, has_moving = getattr(ctl, "trace", False), bool(world.map.moving)
+    rows = []           # one tuple per cycle, of the fields _ROW names
+    mounts = nav._mount_lists(world.robot)
     while world.time_s < limit:
         est = world.odometry() if pose is None else pose(world, goals)
         if slope:       # §5.8: the radius of uncertainty grows with the distance travelled
@@ -265,30 +276,24 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         if goals.done:
             ep.reached = True
             break
-        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry
-        ranges, points = world._sonar(_checked_pose(est))
-        dist = nav.reading_distances(world.robot, ranges)
+        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry (the
+        # odometry is the world's own tuple of floats; a pose hook's answer is checked)
+        ranges, points = world._sonar(est if pose is None else _checked_pose(est))
+        dist = nav._reading_distances(mounts, ranges)    # reading_distances(), as a list
         sensed = (ranges, dist)
-        if getattr(ctl, "trace", False):  # "why did this behaviour win at cycle k?"
+        if tracing:     # "why did this behaviour win at cycle k?"
             ep.trace.append(ctl.explain(memory, est, nearest, second, points, sensed))
         heading, oc, memory, beta, winner = ctl.decide(memory, est, nearest, second, points,
                                                        sensed)
         err = 0.0 if heading is None else heading - est[2]
         v, omega, t_p = nav.velocity_command(err, oc, velocity)
-        ep.time_s.append(world.time_s)
-        ep.pose.append(world.pose)
-        ep.estimate.append(est)
-        ep.beta.append(np.asarray(beta, float))
-        ep.oc.append(oc)
-        ep.omega.append(omega)
-        ep.v.append(v)
-        ep.t_p.append(t_p)
-        ep.d_obs.append(float(dist.min()))
-        ep.radius.append(goals.radius_mm)
-        if world.map.moving:
+        rows.append((world.time_s, world.pose, est, np.asarray(beta, float), oc, omega, v, t_p,
+                     min(dist), goals.radius_mm, winner))
+        if has_moving:
             moving.append(world.moving_positions)
-        ep.winner.append(winner)
         world.step(v, omega, t_p)
+    for name, values in zip(_ROW, zip(*rows), strict=False):   # none when no cycle ran
+        setattr(ep, name, list(values))
     # the body's clearance of every cycle at once: world.clearance() at each logged pose
     if ep.pose:
         ep.clearance = world.clearances(ep.pose, moving if moving else None).tolist()

@@ -33,7 +33,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..behavior import Behavior, Modulator, SensorFDES, arbitration, decide, des, initial_state
+from .. import packed
+from ..behavior import (
+    Behavior,
+    Modulator,
+    SensorFDES,
+    _behavior_forms,
+    _packed_memory,
+    _packed_state,
+    arbitration,
+    decide,
+    des,
+    initial_state,
+)
 from ..errors import FDESValueError
 from ..membership import partition
 from ..sim.geometry import hypot
@@ -265,7 +277,9 @@ def _situation(pose, nearest, second, points):
     qx, qy = float(nearest[0]) - x, float(nearest[1]) - y
     fx = fy = 0.0
     k = 0
-    for px, py in np.asarray(points, dtype=float).reshape(-1, 2).tolist():
+    pts = (points if type(points) is np.ndarray and points.dtype == np.float64
+           and points.ndim == 2 else np.asarray(points, dtype=float).reshape(-1, 2))
+    for px, py in pts.tolist():
         dx, dy = x - px, y - py
         r = sqrt(dx * dx + dy * dy)
         k += 1
@@ -303,6 +317,23 @@ def reading_distances(robot, ranges) -> np.ndarray:
     mx, my, ux, uy = _mount_geometry(robot)
     r = np.asarray(ranges, dtype=float)
     return hypot(mx + r * ux, my + r * uy)
+
+
+def _reading_distances(mounts, ranges) -> list:
+    """:func:`reading_distances` of a float array, as a list of Python floats: the same
+    + × and √ one number at a time (for sixteen sonars numpy's calls cost more);
+    ``mounts`` is the robot's :func:`_mount_lists`."""
+    sqrt, out = math.sqrt, []
+    for mx, my, ux, uy, r in zip(*mounts, ranges.tolist()):
+        x, y = mx + r * ux, my + r * uy
+        out.append(sqrt(x * x + y * y))
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _mount_lists(robot):
+    """:func:`_mount_geometry` as lists of Python floats."""
+    return tuple(a.tolist() for a in _mount_geometry(robot))
 
 
 @functools.lru_cache(maxsize=8)
@@ -379,18 +410,34 @@ def start(coord):
 
 def step(coord, memory, angles, readings):
     """One decision on the schemas' headings ``angles`` (∠V1, ∠V2, ∠V3) and the readings
-    z_ij: (β, O_a·C_a, new memory, Decision or None)."""
+    z_ij: (β, O_a·C_a, new memory, index of B̂); (1, 1, 1), 1, None, −1 unmodulated.
+
+    :func:`~fdes_theory.behavior.decide`'s numbers. Where its packed form runs, without
+    making the Decision (an episode reads four of its fields), and the new memory is the
+    packed cycle's own array (:func:`memory_state` turns it into a ModulatorState); else
+    it is the Decision's ModulatorState. ``memory`` is either."""
     if coord is None:
-        return np.ones(3), 1.0, None, None
-    d = decide(coord, memory, readings, angles)
-    return d.beta, _oc(d), d.state, d
+        return np.ones(3), 1.0, None, -1
+    lay = coord._layout
+    s = memory if type(memory) is np.ndarray else _packed_memory(coord, memory)
+    raw = None if s is None else packed.cycle(lay, s, readings, angles)
+    if raw is None:
+        d = decide(coord, memory_state(coord, memory), readings, angles)
+        return d.beta, _oc(d.observability, d.controllability), d.state, d.winner
+    return raw.beta, _oc(*_behavior_forms(lay, raw)), raw.memory, raw.winner
 
 
-def _oc(d) -> float:
-    """O_a·C_a of a Decision: the mean O_i times the mean C_i, as np.mean computes them
-    (for three values, ((0 + a0) + a1) + a2 over 3; numpy's sum of so few numbers runs
-    in order from 0), in plain floats."""
-    o, c = d.observability, d.controllability
+def memory_state(coord, memory):
+    """:func:`step`'s memory as a :class:`~fdes_theory.behavior.ModulatorState`."""
+    if type(memory) is np.ndarray:
+        return _packed_state(coord._layout, memory)
+    return memory
+
+
+def _oc(o, c) -> float:
+    """O_a·C_a from a Decision's O_i and C_i: the mean O_i times the mean C_i, as np.mean
+    computes them (for three values, ((0 + a0) + a1) + a2 over 3; numpy's sum of so few
+    numbers runs in order from 0), in plain floats."""
     if type(o) is np.ndarray and type(c) is np.ndarray and o.shape == c.shape == (3,):
         o0, o1, o2 = o.tolist()
         c0, c1, c2 = c.tolist()
@@ -406,16 +453,16 @@ def heading(beta, s: Schemas) -> float:
     >>> heading([1.0, 1.0, 0.0], Schemas(0.0, 90.0, 180.0))
     45.0
     """
-    return _heading(np.asarray(beta, dtype=float), s.angles.tolist())
+    return _heading(np.asarray(beta, dtype=float).tolist(), s.angles.tolist())
 
 
 def _heading(beta, angles) -> float:
-    """:func:`heading` for β (an array) and the headings (floats), in plain floats:
+    """:func:`heading` for β and the headings (lists of floats), in plain floats:
     ∠Σ β_i (cos θ_i, sin θ_i), the C library's cos, sin and atan2 (through
     :mod:`math`), the sum in order from 0."""
     re = im = 0.0
     cos, sin, radians = math.cos, math.sin, math.radians
-    for b, a in zip(beta.tolist(), angles, strict=True):
+    for b, a in zip(beta, angles, strict=True):
         t = radians(a)
         re, im = re + b * cos(t), im + b * sin(t)
     return math.degrees(math.atan2(im, re))
