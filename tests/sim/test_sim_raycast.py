@@ -1,6 +1,7 @@
 """The vectorised ray cast against chipmunk's own segment queries, on random scenes."""
 
 import math
+import os
 
 import numpy as np
 import pymunk
@@ -70,6 +71,8 @@ def test_a_rotated_body_within_a_tolerance_and_the_robots_group_is_ignored():
 
 def test_numpy_and_compiled_forms_give_the_same_bits():
     pytest.importorskip("numba")
+    if os.environ.get("FDES_NUMBA") == "0":
+        pytest.skip("FDES_NUMBA=0: the compiled form is switched off")
     rng = np.random.default_rng(3)
     w = World(random_map(rng), (8500, 300, 0), seed=0)
     planes = w._scene_planes()
