@@ -608,3 +608,61 @@ def test_assumption4_fails_where_an_event_does_not_end_in_its_state():
     assert satisfies_assumption4(reach_structure(4, n_events=2))
     assert not satisfies_assumption4(from_edges(3, [(k, 0, 0) for k in range(3)]
                                                 + [(k, 1, 1) for k in range(2)], n_events=2))
+
+
+# --- structure.py: laws the mutation run of structure.py showed missing ---------------------
+
+@given(fst.structures(), st.data())
+def test_patterns_as_booleans_or_as_0_1_numbers_are_one_structure(g, data):
+    # Every argument that takes patterns takes a boolean array or an array of 0/1 numbers,
+    # and both mean the same structure: non-zero is a transition, zero is none.
+    p = patterns(g)
+    for numbers in (p.astype(float), p.astype(int)):
+        assert (patterns(from_patterns(numbers)) == p).all()
+        poss = data.draw(fst.fuzzy_vectors(p.shape[0]))
+        assert (event_matrices(numbers, poss) == event_matrices(g, poss)).all()
+
+
+@given(st.integers(1, 4).flatmap(lambda n: st.tuples(st.just(n), st.lists(
+    st.tuples(st.integers(0, n - 1), st.integers(0, n - 1), st.integers(0, 3)), max_size=8))))
+def test_a_structure_has_one_edge_per_distinct_triple_keyed_by_its_event(x):
+    # from_edges: one edge n → m per event that allows it, whatever the repetitions in the
+    # input; the edge's key is its event (so g.has_edge(n, m, key=e) asks whether e allows it).
+    from fdes_theory.structure import from_edges
+
+    n, triples = x
+    g = from_edges(n, triples + triples[::-1], n_events=4)
+    assert g.number_of_edges() == len(set(triples))
+    assert sorted((a, b, k) for a, b, k in g.edges(keys=True)) == sorted(set(triples))
+    assert all(k == e for _, _, k, e in g.edges(keys=True, data="event"))
+
+
+@given(fst.structures(max_states=4, max_events=3).flatmap(lambda g: st.tuples(
+    st.just(g), fst.fuzzy_vectors(g.graph["n_events"], exact=True))))
+def test_exact_possibilities_give_exact_event_matrices(x):
+    # eq. 4.11/4.12 in rational arithmetic: every entry, the zeros too, is a sympy number,
+    # for any number of events E (E = 1 included).
+    g, poss = x
+    m = event_matrices(g, poss)
+    assert m.dtype == object and all(isinstance(v, sympy.Rational) for v in m.flat)
+    assert (m.astype(float) == event_matrices(g, poss.astype(float))).all()
+
+
+@pytest.mark.parametrize("edges", [[], [(0, 0, 0)]])
+def test_a_one_state_structure_takes_no_cycles_either_way(edges):
+    # §5.9: with one state the behaviour is always at it, whatever the edges say.
+    from fdes_theory.structure import from_edges, response_delays
+
+    assert response_delays(from_edges(1, edges, n_events=1)) == (0, 0)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_assumption4_for_an_event_beyond_the_states(n):
+    # Assumption 4 with E > N: there is no state e for an event e ≥ N to end in, so such an
+    # event satisfies it only by allowing no transition at all.
+    from fdes_theory.structure import from_edges
+
+    rule = [(a, b, e) for e, row in enumerate(patterns(reach_structure(n)))
+            for a, b in zip(*np.nonzero(row))]
+    assert satisfies_assumption4(from_edges(n, rule, n_events=n + 1))
+    assert not satisfies_assumption4(from_edges(n, rule + [(0, 0, n)], n_events=n + 1))

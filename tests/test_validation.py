@@ -54,6 +54,7 @@ from fdes_theory.structure import (
     inconsistency_matrix,
     patterns,
     reach_structure,
+    response_delays,
     undesired_transitions,
 )
 from fdes_theory.textbook import EXAMPLE1, example_modulator
@@ -449,6 +450,32 @@ CASES = [
     case("patterns-string-nodes", VE, r"^g: ", patterns, graph(nodes=("a", "b"), event=0)),
     case("patterns-edge-without-event", VE, r"^g: ", patterns, graph()),
     case("patterns-n_events-string", VE, r"^g: ", patterns, graph(n_events="1", event=0)),
+    # the whole message, where a part of it (a bound, a name, a type) is computed
+    case("patterns-not-a-structure-says-how-to-make-one", TE,
+         r"^g: expected a structure \(a MultiDiGraph from from_edges, reach_structure or "
+         r"from_patterns\)$", patterns, nx.MultiDiGraph()),
+    case("deactivating_events-graph-named-structure", TE, r"^structure: expected a structure",
+         deactivating_events, nx.MultiDiGraph(), [[0.5, 0.5]]),
+    case("patterns-node-beyond-N", VE, r"^g: expected the states 0…1 as nodes, got \[0, 2\]$",
+         patterns, graph(nodes=(0, 2), event=0)),
+    case("patterns-event-equal-to-E", VE,
+         r"^g: expected an event in 0…1 on every edge, got event=2 on the edge 0 → 1$", patterns,
+         graph(n_events=2, event=2)),
+    case("from_edges-from-state-equal-to-N", VE, r"^edges\[0\]: states must lie in 0…1",
+         from_edges, 2, [(2, 0, 0)]),
+    case("from_edges-edges-int-names-its-type", TE, r"got int$", from_edges, 2, 5),
+    case("from_edges-no-edges-says-got-0", VE, r"^n_events: expected at least 1, got 0$",
+         from_edges, 2, []),
+    case("reach_structure-0-with-n_events", VE, r"^n_states: expected a whole number ≥ 1",
+         reach_structure, 0, n_events=1),
+    case("event_matrices-counts-events-not-states", VE,
+         r"^possibilities: expected one per event \(2\), got 3$", event_matrices,
+         reach_structure(3, n_events=2), [0.9, 0.3, 0.1]),
+    case("response_delays-fewer-events-than-states", VE,
+         r"^g: expected one event per state \(E = N = 3\), got E = 2$", response_delays,
+         reach_structure(3, n_events=2)),
+    case("response_delays-unreachable", VE, r"^g: event 1 never leads from state 0 to 1$",
+         response_delays, from_edges(2, [(0, 0, 1), (1, 0, 0)])),
 
     # --- membership.PiecewiseLinear / triangle / trapezoid / partition / crisp ------------------
     case("PiecewiseLinear-count-mismatch", VE, r"^xs, ys: expected the same number",
