@@ -78,7 +78,7 @@ check: $(STAMP)
 # them in tests/mutation/score.json, which the book shows. FILES=fdes_theory/algebra.py runs
 # one module (score.json is then left alone).
 mutants: $(STAMP)
-	$(BIN)/python tests/mutation/score.py $(FILES)
+	$(BIN)/python tests/mutation/score.py $(if $(JOBS),--jobs $(JOBS)) $(FILES)
 
 bench: $(STAMP)
 	$(BIN)/python -m fdes_theory bench

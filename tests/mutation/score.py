@@ -4,7 +4,9 @@ Runs mutmut on the modules that ``[tool.mutmut] only_mutate`` of pyproject.toml
 lists (whole, or only the functions ``[tool.fdes_theory.mutation] functions``
 names for a file), with the tests of ``pytest_add_cli_args_test_selection``
 under the hypothesis profile ``mutation`` (derandomised: the same examples for
-every mutant and every run). Then it reads mutmut's results, sets aside the
+every mutant and every run). mutmut runs a mutant only against the tests that
+called its function on the original code; ``[tool.fdes_theory.mutation] tests``
+narrows that, module by module, to some test files (tests/conftest.py). Then it reads mutmut's results, sets aside the
 mutants that ``equivalent.toml`` beside this file lists with the reason each is
 equivalent, prints the score and every other survivor with its diff, and keeps
 the result in ``score.json`` beside this file (the book's formal-checks page
