@@ -6,6 +6,7 @@ The toolkit's own crisp evaluation (networkx, plain Python) and libFAUDES (the o
 a length, and on controllability, for hypothesis-generated models.
 """
 
+import networkx as nx
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -37,16 +38,93 @@ def test_example1_skeleton_is_the_reach_structure():
     assert weighted.observable == (False, False, False)
 
 
+_PLANT = crisp.arbiter_plant(reach_structure(3), 0)
+_ND = crisp.Skeleton(2, 3, frozenset({(0, 0, 0), (0, 0, 1)}), frozenset({0}), frozenset({0, 1}),
+                     (True,) * 3)  # event 0 leads from state 0 to 0 and to 1
+
+
+def _renamed(state):
+    """A one-state libFAUDES generator whose state is called ``state``."""
+    import faudes
+
+    g = faudes.Generator()
+    g.InsState(state)
+    g.InsEvent("a1")
+    g.SetInitState(state)
+    return g
+
+
 @pytest.mark.parametrize("call, pattern", [
     (lambda: crisp.skeleton([[[1]]], [1], marked=[3]), r"marked: expected states in 0…0"),
     (lambda: crisp.skeleton([[[1]]], [1], marked="0"), r"marked: expected an iterable"),
+    (lambda: crisp.skeleton([[[1]]], [1], marked=5), r"^marked: expected an iterable of states, "
+     r"got int$"),
+    (lambda: crisp.skeleton([[[1]]], [1], marked=[1]), r"^marked: expected states in 0…0, got 1$"),
     (lambda: crisp.language(crisp.skeleton([[[1]]], [1]), -1), r"max_length"),
     (lambda: crisp.reachable("sk"), r"sk: expected a Skeleton"),
-    (lambda: crisp.arbiter_plant(reach_structure(3), 3), r"initial: expected a state"),
+    (lambda: crisp.arbiter_plant(reach_structure(3), 3), r"^initial: expected a state in 0…2, "
+     r"got 3$"),
+    (lambda: crisp.arbiter_plant(nx.MultiDiGraph(), 0), r"^structure: expected a structure"),
+    (lambda: crisp.faudes_bounded_language(crisp.skeleton([[[1]]], [1]), -1),
+     r"^max_length: expected a whole number ≥ 0, got -1$"),
+    (lambda: crisp.is_controllable(_ND, _PLANT, []), r"^plant: expected a deterministic skeleton$"),
+    (lambda: crisp.is_controllable(_PLANT, _ND, []), r"^spec: expected a deterministic skeleton$"),
+    (lambda: crisp.is_controllable(_PLANT, crisp.arbiter_plant(reach_structure(2), 0), []),
+     r"^spec: expected 3 events like the plant, got 2$"),
+    (lambda: crisp.is_controllable(_PLANT, _PLANT, 1), r"^controllable: expected an iterable "
+     r"of events, got int$"),
+    (lambda: crisp.is_controllable(_PLANT, _PLANT, "0"), r"^controllable: expected an iterable"),
+    (lambda: crisp.is_controllable(_PLANT, _PLANT, [3]), r"^controllable: expected events in "
+     r"0…2, got 3$"),
+    (lambda: crisp.is_controllable(_PLANT, _PLANT, [0.5]), r"^controllable: expected events"),
 ])
 def test_bad_input(call, pattern):
     with pytest.raises(FDESError, match=pattern):
         call()
+
+
+@needs_faudes
+@pytest.mark.parametrize("state", ["x1", "sx", "s"])
+def test_from_faudes_names_a_state_it_cannot_read(state):
+    with pytest.raises(FDESError, match=rf"^gen: expected names s1, s2, …, got '{state}'$"):
+        crisp.from_faudes(_renamed(state), 1, 1)
+
+
+def test_faudes_available_says_whether_faudes_imports():
+    import importlib.util
+
+    assert crisp.faudes_available() == (importlib.util.find_spec("faudes") is not None)
+
+
+@given(fst.structures(max_states=4, max_events=4), st.data())
+def test_an_arbiter_plant_is_its_structure_from_one_state_observed_in_full(g, data):
+    # arbiter_plant: F_i's structure (E events, N states, whatever E and N) as a plant that
+    # starts in `initial`, marks every state and observes every event (no degrees d_e).
+    from fdes_theory.structure import patterns
+
+    p = patterns(g)
+    k = data.draw(st.integers(0, p.shape[1] - 1))
+    sk = crisp.arbiter_plant(g, k)
+    assert (sk.n_states, sk.n_events) == (p.shape[1], p.shape[0])
+    assert (patterns(sk.graph) == p).all()
+    assert sk.initial == {k} and sk.marked == set(range(p.shape[1]))
+    assert sk.observable == (True,) * p.shape[0]
+
+
+@needs_faudes
+@given(fst.reach_structures(max_states=3), st.data())
+@settings(max_examples=20)
+def test_a_skeleton_comes_back_from_libfaudes_unchanged(g, data):
+    # to_faudes then from_faudes: the same skeleton (every event observable, as a structure
+    # gives it); and SupCon of a plant against itself keeps the plant, on states 0…N'−1.
+    n = g.number_of_nodes()
+    plant = crisp.arbiter_plant(g, data.draw(st.integers(0, n - 1)))
+    assert crisp.from_faudes(crisp.to_faudes(plant), plant.n_states, plant.n_events) == plant
+    sup = crisp.faudes_supcon(plant, plant, range(plant.n_events))
+    states = {a for a, _, _ in sup.transitions} | {b for _, _, b in sup.transitions}
+    assert states | sup.initial | sup.marked <= set(range(sup.n_states))
+    assert sup.observable == (True,) * plant.n_events
+    assert crisp.language(sup, 3) == crisp.language(plant, 3)
 
 
 def _support(s):
@@ -185,5 +263,6 @@ def test_without_faudes_message(monkeypatch):
 
     monkeypatch.setattr(builtins, "__import__", no_faudes)
     assert not crisp.faudes_available()
-    with pytest.raises(FDESError, match="faudes: the optional package is not installed"):
+    with pytest.raises(FDESError, match=r"^faudes: the optional package is not installed "
+                                        r"\(pip install faudes\)$"):
         crisp.to_faudes(crisp.skeleton(event_matrices(reach_structure(2), [1, 0]), [1, 0]))

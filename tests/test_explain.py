@@ -39,6 +39,14 @@ def test_example1_terms():
     assert terms[0].state_value == R(7, 10) and terms[0].possibility == R(9, 10)
 
 
+def test_a_term_as_a_dict_holds_a_float_unless_asked_for_the_exact_value():
+    # step --explain's entry: a float by default (JSON numbers), the exact value as a string
+    # when asked (Rationals do not fit JSON numbers).
+    term = explain_next_state(*(lambda ex: (ex.state, ex.events))(example1(exact=True)))[0]
+    assert term.as_dict() == {"from_state": 1, "event": 0, "value": 0.63}
+    assert term.as_dict(exact=True) == {"from_state": 1, "event": 0, "value": "63/100"}
+
+
 def test_example2_observable_and_unobservable_parts():
     # §4.3.1, Example 2 (eq. 4.8, d_e = 0.8): ṡ¹[1] = 0.504 = 0.7 · 0.72, the observable
     # part d·α¹; ṡ²[1] = 0.08 = 0.4 · 0.2 through the identity of ά² weighted by d^c = 0.2.

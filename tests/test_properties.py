@@ -666,3 +666,15 @@ def test_assumption4_for_an_event_beyond_the_states(n):
             for a, b in zip(*np.nonzero(row))]
     assert satisfies_assumption4(from_edges(n, rule, n_events=n + 1))
     assert not satisfies_assumption4(from_edges(n, rule + [(0, 0, n)], n_events=n + 1))
+
+
+def test_overlaps_and_l_are_exact_for_exact_functions_and_floats_for_floats():
+    # The number type follows the membership functions: Rationals in, Rationals out (eq.
+    # 4.18-4.19 exactly); floats in, floats out.
+    exact = partition(sympy.Integer(0), sympy.Integer(1), 3, overlap=R(1, 3))
+    lam = overlap(exact[0], exact[1])
+    assert lam == R(1, 3) and isinstance(lam, sympy.Rational)
+    assert inconsistency_from_memberships(exact).dtype == object
+    floats = partition(0.0, 1.0, 3, overlap=0.3)
+    assert type(overlap(floats[0], floats[1])) is float
+    assert inconsistency_from_memberships(floats).dtype == np.float64

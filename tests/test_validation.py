@@ -576,6 +576,14 @@ CASES = [
          inconsistency_from_memberships, [1, 2]),
     case("inconsistency_from_memberships-empty", VE, r"^mfs: expected",
          inconsistency_from_memberships, []),
+    case("inconsistency_from_memberships-numbers-whole-message", TE,
+         r"^mfs: expected PiecewiseLinear membership functions, got int 1 at index 0$",
+         inconsistency_from_memberships, [1, 2]),
+    case("overlap-g-not-a-function", TE,
+         r"^g: expected a PiecewiseLinear membership function, got int$", overlap, F, 5),
+    case("memberships-numbers-whole-message", TE,
+         r"^mfs: expected callables mapping a reading to \[0, 1\], got int 1 at index 1$",
+         memberships, [F, 1], 0.5),
 
     # --- behavior.SensorFDES -----------------------------------------------------------------
     case("SensorFDES-mfs-too-few", VE, r"^mfs: expected one membership function per event \(3\)",

@@ -6,11 +6,11 @@ names for a file), with the tests of ``pytest_add_cli_args_test_selection``
 under the hypothesis profile ``mutation`` (derandomised: the same examples for
 every mutant and every run). mutmut runs a mutant only against the tests that
 called its function on the original code; ``[tool.fdes_theory.mutation] tests``
-narrows that, module by module, to some test files (tests/conftest.py). Then it reads mutmut's results, sets aside the
-mutants that ``equivalent.toml`` beside this file lists with the reason each is
-equivalent, prints the score and every other survivor with its diff, and keeps
-the result in ``score.json`` beside this file (the book's formal-checks page
-reads it; it never runs mutmut itself).
+narrows that, module by module, to some test files (tests/conftest.py). Then it
+reads mutmut's results, sets aside the mutants that ``equivalent.toml`` beside
+this file lists with the reason each is equivalent, prints the score and every
+other survivor with its diff, and keeps the result in ``score.json`` beside this
+file (the book's formal-checks page reads it; it never runs mutmut itself).
 
 The score is detected / (mutants − equivalent), where a mutant is detected when
 a test fails on it (killed) or it runs past mutmut's time limit (timeout, e.g.
@@ -24,7 +24,11 @@ Usage::
 ``FILE`` restricts the run to some of the configured files (for work on one
 module; score.json is then left alone unless ``--record``, and marked
 incomplete); ``--report`` re-reads the last run's results without running
-mutmut.
+mutmut. ``--rerun-survivors`` runs only the last run's survivors again, against
+the tests as they are now, and keeps every other mutant's result (mutmut itself
+would re-test every function an edited test file covers): valid when tests were
+only added since that run, since a test added cannot un-kill a mutant. The
+record says so (``rerun``).
 """
 
 from __future__ import annotations
@@ -180,6 +184,28 @@ def collect(targets: dict, pats: list[str], *, changes_of=None) -> list[dict]:
     return out
 
 
+def _exit_codes(targets: dict) -> dict:
+    """``{file: mutmut's exit_code_by_key}`` as the last run left them."""
+    out = {}
+    for path in targets:
+        meta = _mutants_dir() / (path + ".meta")
+        if meta.exists():
+            out[path] = json.loads(meta.read_text("utf-8"))["exit_code_by_key"]
+    return out
+
+
+def _restore_exit_codes(targets: dict, kept: dict, rerun: set) -> None:
+    """Put back the results of the mutants that were not run again (mutmut resets those of
+    functions whose tests changed)."""
+    for path, codes in kept.items():
+        meta = _mutants_dir() / (path + ".meta")
+        data = json.loads(meta.read_text("utf-8"))
+        for name, code in codes.items():
+            if name not in rerun:
+                data["exit_code_by_key"][name] = code
+        meta.write_text(json.dumps(data, indent=4), "utf-8")
+
+
 def _matches(m: dict, e: dict) -> bool:
     return (e["function"] == m["function"] and e["was"].strip() == m.get("was")
             and e["now"].strip() == m.get("now"))
@@ -265,6 +291,8 @@ def main(argv=None) -> int:
     ap.add_argument("--report", action="store_true", help="re-read the last run, run nothing")
     ap.add_argument("--check-equivalents", action="store_true",
                     help="run the listed equivalent mutants too (they must survive)")
+    ap.add_argument("--rerun-survivors", action="store_true",
+                    help="run the last run's survivors again, keep the other results")
     ap.add_argument("--record", action="store_true",
                     help="keep a run of some FILEs in score.json too (marked incomplete)")
     args = ap.parse_args(argv)
@@ -277,7 +305,16 @@ def main(argv=None) -> int:
     pats = patterns(targets)
     equivalents = load_equivalents()
     seconds = None
-    if not args.report:
+    rerun = None
+    if args.rerun_survivors:
+        before = score(collect(targets, pats), equivalents)["survivors"]
+        names = [m["name"] for m in before]
+        kept = _exit_codes(targets)
+        seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
+        _restore_exit_codes(targets, kept, set(names))
+        rerun = {"date": datetime.date.today().isoformat(), "mutants": len(names),
+                 "seconds": round(seconds)}
+    elif not args.report:
         generate()
         listed = {e["function"] for e in equivalents}
         mutants = collect(targets, pats, changes_of=listed)
@@ -294,10 +331,17 @@ def main(argv=None) -> int:
         result.update(seconds=round(seconds), jobs=args.jobs,
                       equivalents_run=bool(args.check_equivalents))
     print(report(result))
+    if rerun is not None:
+        old = json.loads((HERE / "score.json").read_text("utf-8"))
+        result.update(seconds=old.get("seconds"), jobs=old.get("jobs"),
+                      rerun=old.get("rerun", []) + [rerun])
+        complete = bool(old.get("complete")) and not args.files
+    else:
+        complete = not args.files
     if seconds is not None and (args.record or not args.files):
         record = {"date": datetime.date.today().isoformat(), "tool": "mutmut",
                   "tool_version": _version(), "python": platform.python_version(),
-                  "cpus": os.cpu_count(), "complete": not args.files, "targets": targets,
+                  "cpus": os.cpu_count(), "complete": complete, "targets": targets,
                   **result}
         (HERE / "score.json").write_text(json.dumps(record, indent=1, ensure_ascii=False)
                                          + "\n", "utf-8")
