@@ -354,10 +354,14 @@ def _with_normalize(init):
             kwargs["rescale"] = mapped
         init(self, *args, **kwargs)
 
+    # pragma: no mutate start (these lines run once, at import, when mutmut has selected no
+    # mutant, so their mutants cannot be told apart by any test run; test_modulator checks the
+    # signature they make)
     sig = inspect.signature(init)
     __init__.__signature__ = sig.replace(parameters=[
         *sig.parameters.values(),
         inspect.Parameter("normalize", inspect.Parameter.KEYWORD_ONLY, default=None)])
+    # pragma: no mutate end
     return __init__
 
 

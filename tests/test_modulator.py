@@ -1,5 +1,7 @@
 """The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
 
+from dataclasses import fields
+
 import numpy as np
 import pytest
 import reference as ref
@@ -295,6 +297,12 @@ def test_normalize_is_a_deprecated_alias_of_rescale():
         assert Modulator(base.behaviors, normalize=True, rescale="none").rescale == "per_sensor"
     with pytest.raises(TypeError):   # the options are keyword-only
         Modulator(base.behaviors, 15.0, "mean", False, True, "predicted")
+    import inspect
+
+    sig = inspect.signature(Modulator)  # help() and IDEs show the alias, keyword-only
+    assert sig.parameters["normalize"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert sig.parameters["normalize"].default is None
+    assert list(sig.parameters)[:-1] == [f.name for f in fields(Modulator)]
 
 
 def test_step1_ties_follow_the_option():
