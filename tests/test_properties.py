@@ -678,3 +678,17 @@ def test_overlaps_and_l_are_exact_for_exact_functions_and_floats_for_floats():
     floats = partition(0.0, 1.0, 3, overlap=0.3)
     assert type(overlap(floats[0], floats[1])) is float
     assert inconsistency_from_memberships(floats).dtype == np.float64
+
+
+@given(fst.fuzzy_arrays((3, 3)), st.floats(0, 90))
+def test_a_delta_matrix_of_one_angle_is_that_scalar_delta_and_the_default_is_0(p, d):
+    # Step 4's δ: a scalar, or an M×M matrix δ[winner, i]; a matrix holding one angle is that
+    # angle. The default δ = 0: only a behaviour pointing exactly the winner's way cooperates.
+    from fdes_theory.behavior import arbitrate
+
+    prios, angles = [1, 2, 3], [25.0, 25.5, 60.0]
+    win, coop = arbitrate(p, prios, angles, d)
+    win_m, coop_m = arbitrate(p, prios, angles, np.full((3, 3), d))
+    assert win == win_m and (coop == coop_m).all()
+    win0, coop0 = arbitrate(p, prios, angles)
+    assert win0 == win and coop0.tolist() == [k == win for k in range(3)]

@@ -34,6 +34,7 @@ from fdes_theory.behavior import (
     defuzzify,
     des,
     initial_state,
+    weighted_action,
 )
 from fdes_theory.errors import FDESError, FDESTypeError, FDESValueError, exact, fuzzy_array
 from fdes_theory.membership import (
@@ -777,6 +778,20 @@ CASES = [
     case("arbitrate-priorities-strings", TE, r"^priorities: expected", arbitrate, PRED,
          ["a", "b", "c"], ANG5, 5),
     case("arbitrate-priorities-None", TE, r"^priorities: expected", arbitrate, PRED, None, ANG5, 5),
+    case("arbitrate-predicted-one-vector", VE,
+         r"^predicted: expected 2 dimensions, got shape \(2,\)$", arbitrate, [0.5, 0.5], [1], [0]),
+    case("arbitrate-priorities-whole-message", VE,
+         r"^priorities: expected 3 distinct priorities, got \[1, 1, 2\]$", arbitrate, PRED,
+         [1, 1, 2], ANG5, 5),
+    case("weighted_action-beta-2d", VE, r"^beta: expected 1 dimensions, got shape \(1, 1\)$",
+         weighted_action, [[0.5]], [1], [0]),
+    case("weighted_action-beta-string", TE, r"^beta: expected an array of numbers, got str$",
+         weighted_action, "x", [1], [0]),
+    case("weighted_action-magnitudes-too-few", VE,
+         r"^magnitudes: expected 2 numbers, one per β, got shape \(1,\)$", weighted_action,
+         [0.5, 0.5], [1], [0, 0]),
+    case("weighted_action-magnitudes-string", TE, r"^magnitudes: expected finite numbers",
+         weighted_action, [0.5], ["a"], [0]),
     case("arbitrate-angles-too-few", VE, r"^angles: expected", arbitrate, PRED, PRIO, ANG5[:2], 5),
     case("arbitrate-angles-nan", VE, r"^angles: expected", arbitrate, PRED, PRIO,
          [25.0, 65.0, NAN], 5),
