@@ -127,6 +127,24 @@ def test_a_skeleton_comes_back_from_libfaudes_unchanged(g, data):
     assert crisp.language(sup, 3) == crisp.language(plant, 3)
 
 
+@given(fst.automata(max_states=4, max_events=4), st.data())
+def test_a_skeleton_observes_each_event_by_its_degree(g, data):
+    # Remark 1's skeleton: one observability flag per event (E of them, whatever N), True
+    # without degrees and exactly where d_e = 1 with them.
+    sk = crisp.skeleton(g.events, g.initial_state)
+    assert sk.observable == (True,) * g.n_events
+    d = data.draw(st.lists(st.sampled_from([0.5, 1.0]), min_size=g.n_events,
+                           max_size=g.n_events))
+    assert crisp.skeleton(g.events, g.initial_state, d).observable == tuple(v == 1 for v in d)
+
+
+def test_an_empty_specification_is_controllable():
+    # K = ∅ when either automaton has no initial state: nothing can leave it.
+    plant = crisp.arbiter_plant(reach_structure(3), 0)
+    empty = crisp.Skeleton(3, 3, plant.transitions, frozenset(), plant.marked, plant.observable)
+    assert crisp.is_controllable(plant, empty, []) and crisp.is_controllable(empty, plant, [])
+
+
 def _support(s):
     return frozenset(np.nonzero(s != 0)[0].tolist())
 

@@ -692,3 +692,11 @@ def test_a_delta_matrix_of_one_angle_is_that_scalar_delta_and_the_default_is_0(p
     assert win == win_m and (coop == coop_m).all()
     win0, coop0 = arbitrate(p, prios, angles)
     assert win0 == win and coop0.tolist() == [k == win for k in range(3)]
+
+
+@given(fst.automata(max_states=4), st.data())
+def test_an_automaton_steps_from_the_state_it_is_given(g, data):
+    # FuzzyAutomaton.step(s) is eq. 4.8 from s, and from the initial state when none is given.
+    s = data.draw(fst.fuzzy_vectors(g.n_states))
+    assert (g.step(s).next_state == next_state(s, g.events, g.degrees)).all()
+    assert (g.step().next_state == next_state(g.initial_state, g.events, g.degrees)).all()
