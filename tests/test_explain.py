@@ -47,6 +47,18 @@ def test_a_term_as_a_dict_holds_a_float_unless_asked_for_the_exact_value():
     assert term.as_dict(exact=True) == {"from_state": 1, "event": 0, "value": "63/100"}
 
 
+@given(st.floats(-720, 720), st.floats(-720, 720))
+def test_the_angle_gap_of_an_explanation_is_the_distance_on_the_circle(a, b):
+    # Step 4 compares action angles on the circle (359° and 1° are 2° apart); a decision's
+    # explanation reports that gap: in [0°, 180°], symmetric, and the shorter way round.
+    from fdes_theory.explain import _angle_gap
+
+    gap = _angle_gap(a, b)
+    assert 0 <= gap <= 180
+    assert gap == pytest.approx(_angle_gap(b, a), abs=1e-9)
+    assert gap == pytest.approx(min((a - b) % 360, (b - a) % 360), abs=1e-9)
+
+
 def test_example2_observable_and_unobservable_parts():
     # §4.3.1, Example 2 (eq. 4.8, d_e = 0.8): ṡ¹[1] = 0.504 = 0.7 · 0.72, the observable
     # part d·α¹; ṡ²[1] = 0.08 = 0.4 · 0.2 through the identity of ά² weighted by d^c = 0.2.

@@ -700,3 +700,16 @@ def test_an_automaton_steps_from_the_state_it_is_given(g, data):
     s = data.draw(fst.fuzzy_vectors(g.n_states))
     assert (g.step(s).next_state == next_state(s, g.events, g.degrees)).all()
     assert (g.step().next_state == next_state(g.initial_state, g.events, g.degrees)).all()
+
+
+def test_an_automaton_keeps_its_arguments_as_checked_arrays():
+    # FuzzyAutomaton reads nested lists (or Fractions) once, into the arrays every method uses.
+    from fractions import Fraction
+
+    from fdes_theory.automaton import FuzzyAutomaton
+
+    g = FuzzyAutomaton(events=[[[1, 0], [0, 1]]], initial_state=[1, 0.5], degrees=[0.5])
+    for v in (g.events, g.initial_state, g.degrees):
+        assert isinstance(v, np.ndarray) and v.dtype == np.float64
+    exact = FuzzyAutomaton(events=[[[1, 0], [0, 1]]], initial_state=[1, Fraction(1, 2)])
+    assert exact.initial_state.dtype == object and exact.initial_state[1] == R(1, 2)

@@ -778,6 +778,11 @@ CASES = [
     case("arbitrate-priorities-strings", TE, r"^priorities: expected", arbitrate, PRED,
          ["a", "b", "c"], ANG5, 5),
     case("arbitrate-priorities-None", TE, r"^priorities: expected", arbitrate, PRED, None, ANG5, 5),
+    case("observability-L-a-vector", VE, r"^L: expected at least 2 dimensions, got shape \(1,\)$",
+         observability, [[0.5, 0.5]], [0.5]),
+    case("observability-batches-disagree", VE,
+         r"^L: expected leading \(batch\) axes that broadcast with those of event_states, "
+         r"got \(4,\) and \(2, 3\)$", observability, np.full((2, 3, 2), 0.5), np.zeros((4, 2, 2))),
     case("arbitrate-predicted-one-vector", VE,
          r"^predicted: expected 2 dimensions, got shape \(2,\)$", arbitrate, [0.5, 0.5], [1], [0]),
     case("arbitrate-priorities-whole-message", VE,
