@@ -24,7 +24,8 @@ Usage::
 ``FILE`` restricts the run to some of the configured files (for work on one
 module; score.json is then left alone unless ``--record``, and marked
 incomplete); ``--report`` re-reads the last run's results without running
-mutmut. ``--rerun-survivors`` runs only the last run's survivors again, against
+mutmut (with ``--record``, it also re-scores score.json against the equivalents
+listed now). ``--rerun-survivors`` runs only the last run's survivors again, against
 the tests as they are now, and keeps every other mutant's result (mutmut itself
 would re-test every function an edited test file covers): valid when tests were
 only added since that run, since a test added cannot un-kill a mutant. The
@@ -331,6 +332,10 @@ def main(argv=None) -> int:
         result.update(seconds=round(seconds), jobs=args.jobs,
                       equivalents_run=bool(args.check_equivalents))
     print(report(result))
+    if args.report and args.record:  # re-scored against equivalent.toml as it is now
+        old = json.loads((HERE / "score.json").read_text("utf-8"))
+        seconds = old.get("seconds")
+        result.update(seconds=seconds, jobs=old.get("jobs"), rescored=True)
     if rerun is not None:
         old = json.loads((HERE / "score.json").read_text("utf-8"))
         result.update(seconds=old.get("seconds"), jobs=old.get("jobs"),
