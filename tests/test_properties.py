@@ -608,3 +608,108 @@ def test_assumption4_fails_where_an_event_does_not_end_in_its_state():
     assert satisfies_assumption4(reach_structure(4, n_events=2))
     assert not satisfies_assumption4(from_edges(3, [(k, 0, 0) for k in range(3)]
                                                 + [(k, 1, 1) for k in range(2)], n_events=2))
+
+
+# --- structure.py: laws the mutation run of structure.py showed missing ---------------------
+
+@given(fst.structures(), st.data())
+def test_patterns_as_booleans_or_as_0_1_numbers_are_one_structure(g, data):
+    # Every argument that takes patterns takes a boolean array or an array of 0/1 numbers,
+    # and both mean the same structure: non-zero is a transition, zero is none.
+    p = patterns(g)
+    for numbers in (p.astype(float), p.astype(int)):
+        assert (patterns(from_patterns(numbers)) == p).all()
+        poss = data.draw(fst.fuzzy_vectors(p.shape[0]))
+        assert (event_matrices(numbers, poss) == event_matrices(g, poss)).all()
+
+
+@given(st.integers(1, 4).flatmap(lambda n: st.tuples(st.just(n), st.lists(
+    st.tuples(st.integers(0, n - 1), st.integers(0, n - 1), st.integers(0, 3)), max_size=8))))
+def test_a_structure_has_one_edge_per_distinct_triple_keyed_by_its_event(x):
+    # from_edges: one edge n → m per event that allows it, whatever the repetitions in the
+    # input; the edge's key is its event (so g.has_edge(n, m, key=e) asks whether e allows it).
+    from fdes_theory.structure import from_edges
+
+    n, triples = x
+    g = from_edges(n, triples + triples[::-1], n_events=4)
+    assert g.number_of_edges() == len(set(triples))
+    assert sorted((a, b, k) for a, b, k in g.edges(keys=True)) == sorted(set(triples))
+    assert all(k == e for _, _, k, e in g.edges(keys=True, data="event"))
+
+
+@given(fst.structures(max_states=4, max_events=3).flatmap(lambda g: st.tuples(
+    st.just(g), fst.fuzzy_vectors(g.graph["n_events"], exact=True))))
+def test_exact_possibilities_give_exact_event_matrices(x):
+    # eq. 4.11/4.12 in rational arithmetic: every entry, the zeros too, is a sympy number,
+    # for any number of events E (E = 1 included).
+    g, poss = x
+    m = event_matrices(g, poss)
+    assert m.dtype == object and all(isinstance(v, sympy.Rational) for v in m.flat)
+    assert (m.astype(float) == event_matrices(g, poss.astype(float))).all()
+
+
+@pytest.mark.parametrize("edges", [[], [(0, 0, 0)]])
+def test_a_one_state_structure_takes_no_cycles_either_way(edges):
+    # §5.9: with one state the behaviour is always at it, whatever the edges say.
+    from fdes_theory.structure import from_edges, response_delays
+
+    assert response_delays(from_edges(1, edges, n_events=1)) == (0, 0)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_assumption4_for_an_event_beyond_the_states(n):
+    # Assumption 4 with E > N: there is no state e for an event e ≥ N to end in, so such an
+    # event satisfies it only by allowing no transition at all.
+    from fdes_theory.structure import from_edges
+
+    rule = [(a, b, e) for e, row in enumerate(patterns(reach_structure(n)))
+            for a, b in zip(*np.nonzero(row))]
+    assert satisfies_assumption4(from_edges(n, rule, n_events=n + 1))
+    assert not satisfies_assumption4(from_edges(n, rule + [(0, 0, n)], n_events=n + 1))
+
+
+def test_overlaps_and_l_are_exact_for_exact_functions_and_floats_for_floats():
+    # The number type follows the membership functions: Rationals in, Rationals out (eq.
+    # 4.18-4.19 exactly); floats in, floats out.
+    exact = partition(sympy.Integer(0), sympy.Integer(1), 3, overlap=R(1, 3))
+    lam = overlap(exact[0], exact[1])
+    assert lam == R(1, 3) and isinstance(lam, sympy.Rational)
+    assert inconsistency_from_memberships(exact).dtype == object
+    floats = partition(0.0, 1.0, 3, overlap=0.3)
+    assert type(overlap(floats[0], floats[1])) is float
+    assert inconsistency_from_memberships(floats).dtype == np.float64
+
+
+@given(fst.fuzzy_arrays((3, 3)), st.floats(0, 90))
+def test_a_delta_matrix_of_one_angle_is_that_scalar_delta_and_the_default_is_0(p, d):
+    # Step 4's δ: a scalar, or an M×M matrix δ[winner, i]; a matrix holding one angle is that
+    # angle. The default δ = 0: only a behaviour pointing exactly the winner's way cooperates.
+    from fdes_theory.behavior import arbitrate
+
+    prios, angles = [1, 2, 3], [25.0, 25.5, 60.0]
+    win, coop = arbitrate(p, prios, angles, d)
+    win_m, coop_m = arbitrate(p, prios, angles, np.full((3, 3), d))
+    assert win == win_m and (coop == coop_m).all()
+    win0, coop0 = arbitrate(p, prios, angles)
+    assert win0 == win and coop0.tolist() == [k == win for k in range(3)]
+
+
+@given(fst.automata(max_states=4), st.data())
+def test_an_automaton_steps_from_the_state_it_is_given(g, data):
+    # FuzzyAutomaton.step(s) is eq. 4.8 from s, and from the initial state when none is given.
+    s = data.draw(fst.fuzzy_vectors(g.n_states))
+    assert (g.step(s).next_state == next_state(s, g.events, g.degrees)).all()
+    assert (g.step().next_state == next_state(g.initial_state, g.events, g.degrees)).all()
+
+
+def test_an_automaton_keeps_its_arguments_as_checked_arrays():
+    # FuzzyAutomaton reads nested lists (or Fractions) once, into the arrays every method uses.
+    from fractions import Fraction
+
+    from fdes_theory.automaton import FuzzyAutomaton
+
+    g = FuzzyAutomaton(events=[[[1, 0], [0, 1]]], initial_state=[1, 0.5], degrees=[0.5])
+    for v in (g.events, g.initial_state, g.degrees):
+        assert isinstance(v, np.ndarray) and v.dtype == np.float64
+    exact = FuzzyAutomaton(events=[[[1, 0], [0, 1]]], initial_state=[1, Fraction(1, 2)])
+    assert exact.initial_state.dtype == object and exact.initial_state[1] == R(1, 2)
