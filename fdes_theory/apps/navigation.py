@@ -48,7 +48,6 @@ from ..behavior import (
 )
 from ..errors import FDESValueError
 from ..membership import partition
-from ..sim.geometry import hypot
 from ..structure import reach_structure
 
 __all__ = [
@@ -314,14 +313,14 @@ def reading_distances(robot, ranges) -> np.ndarray:
     >>> round(float(reading_distances(RobotSpec(), r).min()), 1)
     1251.1
     """
-    mx, my, ux, uy = _mount_geometry(robot)
-    r = np.asarray(ranges, dtype=float)
-    return hypot(mx + r * ux, my + r * uy)
+    r = np.asarray(ranges, dtype=float).reshape(-1)
+    return np.array(_reading_distances(_mount_lists(robot), r))
 
 
 def _reading_distances(mounts, ranges) -> list:
-    """:func:`reading_distances` of a float array, as a list of Python floats: the same
-    + × and √ one number at a time (for sixteen sonars numpy's calls cost more);
+    """:func:`reading_distances` of a float array, as a list of Python floats: + × and
+    √ one number at a time (for sixteen sonars numpy's calls cost more; the same
+    correctly rounded operations as :func:`~fdes_theory.sim.geometry.hypot`);
     ``mounts`` is the robot's :func:`_mount_lists`."""
     sqrt, out = math.sqrt, []
     for mx, my, ux, uy, r in zip(*mounts, ranges.tolist()):
