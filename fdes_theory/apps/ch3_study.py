@@ -144,22 +144,23 @@ def study(n: int = 8, *, seeds=(0, 1), workers: int | None = 2) -> dict:
 def readings_markdown(stored: dict) -> str:
     """The default set under each value of :data:`READINGS`, from a stored study: per case
     and method, the episodes that reached the target and the contact episodes per run."""
+    from ..report import markdown_table
+
     names = list(_ne.CH3_CONTROLLERS)
-    lines = ["| reading | case | " + " | ".join(f"Method {i + 1} ({m})" for i, m in
-                                               enumerate(names)) + " |",
-             "|---|---|" + "---|" * len(names)]
+    rows = []
     for s, r in zip(stored["settings"], stored["results"], strict=True):
         o = s["options"]
         if any(o[k] != v for k, v in DEFAULT.items() if k not in READINGS):
             continue
-        label = ", ".join(f"{k} = {o[k]:g}" for k in READINGS)
         for n in CASES:
-            cells = []
+            row = {"reading": ", ".join(f"{k} = {o[k]:g}" for k in READINGS),
+                   "case": ("I", "II", "III", "IV")[n - 1]}
             for m in names:
                 eps = [e for e in r["episodes"] if e["n"] == n and e["coordinator"] == m]
                 contacts = sum(e["COL"] for e in eps) / max(len(eps), 1)
-                cells.append(f"{sum(e['reached'] for e in eps)}/{len(eps)} reached, "
-                             f"{contacts:.1f} contacts per run")
-            lines.append(f"| {label} | {('I', 'II', 'III', 'IV')[n - 1]} | "
-                         + " | ".join(cells) + " |")
-    return "\n".join(lines)
+                row[m] = (f"{sum(e['reached'] for e in eps)}/{len(eps)} reached, "
+                          f"{contacts:.1f} contacts per run")
+            rows.append(row)
+    return markdown_table(rows, ["reading", "case", *names],
+                          ["reading", "case", *(f"Method {i + 1} ({m})"
+                                                for i, m in enumerate(names))])

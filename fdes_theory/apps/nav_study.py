@@ -380,19 +380,22 @@ def d_obs_bounds_markdown(achieved: dict, *, seed: int = 0) -> str:
     clearance, the stored achieved mean) and the case's own obstacles only (the route's
     mean distance to them, and the unmodulated robot's on ``seed``), with whether the
     last meets the D_obs tolerance."""
+    from ..report import markdown_table
     from . import calibration as cal
 
     tol = cal.TOLERANCE["D_obs_mm"]
-    lines = ["| case | Table 5.1 D_obs (mm) | route, every surface (mm) | "
-             "achieved, nearest sonar reading (mm) | route, case obstacles only (mm) | "
-             f"unmodulated robot, case obstacles only (seed {seed}, mm) | within ± {tol:.0%} |",
-             "|---|---|---|---|---|---|---|"]
+    rows = []
     for c, n in (("I", 1), ("II", 2), ("III", 3)):
         target = cal.TARGETS[c]["D_obs_mm"]
         robot = cal.case_obstacle_distance(n, cal.unmodulated_episode(n, seed))
-        ok = abs(robot - target) <= tol * target
-        lines.append(f"| {c} | {target:.0f} | {cal.route_clearance(n):.0f} | "
-                     f"{achieved[c]['achieved']['D_obs_mm']:.0f} | "
-                     f"{cal.route_clearance(n, surfaces='case'):.0f} | {robot:.0f} | "
-                     f"{'yes' if ok else '**no**'} |")
-    return "\n".join(lines)
+        rows.append({"case": c, "target": f"{target:.0f}",
+                     "route": f"{cal.route_clearance(n):.0f}",
+                     "achieved": f"{achieved[c]['achieved']['D_obs_mm']:.0f}",
+                     "route_case": f"{cal.route_clearance(n, surfaces='case'):.0f}",
+                     "robot_case": f"{robot:.0f}",
+                     "ok": "yes" if abs(robot - target) <= tol * target else "**no**"})
+    return markdown_table(
+        rows, ["case", "target", "route", "achieved", "route_case", "robot_case", "ok"],
+        ["case", "Table 5.1 D_obs (mm)", "route, every surface (mm)",
+         "achieved, nearest sonar reading (mm)", "route, case obstacles only (mm)",
+         f"unmodulated robot, case obstacles only (seed {seed}, mm)", f"within ± {tol:.0%}"])
