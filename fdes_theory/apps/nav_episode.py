@@ -200,6 +200,70 @@ def _subgoal_settings(ctl):
     return CH3_SUBGOAL_PICK, SUBGOAL_RADIUS_MM, 0.0
 
 
+class _Compiled:
+    """A Chapter 5 controller's decision cycle, sonar to velocity command, as one compiled
+    call (:mod:`fdes_theory.apps._nav_kernel`) with its work arrays; call it with the pose
+    estimate, the two subgoals and the packed memory (updated in place): it returns the
+    true pose, B̂'s index (−1: the packed decision declined, decide in Python on
+    ``ranges`` and ``points``) and ``out`` as a list (v, Ω, t_p, O_a·C_a, β₁, β₂, β₃,
+    D_obs, the number of echo points)."""
+
+    def __init__(self, kernel, ctl, world, velocity):
+        p, lay = ctl.params, ctl.coord._layout
+        n = world.robot.n_sonars
+        self.kernel, self.draws = kernel, world._sonar_draws
+        self.rays, self.sonar, self.dead = world._sonar_constants()
+        self.mounts = np.array(nav._mount_lists(world.robot))
+        self.gauss, self.u = np.empty(n), np.empty((3, n))
+        self.ranges, self.points, self.out = np.empty(n), np.empty((n, 2)), np.empty(9)
+        self.z = np.empty(lay.m * (lay.per + 1))
+        self.options = np.array([p.obstacle_origin == "robot", ctl.modulate, velocity.kappa,
+                                 velocity.v_max_mm_s, velocity.t_p_s, velocity.t_p_min_s],
+                                dtype=float)
+        self.constants = lay.kernel_constants
+
+    def __call__(self, est, nearest, second, memory):
+        gauss, u, out = self.gauss, self.u, self.out
+        planes, true = self.draws(gauss, u)
+        winner = self.kernel(planes, true[0], true[1], true[2], self.rays, self.sonar, gauss, u,
+                             self.dead, est[0], est[1], est[2], nearest, second, self.mounts,
+                             self.z, memory, self.options, self.constants, self.ranges,
+                             self.points, out)
+        return true, winner, out.tolist()
+
+
+def _compiled(ctl, world, velocity):
+    """:class:`_Compiled` for ``ctl``, or None: without numba (or with ``FDES_NUMBA=0``),
+    for Chapter 3's methods, unmodulated summation, tracing, a detection radius, or a
+    coordinator whose packed form is not Chapter 5's (three behaviours of three sensors,
+    every automaton with an L and a W, no membership function called one by one)."""
+    if not isinstance(ctl, Ch5Controller) or ctl.coord is None or ctl.trace:
+        return None
+    lay = getattr(ctl.coord, "_layout", None)
+    if (lay is None or lay.called_functions or (lay.m, lay.per) != (3, 3) or not lay.equal_counts
+            or lay.has_L is not True or lay.has_W is not True
+            or not (lay.behaviors_have_L and lay.behaviors_have_W)
+            or ctl.params.detect_mm != _INF or not isinstance(velocity, nav.NavParams)):
+        return None
+    kernel = _NAV_KERNEL[0] if _NAV_KERNEL else _load_nav_kernel()
+    return None if kernel is None else _Compiled(kernel, ctl, world, velocity)
+
+
+_NAV_KERNEL = []  # [the compiled cycle, or None] once looked up
+
+
+def _load_nav_kernel():
+    """The compiled cycle, or None without numba (or with ``FDES_NUMBA=0``)."""
+    kernel = None
+    if os.environ.get("FDES_NUMBA", "1") != "0":
+        try:
+            from ._nav_kernel import kernel
+        except ImportError:  # numba is an optional extra
+            kernel = None
+    _NAV_KERNEL[:] = [kernel]
+    return kernel
+
+
 #: The fields of an Episode that run_episode logs once per cycle, in its order.
 _ROW = ("time_s", "pose", "estimate", "beta", "oc", "omega", "v", "t_p", "d_obs", "radius",
         "winner")
@@ -264,6 +328,10 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     tracing, has_moving = getattr(ctl, "trace", False), bool(world.map.moving)
     rows = []           # one tuple per cycle, of the fields _ROW names
     mounts = nav._mount_lists(world.robot)
+    fast = _compiled(ctl, world, velocity)
+    if fast is not None:        # the packed memory, if the start state packs
+        s = nav._packed_memory(ctl.coord, memory)
+        memory = memory if s is None else s
     while world.time_s < limit:
         est = world.odometry() if pose is None else pose(world, goals)
         if slope:       # §5.8: the radius of uncertainty grows with the distance travelled
@@ -276,9 +344,22 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         if goals.done:
             ep.reached = True
             break
-        # world.sonar() and world.sonar_points(ranges, est), with one trigonometry (the
-        # odometry is the world's own tuple of floats; a pose hook's answer is checked)
-        ranges, points = world._sonar(est if pose is None else _checked_pose(est))
+        checked = est if pose is None else _checked_pose(est)
+        if fast is not None and type(memory) is np.ndarray:   # the cycle in one call
+            true, winner, (v, omega, t_p, oc, *beta, d_obs, k) = fast(checked, nearest, second,
+                                                                      memory)
+            if winner >= 0:
+                rows.append((world.time_s, true, est, beta, oc, omega, v, t_p, d_obs,
+                             goals.radius_mm, winner))
+                if has_moving:
+                    moving.append(world.moving_positions)
+                world.step(v, omega, t_p)
+                continue
+            ranges, points = fast.ranges.copy(), fast.points[:int(k)].copy()
+        else:
+            # world.sonar() and world.sonar_points(ranges, est), with one trigonometry (the
+            # odometry is the world's own tuple of floats; a pose hook's answer is checked)
+            ranges, points = world._sonar(checked)
         dist = nav._reading_distances(mounts, ranges)    # reading_distances(), as a list
         sensed = (ranges, dist)
         if tracing:     # "why did this behaviour win at cycle k?"
@@ -294,6 +375,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         world.step(v, omega, t_p)
     for name, values in zip(_ROW, zip(*rows), strict=False):   # none when no cycle ran
         setattr(ep, name, list(values))
+    if ep.beta:                 # the compiled cycle logs β as a list
+        ep.beta = list(np.array(ep.beta, dtype=float))
     # the body's clearance of every cycle at once: world.clearance() at each logged pose
     if ep.pose:
         ep.clearance = world.clearances(ep.pose, moving if moving else None).tolist()

@@ -810,6 +810,25 @@ class World:
             return ranges, None
         return ranges, _echo_points(spec, spec.sonar_range_mm, ranges, pose)
 
+    def _sonar_constants(self):
+        """What :meth:`_sonar`'s compiled reading takes that never changes: the rays
+        (mx, my, ux, uy, hx, hy), (back-off, reach, range, range sd, spurious and dropout
+        probabilities) as an array, and the dead sonars' mask."""
+        spec = self.robot
+        sonar = np.array([_RAY_BACKOFF_MM, spec.sonar_range_mm + _RAY_BACKOFF_MM,
+                          spec.sonar_range_mm, spec.range_sd_mm, spec.spurious_prob,
+                          spec.dropout_prob])
+        return self._rays, sonar, self._dead
+
+    def _sonar_draws(self, gauss, u):
+        """What :meth:`_sonar` reads each time, for a compiled reading: the noise draws
+        (written to ``gauss`` (S,) and ``u`` (3, S), the same draws from the same stream),
+        the scene's planes and the true pose ``(x, y, θ)``."""
+        rng = self._rng["sonar"]
+        rng.standard_normal(out=gauss)
+        rng.random(out=u)
+        return self._scene_planes().data, self.pose
+
     def _scene_planes(self) -> Planes:
         """The planes of every shape a sonar ray can hit now: the static ones (worked out
         once) and those of the other bodies (moving obstacles, a box) where they are,

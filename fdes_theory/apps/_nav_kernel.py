@@ -1,0 +1,180 @@
+"""One Chapter 5 decision cycle, sonar to velocity command, as one compiled call (optional numba).
+
+Imported only when numba is installed (the ``fast`` extra) and ``FDES_NUMBA`` is not
+``0``; compiled once per machine (``cache=True``). :func:`cycle` chains, in one call, what
+:func:`fdes_theory.apps.nav_episode.run_episode` otherwise does in Python between its
+subgoal update and its physics step: the sonar reading
+(:func:`fdes_theory.sim._raycast_kernel.sonar_cycle`), the readings' distances from the
+robot (``navigation._reading_distances``), the motor schemas and the readings z_ij
+(``navigation._situation``, ``navigation._readings``), the packed decision
+(:func:`fdes_theory._packed_kernel.cycle`), O_a·C_a (``navigation._oc``), the heading of
+eq. 5.1 (``navigation._heading``) and the velocity law (``navigation.velocity_command``).
+Each step performs the same float operations in the same order as its Python form (no
+fast-math: no fused multiply-adds, no reordering; ``math``'s functions are the C
+library's in both), so the numbers are the same to the last bit, which the tests check.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from .. import _packed_kernel
+from .._packed_kernel import _pymod
+from .._packed_kernel import kernel as decide
+from ..sim import _raycast_kernel
+from ..sim._raycast_kernel import sonar_cycle
+
+# what cycle() writes to ``out`` (floats), by index
+V, OMEGA, T_P, OC, BETA, D_OBS, POINTS = 0, 1, 2, 3, 4, 7, 8
+
+
+def _finite_sum(values, k):
+    """Whether the sum of the first ``k`` values, added in order from 0, is finite (as
+    ``packed._floats`` checks its input)."""
+    total = 0.0
+    for i in range(k):
+        total = total + values[i]
+    return math.isfinite(total)
+
+
+def _schemas(ex, ey, th, nx, ny, sx, sy, points, k, angles):
+    """``navigation._situation`` of the first ``k`` echo points: writes (∠V1, ∠V2, ∠V3)
+    to ``angles`` and returns (D1, D2)."""
+    sx, sy = sx - ex, sy - ey
+    qx, qy = nx - ex, ny - ey
+    fx = fy = 0.0
+    for i in range(k):
+        dx, dy = ex - points[i, 0], ey - points[i, 1]
+        r = math.sqrt(dx * dx + dy * dy)
+        if r > 0:
+            r3 = r * r * r
+            fx, fy = fx + dx / r3, fy + dy / r3
+    d2, d1 = math.sqrt(sx * sx + sy * sy), math.sqrt(qx * qx + qy * qy)
+    a1, a2 = math.atan2(sy, sx), math.atan2(qy, qx)
+    if k == 0:
+        v3 = _pymod(th + 180.0, 360.0) - 180.0
+    else:
+        away = math.degrees(math.atan2(fy, fx))
+        n0 = _pymod(away + 90.0 + 180.0, 360.0) - 180.0
+        n1 = _pymod(away - 90.0 + 180.0, 360.0) - 180.0
+        e0 = abs(_pymod(n0 - th + 180.0, 360.0) - 180.0)
+        e1 = abs(_pymod(n1 - th + 180.0, 360.0) - 180.0)
+        v3 = n1 if e1 < e0 else n0
+    angles[0], angles[1], angles[2] = math.degrees(a1), math.degrees(a2), v3
+    return d1, d2
+
+
+def _heading(beta, angles):
+    """``navigation._heading``: ∠Σ β_i (cos θ_i, sin θ_i) in degrees."""
+    re = im = 0.0
+    for i in range(beta.shape[0]):
+        t = math.radians(angles[i])
+        re, im = re + beta[i] * math.cos(t), im + beta[i] * math.sin(t)
+    return math.degrees(math.atan2(im, re))
+
+
+def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, nearest, second,
+          mounts, z, memory, options, layout, ranges, points, out):
+    """One decision cycle of a Chapter 5 FDES-based coordinator; returns B̂'s index, or −1
+    when the packed decision declines (non-finite readings, a state or membership value
+    out of [0, 1]: the caller then decides in Python on the sonar reading left in
+    ``ranges`` and ``points``, with ``out[POINTS]`` echo points).
+
+    ``planes`` are the scene's; (x, y, θ) the true pose;
+    ``rays`` the World's sonar rays (mx, my, ux, uy, hx, hy), ``sonar`` (back, reach,
+    max range, range sd, spurious and dropout probabilities), ``gauss``, ``u`` and
+    ``dead`` the noise draws and mask of World._sonar; (ex, ey, eth) the pose estimate;
+    the nearest and second nearest subgoals; ``mounts`` the robot's
+    ``navigation._mount_lists`` as an array (4, S); ``z`` a work array for the packed
+    readings; ``memory`` the packed memory (updated in place); ``options`` (origin: 1
+    robot, 0 transducer; modulate; κ; v_max; t_p; t_p min); ``layout`` the packed
+    layout's ``kernel_constants``. Writes the ranges and echo points, and ``out``
+    (v, Ω, t_p, O_a·C_a, β, D_obs, the number of echo points).
+    """
+    mx, my, ux, uy, hx, hy = rays
+    a = math.radians(theta)
+    c, s = math.cos(a), math.sin(a)
+    k = sonar_cycle(planes, x, y, c, s, mx, my, ux, uy, sonar[0], sonar[1], sonar[2], gauss,
+                    u, sonar[3], sonar[4], sonar[5], dead, ex, ey, math.cos(math.radians(eth)),
+                    math.sin(math.radians(eth)), hx, hy, ranges, points)
+    out[POINTS] = k
+    # navigation._reading_distances, and their least (z11 from the robot's position)
+    least = math.inf
+    for i in range(ranges.shape[0]):
+        r = ranges[i]
+        px, py = mounts[0, i] + r * mounts[2, i], mounts[1, i] + r * mounts[3, i]
+        d = math.sqrt(px * px + py * py)
+        if d < least:
+            least = d
+    out[D_OBS] = least
+    z11 = least
+    if options[0] == 0.0:   # from the transducer: the least raw range
+        z11 = ranges[0]
+        for i in range(1, ranges.shape[0]):
+            if ranges[i] < z11:
+                z11 = ranges[i]
+    angles = out[BETA:BETA + 3]     # the schemas' headings, until β replaces them
+    d1, d2 = _schemas(ex, ey, eth, nearest[0], nearest[1], second[0], second[1], points, k,
+                      angles)
+    v1, v2, v3 = angles[0], angles[1], angles[2]
+    # navigation._readings, sensor-major (packed.cycle's flat order), then M zeros
+    z13 = abs(_pymod(v3 - v1 + 180.0, 360.0) - 180.0)
+    z23 = abs(_pymod(v3 - v2 + 180.0, 360.0) - 180.0)
+    gap = d2 - d1
+    z[0], z[1], z[2], z[3], z[4], z[5], z[6], z[7], z[8] = (z11, z11, z11, gap, gap, z13,
+                                                            z13, z23, z23)
+    z[9] = z[10] = z[11] = 0.0
+    if not (_finite_sum(z, 9) and _finite_sum(angles, 3)):
+        return -1
+    (edges, segment, called, step_rows, step_q, form_rows, form_matrix, n_terms, any_l,
+     priorities, limits, levels, divisors, n, m, per, ev, flags) = layout
+    ok, new, _, _, _, beta, _, winner, o, cc = decide(
+        z, memory, angles.copy(), np.zeros(0), edges, segment, called, step_rows, step_q,
+        form_rows, form_matrix, n_terms, any_l, priorities, limits, levels, divisors, n, m,
+        per, ev, flags)
+    if not ok:
+        return -1
+    memory[:, :] = new
+    j = m * per
+    # navigation._oc: the mean O_i times the mean C_i, each summed in order from 0
+    oc = (((0.0 + o[j]) + o[j + 1]) + o[j + 2]) / 3 * ((((0.0 + cc[j]) + cc[j + 1])
+                                                       + cc[j + 2]) / 3)
+    if options[1] == 0.0:
+        oc = 1.0
+    err = 0.0
+    if beta[0] != 0.0 or beta[1] != 0.0 or beta[2] != 0.0:   # any(β): NaN counts
+        err = _heading(beta, angles) - eth
+    # navigation.velocity_command
+    e = _pymod(err + 180.0, 360.0) - 180.0
+    omega = oc * options[2] * e
+    left = options[3] - abs(omega)
+    v = oc * (0.0 if 0.0 > left else left)           # max(left, 0.0): left on a tie
+    t_p = oc * options[4]
+    out[V], out[OMEGA], out[T_P] = v, omega, (options[5] if options[5] > t_p else t_p)
+    out[OC] = oc
+    out[BETA], out[BETA + 1], out[BETA + 2] = beta[0], beta[1], beta[2]
+    return winner
+
+
+_finite_sum = njit(inline="always")(_finite_sum)
+_schemas = njit(inline="always")(_schemas)
+_heading = njit(inline="always")(_heading)
+
+
+def _keyed_on(dispatcher, *modules):
+    """``dispatcher`` with its cache keyed on the source of ``modules`` too: numba keys a
+    cached kernel on its own file only, and this one compiles the kernels of those
+    modules into itself (a change there must recompile it)."""
+    stamps = tuple(hashlib.sha256(Path(m.__file__).read_bytes()).hexdigest() for m in modules)
+    cache = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    if cache is not None and hasattr(cache, "_source_stamp"):
+        cache._source_stamp = (cache._source_stamp, stamps)
+    return dispatcher
+
+
+kernel = _keyed_on(njit(cache=True)(cycle), _packed_kernel, _raycast_kernel)
