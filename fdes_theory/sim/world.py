@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -381,6 +382,23 @@ def _after_step(space):
     for key in space._post_step_callbacks:
         space._post_step_callbacks[key](space)
     space._post_step_callbacks.clear()
+
+
+_CLEARANCE_KERNEL = []  # [the compiled static clearances, or None] once looked up
+
+
+def _clearance_kernel():
+    """The compiled clearances of a static scene, or None without numba (or with
+    ``FDES_NUMBA=0``)."""
+    if not _CLEARANCE_KERNEL:
+        kernel = None
+        if os.environ.get("FDES_NUMBA", "1") != "0":
+            try:
+                from ._clearance_kernel import kernel
+            except ImportError:  # numba is an optional extra
+                kernel = None
+        _CLEARANCE_KERNEL[:] = [kernel]
+    return _CLEARANCE_KERNEL[0]
 
 
 def _point_distances(px, py, ax, ay, abx, aby, den):
@@ -922,9 +940,28 @@ class World:
         else:
             mov = _checks.array(moving_positions, "moving_positions", (len(p), n, 2))
         out = np.empty(len(p))
+        kernel = None if n else _clearance_kernel()
+        if kernel is not None:      # a static scene: every pose in one compiled loop
+            kernel(np.ascontiguousarray(p), *self._clearance_scene(), out)
+            return out
         for k in range(0, len(p), _CHUNK):
             out[k:k + _CHUNK] = self._clearances(p[k:k + _CHUNK], mov[k:k + _CHUNK])
         return out
+
+    def _clearance_scene(self):
+        """The static scene as :mod:`fdes_theory.sim._clearance_kernel` takes it (the body's
+        corners, the segments (7, K), the vertices (2, V), the outlines (2, W) and where
+        each starts, the body's radius), worked out once."""
+        scene = self.__dict__.get("_clearance_arrays")
+        if scene is None:
+            outlines = [np.concatenate(o, axis=0) for o in self._static_outlines]  # (2, n)
+            starts = np.cumsum([0] + [o.shape[1] for o in outlines]).astype(np.int64)
+            scene = self._clearance_arrays = (
+                *self._body_local, np.concatenate(self._static_segs, axis=0),
+                np.concatenate(self._static_vertices, axis=0),
+                np.concatenate(outlines, axis=1) if outlines else np.zeros((2, 0)), starts,
+                self._body_radius)
+        return scene
 
     def _clearances(self, p, mov) -> np.ndarray:
         """clearances() of one block of poses (P, 3), moving origins (P, n, 2)."""

@@ -1,8 +1,9 @@
-"""The compiled Chapter 5 decision cycle (apps/_nav_kernel.py) gives the Python cycle's numbers.
+"""The compiled forms of a Chapter 5 episode give the Python forms' numbers.
 
 run_episode decides, where numba is installed, in one compiled call from the sonar to
-the velocity command; without numba (or with FDES_NUMBA=0) in Python and numpy. Both
-must log the same episode to the last bit.
+the velocity command (apps/_nav_kernel.py), and World.clearances of a static scene runs
+as one compiled loop (sim/_clearance_kernel.py); without numba (or with FDES_NUMBA=0)
+both run in Python and numpy. Both must give the same episode to the last bit.
 """
 
 import dataclasses
@@ -17,6 +18,7 @@ from fdes_theory.apps import nav_episode
 from fdes_theory.apps.cases import case
 from fdes_theory.apps.faults import faulty_robot
 from fdes_theory.apps.nav_episode import Ch5Controller, controller, run_episode
+from fdes_theory.sim import world as world_module
 
 
 @pytest.fixture
@@ -88,3 +90,21 @@ def test_the_compiled_cycle_runs_where_it_can(compiled):
         assert nav_episode._compiled(ctl, w, nav.CH5) is None
     assert isinstance(run_episode(case(5, 1), controller(5, "fdes"), 0,
                                   time_limit_s=0.2).beta[0], np.ndarray)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_compiled_clearances_are_numpys(n, compiled):
+    from test_sim_fast_episode import random_poses
+
+    scenario = case(5, n)
+    w = nav_episode.World(scenario.world, scenario.start, seed=0)
+    poses = random_poses(w, 300, n)
+    assert world_module._clearance_kernel() is not None
+    fast = w.clearances(poses)
+    saved = list(world_module._CLEARANCE_KERNEL)
+    world_module._CLEARANCE_KERNEL[:] = [None]
+    try:
+        slow = w.clearances(poses)
+    finally:
+        world_module._CLEARANCE_KERNEL[:] = saved
+    assert np.array_equal(fast, slow) and (fast == 0).any() and (fast > 0).any()
