@@ -1,9 +1,11 @@
-"""One Chapter 5 decision cycle, sonar to velocity command, as one compiled call (optional numba).
+"""One Chapter 5 decision cycle, subgoals to velocity command, as one compiled call (optional
+numba).
 
 Imported only when numba is installed (the ``fast`` extra) and ``FDES_NUMBA`` is not
 ``0``; compiled once per machine (``cache=True``). :func:`cycle` chains, in one call, what
 :func:`fdes_theory.apps.nav_episode.run_episode` otherwise does in Python between its
-subgoal update and its physics step: the sonar reading
+pose estimate and its physics step: the subgoals' update (``planner.Subgoals.update``),
+the sonar reading
 (:func:`fdes_theory.sim._raycast_kernel.sonar_cycle`), the readings' distances from the
 robot (``navigation._reading_distances``), the motor schemas and the readings z_ij
 (``navigation._situation``, ``navigation._readings``), the packed decision
@@ -30,7 +32,8 @@ from ..sim import _raycast_kernel
 from ..sim._raycast_kernel import sonar_cycle
 
 # what cycle() writes to ``out`` (floats), by index
-V, OMEGA, T_P, OC, BETA, D_OBS, POINTS = 0, 1, 2, 3, 4, 7, 8
+V, OMEGA, T_P, OC, BETA, D_OBS, POINTS, NEXT, NEAREST, SECOND = 0, 1, 2, 3, 4, 7, 8, 9, 10, 11
+OUT = 12
 
 
 def _finite_sum(values, k):
@@ -69,6 +72,37 @@ def _schemas(ex, ey, th, nx, ny, sx, sy, points, k, angles):
     return d1, d2
 
 
+def _subgoals(route, k, x, y, radius, nearest, picked):
+    """``Subgoals.update`` seen from (x, y) with the subgoals ``route[k:]`` left: returns
+    the index of the first subgoal not reached (``len(route)``: the goal reached) and
+    writes the indices of the nearest and second nearest to ``picked`` (``nearest``
+    False: the next two in route order), the first on a tie."""
+    last = route.shape[0] - 1
+    reached = -1
+    for i in range(k, last + 1):
+        px, py = route[i, 0], route[i, 1]
+        if math.sqrt((px - x) * (px - x) + (py - y) * (py - y)) <= radius:
+            reached = i
+    if reached >= 0:
+        k = reached + 1
+    if k > last:
+        picked[0] = picked[1] = last
+        return k
+    first, second = k, min(k + 1, last)
+    if nearest and k < last:        # a stable sort's first two
+        d_first = d_second = math.inf
+        first = second = -1
+        for i in range(k, last + 1):
+            px, py = route[i, 0], route[i, 1]
+            d = math.sqrt((px - x) * (px - x) + (py - y) * (py - y))
+            if first < 0 or d < d_first:
+                first, second, d_first, d_second = i, first, d, d_first
+            elif second < 0 or d < d_second:
+                second, d_second = i, d
+    picked[0], picked[1] = first, second
+    return k
+
+
 def _heading(beta, angles):
     """``navigation._heading``: ∠Σ β_i (cos θ_i, sin θ_i) in degrees."""
     re = im = 0.0
@@ -78,31 +112,40 @@ def _heading(beta, angles):
     return math.degrees(math.atan2(im, re))
 
 
-def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, nearest, second,
+def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route, k, radius,
           mounts, z, memory, options, layout, ranges, points, out):
-    """One decision cycle of a Chapter 5 FDES-based coordinator; returns B̂'s index, or −1
-    when the packed decision declines (non-finite readings, a state or membership value
-    out of [0, 1]: the caller then decides in Python on the sonar reading left in
-    ``ranges`` and ``points``, with ``out[POINTS]`` echo points).
+    """One decision cycle of a Chapter 5 FDES-based coordinator; returns B̂'s index, −2 when
+    the goal is reached (nothing else done), or −1 when the packed decision declines
+    (non-finite readings, a state or membership value out of [0, 1]: the caller then
+    decides in Python on the sonar reading left in ``ranges`` and ``points``, with
+    ``out[POINTS]`` echo points, and the subgoals ``out[NEAREST]``, ``out[SECOND]``).
 
     ``planes`` are the scene's; (x, y, θ) the true pose;
     ``rays`` the World's sonar rays (mx, my, ux, uy, hx, hy), ``sonar`` (back, reach,
     max range, range sd, spurious and dropout probabilities), ``gauss``, ``u`` and
     ``dead`` the noise draws and mask of World._sonar; (ex, ey, eth) the pose estimate;
-    the nearest and second nearest subgoals; ``mounts`` the robot's
+    ``route`` the subgoals, ``k`` the first not reached before, ``radius`` theirs
+    (``Subgoals.update``: the first not reached now goes to ``out[NEXT]``); ``mounts`` the robot's
     ``navigation._mount_lists`` as an array (4, S); ``z`` a work array for the packed
     readings; ``memory`` the packed memory (updated in place); ``options`` (origin: 1
-    robot, 0 transducer; modulate; κ; v_max; t_p; t_p min); ``layout`` the packed
+    robot, 0 transducer; modulate; κ; v_max; t_p; t_p min; the subgoal pick: 1 nearest,
+    0 route); ``layout`` the packed
     layout's ``kernel_constants``. Writes the ranges and echo points, and ``out``
-    (v, Ω, t_p, O_a·C_a, β, D_obs, the number of echo points).
+    (v, Ω, t_p, O_a·C_a, β, D_obs, the number of echo points, the subgoals' indices).
     """
+    picked = np.empty(2, dtype=np.int64)
+    k = _subgoals(route, k, ex, ey, radius, options[6] != 0.0, picked)
+    out[NEXT], out[NEAREST], out[SECOND] = k, picked[0], picked[1]
+    if k >= route.shape[0]:
+        return -2
     mx, my, ux, uy, hx, hy = rays
     a = math.radians(theta)
     c, s = math.cos(a), math.sin(a)
-    k = sonar_cycle(planes, x, y, c, s, mx, my, ux, uy, sonar[0], sonar[1], sonar[2], gauss,
-                    u, sonar[3], sonar[4], sonar[5], dead, ex, ey, math.cos(math.radians(eth)),
-                    math.sin(math.radians(eth)), hx, hy, ranges, points)
-    out[POINTS] = k
+    n_points = sonar_cycle(planes, x, y, c, s, mx, my, ux, uy, sonar[0], sonar[1], sonar[2],
+                           gauss, u, sonar[3], sonar[4], sonar[5], dead, ex, ey,
+                           math.cos(math.radians(eth)), math.sin(math.radians(eth)), hx, hy,
+                           ranges, points)
+    out[POINTS] = n_points
     # navigation._reading_distances, and their least (z11 from the robot's position)
     least = math.inf
     for i in range(ranges.shape[0]):
@@ -119,7 +162,8 @@ def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, nearest
             if ranges[i] < z11:
                 z11 = ranges[i]
     angles = out[BETA:BETA + 3]     # the schemas' headings, until β replaces them
-    d1, d2 = _schemas(ex, ey, eth, nearest[0], nearest[1], second[0], second[1], points, k,
+    near, second = route[picked[0]], route[picked[1]]
+    d1, d2 = _schemas(ex, ey, eth, near[0], near[1], second[0], second[1], points, n_points,
                       angles)
     v1, v2, v3 = angles[0], angles[1], angles[2]
     # navigation._readings, sensor-major (packed.cycle's flat order), then M zeros
@@ -164,6 +208,7 @@ def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, nearest
 _finite_sum = njit(inline="always")(_finite_sum)
 _schemas = njit(inline="always")(_schemas)
 _heading = njit(inline="always")(_heading)
+_subgoals = njit(inline="always")(_subgoals)
 
 
 def _keyed_on(dispatcher, *modules):

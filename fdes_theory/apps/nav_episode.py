@@ -203,36 +203,40 @@ def _subgoal_settings(ctl):
 class _Compiled:
     """A Chapter 5 controller's decision cycle, sonar to velocity command, as one compiled
     call (:mod:`fdes_theory.apps._nav_kernel`) with its work arrays; call it with the pose
-    estimate, the two subgoals and the packed memory (updated in place): it returns the
-    true pose, B̂'s index (−1: the packed decision declined, decide in Python on
-    ``ranges`` and ``points``) and ``out`` as a list (v, Ω, t_p, O_a·C_a, β₁, β₂, β₃,
-    D_obs, the number of echo points)."""
+    estimate, the Subgoals (updated as ``update`` does) and the packed memory (updated in
+    place): it returns the true pose, B̂'s index (−2: the goal is reached; −1: the packed
+    decision declined, decide in Python on ``ranges`` and ``points``) and ``out`` as a list
+    (v, Ω, t_p, O_a·C_a, β₁, β₂, β₃, D_obs, the number of echo points, the index of the
+    first subgoal not reached, of the nearest and of the second nearest)."""
 
-    def __init__(self, kernel, ctl, world, velocity):
+    def __init__(self, kernel, ctl, world, velocity, goals):
         p, lay = ctl.params, ctl.coord._layout
+        self.route = np.ascontiguousarray(goals._route, dtype=float)    # the same numbers
         n = world.robot.n_sonars
         self.kernel, self.draws = kernel, world._sonar_draws
         self.rays, self.sonar, self.dead = world._sonar_constants()
         self.mounts = np.array(nav._mount_lists(world.robot))
         self.gauss, self.u = np.empty(n), np.empty((3, n))
-        self.ranges, self.points, self.out = np.empty(n), np.empty((n, 2)), np.empty(9)
+        self.ranges, self.points, self.out = np.empty(n), np.empty((n, 2)), np.empty(12)
         self.z = np.empty(lay.m * (lay.per + 1))
         self.options = np.array([p.obstacle_origin == "robot", ctl.modulate, velocity.kappa,
-                                 velocity.v_max_mm_s, velocity.t_p_s, velocity.t_p_min_s],
-                                dtype=float)
+                                 velocity.v_max_mm_s, velocity.t_p_s, velocity.t_p_min_s,
+                                 p.subgoal_pick == "nearest"], dtype=float)
         self.constants = lay.kernel_constants
 
-    def __call__(self, est, nearest, second, memory):
+    def __call__(self, est, goals, memory):
         gauss, u, out = self.gauss, self.u, self.out
         planes, true = self.draws(gauss, u)
         winner = self.kernel(planes, true[0], true[1], true[2], self.rays, self.sonar, gauss, u,
-                             self.dead, est[0], est[1], est[2], nearest, second, self.mounts,
-                             self.z, memory, self.options, self.constants, self.ranges,
-                             self.points, out)
-        return true, winner, out.tolist()
+                             self.dead, est[0], est[1], est[2], self.route, goals._next,
+                             float(goals.radius_mm), self.mounts, self.z, memory, self.options,
+                             self.constants, self.ranges, self.points, out)
+        values = out.tolist()
+        goals._next = int(values[9])
+        return true, winner, values
 
 
-def _compiled(ctl, world, velocity):
+def _compiled(ctl, world, velocity, goals):
     """:class:`_Compiled` for ``ctl``, or None: without numba (or with ``FDES_NUMBA=0``),
     for Chapter 3's methods, unmodulated summation, tracing, a detection radius, or a
     coordinator whose packed form is not Chapter 5's (three behaviours of three sensors,
@@ -243,10 +247,11 @@ def _compiled(ctl, world, velocity):
     if (lay is None or lay.called_functions or (lay.m, lay.per) != (3, 3) or not lay.equal_counts
             or lay.has_L is not True or lay.has_W is not True
             or not (lay.behaviors_have_L and lay.behaviors_have_W)
-            or ctl.params.detect_mm != _INF or not isinstance(velocity, nav.NavParams)):
+            or ctl.params.detect_mm != _INF or not isinstance(velocity, nav.NavParams)
+            or type(goals) is not Subgoals):
         return None
     kernel = _NAV_KERNEL[0] if _NAV_KERNEL else _load_nav_kernel()
-    return None if kernel is None else _Compiled(kernel, ctl, world, velocity)
+    return None if kernel is None else _Compiled(kernel, ctl, world, velocity, goals)
 
 
 _NAV_KERNEL = []  # [the compiled cycle, or None] once looked up
@@ -328,7 +333,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     tracing, has_moving = getattr(ctl, "trace", False), bool(world.map.moving)
     rows = []           # one tuple per cycle, of the fields _ROW names
     mounts = nav._mount_lists(world.robot)
-    fast = _compiled(ctl, world, velocity)
+    fast = _compiled(ctl, world, velocity, goals)
     if fast is not None:        # the packed memory, if the start state packs
         s = nav._packed_memory(ctl.coord, memory)
         memory = memory if s is None else s
@@ -340,14 +345,9 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
                 travelled += math.sqrt(dx * dx + dy * dy)
             last = est
             goals.radius_mm = radius0 + slope * travelled
-        nearest, second = goals.update(est[:2])
-        if goals.done:
-            ep.reached = True
-            break
-        checked = est if pose is None else _checked_pose(est)
         if fast is not None and type(memory) is np.ndarray:   # the cycle in one call
-            true, winner, (v, omega, t_p, oc, *beta, d_obs, k) = fast(checked, nearest, second,
-                                                                      memory)
+            true, winner, (v, omega, t_p, oc, *beta, d_obs, k, _, i, j) = fast(
+                est if pose is None else _checked_pose(est), goals, memory)
             if winner >= 0:
                 rows.append((world.time_s, true, est, beta, oc, omega, v, t_p, d_obs,
                              goals.radius_mm, winner))
@@ -355,11 +355,19 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
                     moving.append(world.moving_positions)
                 world.step(v, omega, t_p)
                 continue
+            if winner == -2:
+                ep.reached = True
+                break
+            nearest, second = goals._route[int(i)].copy(), goals._route[int(j)].copy()
             ranges, points = fast.ranges.copy(), fast.points[:int(k)].copy()
         else:
+            nearest, second = goals.update(est[:2])
+            if goals.done:
+                ep.reached = True
+                break
             # world.sonar() and world.sonar_points(ranges, est), with one trigonometry (the
             # odometry is the world's own tuple of floats; a pose hook's answer is checked)
-            ranges, points = world._sonar(checked)
+            ranges, points = world._sonar(est if pose is None else _checked_pose(est))
         dist = nav._reading_distances(mounts, ranges)    # reading_distances(), as a list
         sensed = (ranges, dist)
         if tracing:     # "why did this behaviour win at cycle k?"
@@ -379,7 +387,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         ep.beta = list(np.array(ep.beta, dtype=float))
     # the body's clearance of every cycle at once: world.clearance() at each logged pose
     if ep.pose:
-        ep.clearance = world.clearances(ep.pose, moving if moving else None).tolist()
+        ep.clearance = world.clearances(np.array(ep.pose),
+                                        np.array(moving) if moving else None).tolist()
     ep.collisions = world.collisions
     a = ep.arrays()
     if not ep.pose:

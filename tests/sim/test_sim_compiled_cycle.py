@@ -43,6 +43,8 @@ TRANSDUCER = dataclasses.replace(nav.CH5, obstacle_origin="transducer", subgoal_
 
 EPISODES = {
     "case1-fdes": lambda: run_episode(case(5, 1), controller(5, "fdes"), 0, time_limit_s=4.0),
+    "case1-fdes-to-the-goal": lambda: run_episode(case(5, 1), controller(5, "fdes"), 0,
+                                                  time_limit_s=150.0),
     "case4-moving-des": lambda: run_episode(case(5, 4), controller(5, "des"), 1,
                                             time_limit_s=4.0),
     "case3-arbitration-spurious": lambda: run_episode(
@@ -58,6 +60,7 @@ EPISODES = {
 def test_compiled_cycle_logs_the_python_cycles_episode(name, compiled):
     fast = EPISODES[name]()
     assert canonical(fast) == canonical(_python(EPISODES[name]))
+    assert getattr(fast, "reached", False) == name.endswith("to-the-goal")
 
 
 def test_a_declined_compiled_decision_is_made_in_python(compiled, monkeypatch):
@@ -66,7 +69,7 @@ def test_a_declined_compiled_decision_is_made_in_python(compiled, monkeypatch):
     calls = [0]
 
     def declining(*args):
-        memory = args[16]
+        memory = args[17]
         before = memory.copy()
         winner = compiled(*args)
         calls[0] += 1
@@ -83,11 +86,12 @@ def test_a_declined_compiled_decision_is_made_in_python(compiled, monkeypatch):
 
 def test_the_compiled_cycle_runs_where_it_can(compiled):
     w = nav_episode.World(case(5, 1).world, case(5, 1).start, seed=0)
-    assert nav_episode._compiled(controller(5, "fdes"), w, nav.CH5) is not None
+    goals = nav_episode.Subgoals(np.array([[1000.0, 1000.0], [2000.0, 1000.0]]), 400.0)
+    assert nav_episode._compiled(controller(5, "fdes"), w, nav.CH5, goals) is not None
     for ctl in (controller(5, "unmodulated"), controller(3, "fuzzy"),
                 controller(5, "fdes", trace=True),
                 Ch5Controller("fdes", dataclasses.replace(nav.CH5, detect_mm=1000.0))):
-        assert nav_episode._compiled(ctl, w, nav.CH5) is None
+        assert nav_episode._compiled(ctl, w, nav.CH5, goals) is None
     assert isinstance(run_episode(case(5, 1), controller(5, "fdes"), 0,
                                   time_limit_s=0.2).beta[0], np.ndarray)
 
