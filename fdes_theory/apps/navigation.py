@@ -220,12 +220,21 @@ def modulator(params: NavParams = CH5) -> Modulator:
 
 
 def coordinator(name: str, params: NavParams = CH5):
-    """The modulator for one of :data:`COORDINATORS` (None for unmodulated summation)."""
+    """The modulator for one of :data:`COORDINATORS` (None for unmodulated summation);
+    built once per (name, parameter set): a Modulator is frozen, episodes share it."""
     if name not in COORDINATORS:
         raise FDESValueError(f"coordinator: expected one of {', '.join(COORDINATORS)}, "
                              f"got {name!r}")
     if name == "unmodulated":
         return None
+    try:
+        return _coordinator(name, params)
+    except TypeError:  # pragma: no cover - a parameter set with unhashable values
+        return _coordinator.__wrapped__(name, params)
+
+
+@functools.lru_cache(maxsize=32)
+def _coordinator(name: str, params: NavParams):
     mod = modulator(params)
     return {"fdes": mod, "des": des(mod), "arbitration": arbitration(mod)}[name]
 

@@ -384,6 +384,20 @@ def _after_step(space):
     space._post_step_callbacks.clear()
 
 
+@functools.lru_cache(maxsize=16)
+def _wall_boxes(w, h) -> tuple:
+    """The four walls around a w × h lab, outside it (worked out once per size)."""
+    t = _WALL_THICKNESS_MM
+    return (box(w / 2, -t / 2, w + 2 * t, t), box(w / 2, h + t / 2, w + 2 * t, t),
+            box(-t / 2, h / 2, t, h), box(w + t / 2, h / 2, t, h))
+
+
+@functools.lru_cache(maxsize=256)
+def _convex_pieces(poly: Polygon) -> tuple:
+    """``poly.convex_pieces()``, worked out once per polygon (a Polygon is frozen)."""
+    return poly.convex_pieces()
+
+
 _CLEARANCE_KERNEL = []  # [the compiled static clearances, or None] once looked up
 
 
@@ -571,11 +585,9 @@ class World:
 
     # -- construction -------------------------------------------------------------------
     def _add_static(self, space):
-        w, h, t = self.map.width_mm, self.map.height_mm, _WALL_THICKNESS_MM
-        walls = [box(w / 2, -t / 2, w + 2 * t, t), box(w / 2, h + t / 2, w + 2 * t, t),
-                 box(-t / 2, h / 2, t, h), box(w + t / 2, h / 2, t, h)]
-        for poly in walls + list(self.map.obstacles):
-            for piece in poly.convex_pieces():
+        walls = _wall_boxes(self.map.width_mm, self.map.height_mm)
+        for poly in walls + tuple(self.map.obstacles):
+            for piece in _convex_pieces(poly):
                 space.add(self._shape(space.static_body, piece))
 
     def _add_moving(self, space, m: MovingObstacle):
@@ -858,6 +870,8 @@ class World:
                                    Planes.of([[tuple(v) for v in sh.get_vertices()]
                                               for sh in shapes]))
         static = self._static_planes[1]
+        if len(space.shapes) == self._static_planes[0] + len(self._body.shapes):
+            return static   # no other body has a shape (a Chapter 5 lab without movers)
         flt = self._query_filter
         moving = []
         # the shapes of the space's other bodies (the static body is not among them),
@@ -914,6 +928,8 @@ class World:
         obstacle outline (moving ones where they are now); 0 when they touch
         or overlap. This is D_obs(k) of §5.5.
         """
+        if not self._moving and _clearance_kernel() is not None:
+            return float(self.clearances(np.array([self.pose]))[0])
         return float(self._clearances(np.array([self.pose]), self.moving_positions[None])[0])
 
     def clearances(self, poses, moving_positions=None) -> np.ndarray:
