@@ -112,8 +112,8 @@ def _heading(beta, angles):
     return math.degrees(math.atan2(im, re))
 
 
-def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route, k, radius,
-          mounts, z, memory, options, layout, ranges, points, out):
+def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route, k, radius,
+           mounts, z, memory, options, layout, ranges, points, out):
     """One decision cycle of a Chapter 5 FDES-based coordinator; returns B̂'s index, −2 when
     the goal is reached (nothing else done), or −1 when the packed decision declines
     (non-finite readings, a state or membership value out of [0, 1]: the caller then
@@ -205,10 +205,88 @@ def cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route, 
     return winner
 
 
-_finite_sum = njit(inline="always")(_finite_sum)
-_schemas = njit(inline="always")(_schemas)
-_heading = njit(inline="always")(_heading)
-_subgoals = njit(inline="always")(_subgoals)
+# The constants of cycle() travel in two flat arrays (fewer arguments: numba's call costs
+# per argument): ``floats`` and ``ints``, each array a slot of the header at the start of
+# ``ints`` (offset, then up to three dimensions). The slots, in order:
+FLOATS = ("mx", "my", "ux", "uy", "hx", "hy", "sonar", "mounts", "options", "route", "edges",
+          "segment", "step_q", "form_matrix", "limits", "levels", "divisors")
+INTS = ("called", "step_rows", "form_rows", "priorities", "scalars")
+(_MX, _MY, _UX, _UY, _HX, _HY, _SONAR, _MOUNTS, _OPTIONS, _ROUTE, _EDGES, _SEGMENT, _STEP_Q,
+ _FORM_MATRIX, _LIMITS, _LEVELS, _DIVISORS, _CALLED, _STEP_ROWS, _FORM_ROWS, _PRIORITIES,
+ _SCALARS) = range(len(FLOATS) + len(INTS))
+Z = 12      # the packed readings: M·(J_i + 1) for Chapter 5's three behaviours of three
+
+
+def pack(floats: dict, ints: dict):
+    """The ``floats`` and ``ints`` arrays (by slot name) as cycle()'s two flat arrays."""
+    head = 4 * (len(FLOATS) + len(INTS))
+    header, f_parts, i_parts, f_at, i_at = [], [], [], 0, head
+    for name in FLOATS + INTS:
+        a = np.asarray(floats[name] if name in floats else ints[name])
+        header += [f_at if name in floats else i_at, *a.shape, *[1] * (3 - a.ndim)]
+        (f_parts if name in floats else i_parts).append(a.ravel())
+        if name in floats:
+            f_at += a.size
+        else:
+            i_at += a.size
+    return (np.concatenate(f_parts).astype(float),
+            np.concatenate([np.array(header), *i_parts]).astype(np.int64))
+
+
+def work_views(work, sonars):
+    """The z, ranges, echo points and ``out`` parts of cycle()'s ``work`` array."""
+    s = sonars
+    return (work[:Z], work[Z:Z + s], work[Z + s:Z + 3 * s].reshape(s, 2),
+            work[Z + 3 * s:Z + 3 * s + OUT])
+
+
+def _slot(a, ints, i, d0, d1):
+    """Slot ``i`` of ``a`` (floats or ints) as a (d0, d1) array, or its first d0·d1."""
+    o = ints[4 * i]
+    return a[o:o + d0 * d1].reshape((d0, d1))
+
+
+def _vec(a, ints, i):
+    """Slot ``i`` of ``a`` as a 1-D array (its whole length)."""
+    o = ints[4 * i]
+    return a[o:o + ints[4 * i + 1]]
+
+
+def _dims(ints, i):
+    return ints[4 * i + 1], ints[4 * i + 2], ints[4 * i + 3]
+
+
+def cycle(planes, x, y, theta, ex, ey, eth, k, radius, gauss, u, dead, memory, floats, ints,
+          work):
+    """:func:`_cycle` with its constants in ``floats`` and ``ints`` (:func:`pack`) and its
+    work arrays in ``work`` (:func:`work_views`): what a decision cycle passes."""
+    s = ints[4 * _HX + 1]
+    r = ints[4 * _UX + 2]
+    rays = (_slot(floats, ints, _MX, s, 1), _slot(floats, ints, _MY, s, 1),
+            _slot(floats, ints, _UX, s, r), _slot(floats, ints, _UY, s, r),
+            _vec(floats, ints, _HX), _vec(floats, ints, _HY))
+    d0, d1, d2 = _dims(ints, _EDGES)
+    o = ints[4 * _EDGES]
+    edges = floats[o:o + d0 * d1 * d2].reshape((d0, d1, d2))
+    two = []
+    for i in (_SEGMENT, _STEP_Q, _FORM_MATRIX, _LIMITS):
+        a, b, _ = _dims(ints, i)
+        two.append(_slot(floats, ints, i, a, b))
+    index = []
+    for i in (_CALLED, _STEP_ROWS, _FORM_ROWS):
+        a, b, _ = _dims(ints, i)
+        index.append(_slot(ints, ints, i, a, b))
+    sc = _vec(ints, ints, _SCALARS)     # n_terms, any L, N, M, per, E, flags
+    layout = (edges, two[0], index[0], index[1], two[1], index[2], two[2], sc[0], sc[1] != 0,
+              _vec(ints, ints, _PRIORITIES), two[3],
+              _vec(floats, ints, _LEVELS), _vec(floats, ints, _DIVISORS),
+              sc[2], sc[3], sc[4], sc[5], sc[6])
+    route = _slot(floats, ints, _ROUTE, ints[4 * _ROUTE + 1], 2)
+    return _cycle(planes, x, y, theta, rays, _vec(floats, ints, _SONAR), gauss, u,
+                  dead, ex, ey, eth, route, k, radius, _slot(floats, ints, _MOUNTS, 4, s),
+                  work[:Z], memory, _vec(floats, ints, _OPTIONS), layout,
+                  work[Z:Z + s], work[Z + s:Z + 3 * s].reshape((s, 2)),
+                  work[Z + 3 * s:Z + 3 * s + OUT])
 
 
 def _keyed_on(dispatcher, *modules):
@@ -222,4 +300,12 @@ def _keyed_on(dispatcher, *modules):
     return dispatcher
 
 
+_finite_sum = njit(inline="always")(_finite_sum)
+_schemas = njit(inline="always")(_schemas)
+_heading = njit(inline="always")(_heading)
+_subgoals = njit(inline="always")(_subgoals)
+_slot = njit(inline="always")(_slot)
+_dims = njit(inline="always")(_dims)
+_vec = njit(inline="always")(_vec)
+_cycle = njit(_cycle)
 kernel = _keyed_on(njit(cache=True)(cycle), _packed_kernel, _raycast_kernel)

@@ -201,37 +201,46 @@ def _subgoal_settings(ctl):
 
 
 class _Compiled:
-    """A Chapter 5 controller's decision cycle, sonar to velocity command, as one compiled
-    call (:mod:`fdes_theory.apps._nav_kernel`) with its work arrays; call it with the pose
-    estimate, the Subgoals (updated as ``update`` does) and the packed memory (updated in
-    place): it returns the true pose, B̂'s index (−2: the goal is reached; −1: the packed
-    decision declined, decide in Python on ``ranges`` and ``points``) and ``out`` as a list
-    (v, Ω, t_p, O_a·C_a, β₁, β₂, β₃, D_obs, the number of echo points, the index of the
-    first subgoal not reached, of the nearest and of the second nearest)."""
+    """A Chapter 5 controller's decision cycle, subgoals to velocity command, as one compiled
+    call (:mod:`fdes_theory.apps._nav_kernel`) with its constants and work arrays; call it
+    with the pose estimate, the Subgoals (updated as ``update`` does) and the packed memory
+    (updated in place): it returns the true pose, B̂'s index (−2: the goal is reached;
+    −1: the packed decision declined, decide in Python on ``ranges`` and ``points``) and
+    ``out`` as a list (v, Ω, t_p, O_a·C_a, β₁, β₂, β₃, D_obs, the number of echo points,
+    the index of the first subgoal not reached, of the nearest and of the second
+    nearest)."""
 
-    def __init__(self, kernel, ctl, world, velocity, goals):
+    def __init__(self, module, ctl, world, velocity, goals):
         p, lay = ctl.params, ctl.coord._layout
-        self.route = np.ascontiguousarray(goals._route, dtype=float)    # the same numbers
-        n = world.robot.n_sonars
-        self.kernel, self.draws = kernel, world._sonar_draws
-        self.rays, self.sonar, self.dead = world._sonar_constants()
-        self.mounts = np.array(nav._mount_lists(world.robot))
-        self.gauss, self.u = np.empty(n), np.empty((3, n))
-        self.ranges, self.points, self.out = np.empty(n), np.empty((n, 2)), np.empty(12)
-        self.z = np.empty(lay.m * (lay.per + 1))
-        self.options = np.array([p.obstacle_origin == "robot", ctl.modulate, velocity.kappa,
-                                 velocity.v_max_mm_s, velocity.t_p_s, velocity.t_p_min_s,
-                                 p.subgoal_pick == "nearest"], dtype=float)
-        self.constants = lay.kernel_constants
+        (mx, my, ux, uy, hx, hy), sonar, self.dead = world._sonar_constants()
+        options = [p.obstacle_origin == "robot", ctl.modulate, velocity.kappa,
+                   velocity.v_max_mm_s, velocity.t_p_s, velocity.t_p_min_s,
+                   p.subgoal_pick == "nearest"]
+        (edges, segment, called, step_rows, step_q, form_rows, form_matrix, n_terms, any_l,
+         priorities, limits, levels, divisors, n, m, per, ev, flags) = lay.kernel_constants
+        self.floats, self.ints = module.pack(
+            dict(mx=mx, my=my, ux=ux, uy=uy, hx=hx, hy=hy, sonar=sonar,
+                 mounts=np.array(nav._mount_lists(world.robot)), options=options,
+                 route=goals._route, edges=edges, segment=segment, step_q=step_q,
+                 form_matrix=form_matrix, limits=limits, levels=levels, divisors=divisors),
+            dict(called=called, step_rows=step_rows, form_rows=form_rows, priorities=priorities,
+                 scalars=[n_terms, any_l, n, m, per, ev, flags]))
+        s = world.robot.n_sonars
+        self.work = np.empty(module.Z + 3 * s + module.OUT)
+        _, self.ranges, self.points, self.out = module.work_views(self.work, s)
+        self.gauss, self.u = np.empty(s), np.empty((3, s))
+        self.kernel, self.world = module.kernel, world
+        self.normal, self.uniform = world._rng["sonar"].standard_normal, world._rng["sonar"].random
 
     def __call__(self, est, goals, memory):
-        gauss, u, out = self.gauss, self.u, self.out
-        planes, true = self.draws(gauss, u)
-        winner = self.kernel(planes, true[0], true[1], true[2], self.rays, self.sonar, gauss, u,
-                             self.dead, est[0], est[1], est[2], self.route, goals._next,
-                             float(goals.radius_mm), self.mounts, self.z, memory, self.options,
-                             self.constants, self.ranges, self.points, out)
-        values = out.tolist()
+        world, gauss, u = self.world, self.gauss, self.u
+        self.normal(out=gauss)              # World._sonar's draws, from its stream
+        self.uniform(out=u)
+        true = world.pose
+        winner = self.kernel(world._scene_planes().data, true[0], true[1], true[2], est[0],
+                             est[1], est[2], goals._next, float(goals.radius_mm), gauss, u,
+                             self.dead, memory, self.floats, self.ints, self.work)
+        values = self.out.tolist()
         goals._next = int(values[9])
         return true, winner, values
 
@@ -250,23 +259,23 @@ def _compiled(ctl, world, velocity, goals):
             or ctl.params.detect_mm != _INF or not isinstance(velocity, nav.NavParams)
             or type(goals) is not Subgoals):
         return None
-    kernel = _NAV_KERNEL[0] if _NAV_KERNEL else _load_nav_kernel()
-    return None if kernel is None else _Compiled(kernel, ctl, world, velocity, goals)
+    module = _NAV_KERNEL[0] if _NAV_KERNEL else _load_nav_kernel()
+    return None if module is None else _Compiled(module, ctl, world, velocity, goals)
 
 
-_NAV_KERNEL = []  # [the compiled cycle, or None] once looked up
+_NAV_KERNEL = []  # [the compiled cycle's module, or None] once looked up
 
 
 def _load_nav_kernel():
-    """The compiled cycle, or None without numba (or with ``FDES_NUMBA=0``)."""
-    kernel = None
+    """:mod:`fdes_theory.apps._nav_kernel`, or None without numba (or with ``FDES_NUMBA=0``)."""
+    module = None
     if os.environ.get("FDES_NUMBA", "1") != "0":
         try:
-            from ._nav_kernel import kernel
+            from . import _nav_kernel as module
         except ImportError:  # numba is an optional extra
-            kernel = None
-    _NAV_KERNEL[:] = [kernel]
-    return kernel
+            module = None
+    _NAV_KERNEL[:] = [module]
+    return module
 
 
 #: The fields of an Episode that run_episode logs once per cycle, in its order.

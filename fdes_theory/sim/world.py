@@ -850,15 +850,6 @@ class World:
                           spec.dropout_prob])
         return self._rays, sonar, self._dead
 
-    def _sonar_draws(self, gauss, u):
-        """What :meth:`_sonar` reads each time, for a compiled reading: the noise draws
-        (written to ``gauss`` (S,) and ``u`` (3, S), the same draws from the same stream),
-        the scene's planes and the true pose ``(x, y, θ)``."""
-        rng = self._rng["sonar"]
-        rng.standard_normal(out=gauss)
-        rng.random(out=u)
-        return self._scene_planes().data, self.pose
-
     def _scene_planes(self) -> Planes:
         """The planes of every shape a sonar ray can hit now: the static ones (worked out
         once) and those of the other bodies (moving obstacles, a box) where they are,

@@ -7,6 +7,7 @@ both run in Python and numpy. Both must give the same episode to the last bit.
 """
 
 import dataclasses
+import types
 
 import numpy as np
 import pytest
@@ -69,9 +70,9 @@ def test_a_declined_compiled_decision_is_made_in_python(compiled, monkeypatch):
     calls = [0]
 
     def declining(*args):
-        memory = args[17]
+        memory = args[12]
         before = memory.copy()
-        winner = compiled(*args)
+        winner = compiled.kernel(*args)
         calls[0] += 1
         if calls[0] % 3 == 0:
             memory[...] = before
@@ -80,7 +81,8 @@ def test_a_declined_compiled_decision_is_made_in_python(compiled, monkeypatch):
 
     run = EPISODES["case1-fdes"]
     expected = _python(run)
-    monkeypatch.setattr(nav_episode, "_NAV_KERNEL", [declining])
+    module = types.SimpleNamespace(**{**vars(compiled), "kernel": declining})
+    monkeypatch.setattr(nav_episode, "_NAV_KERNEL", [module])
     assert canonical(run()) == canonical(expected) and calls[0] > 30
 
 
