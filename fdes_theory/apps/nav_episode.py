@@ -410,7 +410,21 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
 
 def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
     """Shorthand: ``run(5, 1, "fdes", 0)`` runs Chapter 5's Case I with the FDES coordinator."""
-    return run_episode(case(chapter, n), controller(chapter, name), seed, **kw)
+    return run_episode(_case(chapter, n), controller(chapter, name), seed, **kw)
+
+
+def _case(chapter, n) -> Case:
+    """``case(chapter, n)``, built once per process (a Case is frozen, and building it
+    plans the lab's route: a sweep's episodes share it)."""
+    try:
+        return _built_case(chapter, n)
+    except TypeError:   # unhashable: case() reports it
+        return case(chapter, n)
+
+
+@functools.lru_cache(maxsize=16)
+def _built_case(chapter, n) -> Case:
+    return case(chapter, n)
 
 
 def _episode_task(task) -> Episode:
@@ -420,7 +434,7 @@ def _episode_task(task) -> Episode:
     params = rest[0] if rest else None
     if params is None:
         return run(chapter, n, name, seed, time_limit_s=limit)
-    return run_episode(case(chapter, n), Ch5Controller(name, params), seed, time_limit_s=limit)
+    return run_episode(_case(chapter, n), Ch5Controller(name, params), seed, time_limit_s=limit)
 
 
 def episodes(chapter: int, keys, seeds, *, time_limit_s: float | None = None,
