@@ -577,6 +577,7 @@ class World:
         hl, hw = robot.length_mm / 2, robot.width_mm / 2     # body_corners' local corners
         self._body_local = np.array([hl, hl, -hl, -hl]), np.array([-hw, hw, hw, -hw])
         self._body_radius = math.sqrt(hl * hl + hw * hw)     # every body point is this near
+        self._clearance_arrays = None   # the static scene for the compiled clearances
 
         corners = body_corners(robot, self.pose)
         if map.in_obstacle(corners).any() or self.clearance() <= 0:
@@ -959,8 +960,8 @@ class World:
         """The static scene as :mod:`fdes_theory.sim._clearance_kernel` takes it (the body's
         corners, the segments (7, K), the vertices (2, V), the outlines (2, W) and where
         each starts, the body's radius), worked out once."""
-        scene = self.__dict__.get("_clearance_arrays")
-        if scene is None:
+        scene = self._clearance_arrays      # (not self.__dict__: reading it slows every
+        if scene is None:                  # attribute of the World in CPython 3.11+)
             outlines = [np.concatenate(o, axis=0) for o in self._static_outlines]  # (2, n)
             starts = np.cumsum([0] + [o.shape[1] for o in outlines]).astype(np.int64)
             scene = self._clearance_arrays = (
