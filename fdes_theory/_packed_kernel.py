@@ -19,6 +19,9 @@ _TINY = 5e-324
 _UNDERFLOW = math.ldexp(1.0, -511)     # packed.UNDERFLOW
 # packed.CRISP, MEAN, COOPERATE, CARRY_PREDICTED, TIES_HIGHER, RESCALE_SHIFT
 _CRISP, _MEAN, _COOPERATE, _CARRY_PREDICTED, _TIES_HIGHER, _RESCALE_SHIFT = 1, 2, 4, 8, 16, 5
+BEHAVIOR_FORMS = 128
+"""A flag above the rescaling's two bits that only a caller of the kernel sets (the
+Chapter 5 episode's compiled cycle): O and C of the behaviours only, 1 for every F_ij."""
 
 
 def _pymod(x, y):
@@ -83,7 +86,8 @@ def cycle(z, s, angles, given, edges, segment, called, step_rows, step_q, form_r
     cooperate = (flags & _COOPERATE) != 0
     carry_predicted = (flags & _CARRY_PREDICTED) != 0
     higher = (flags & _TIES_HIGHER) != 0
-    rescale = flags >> _RESCALE_SHIFT
+    rescale = (flags >> _RESCALE_SHIFT) & 3
+    forms_from = m * per if (flags & BEHAVIOR_FORMS) != 0 else 0   # the first column with O, C
     a_n = z.shape[0]
     j = m * per
     e1 = ev + 1
@@ -267,7 +271,7 @@ def cycle(z, s, angles, given, edges, segment, called, step_rows, step_q, form_r
         terms = np.empty((n_terms, a_n))
         pairs = form_rows.shape[1] // n_terms
         for r in range(n_terms):
-            for a in range(a_n):
+            for a in range(forms_from, a_n):
                 best = (work[form_rows[0, r], a] * form_matrix[r, a]) * work[form_rows[1, r], a]
                 for p in range(1, pairs):
                     x = p * n_terms + r
@@ -275,7 +279,7 @@ def cycle(z, s, angles, given, edges, segment, called, step_rows, step_q, form_r
                     if v > best:
                         best = v
                 terms[r, a] = best
-        for a in range(a_n):
+        for a in range(forms_from, a_n):
             if any_l:
                 num = terms[0, a]
                 den_o = terms[1, a]

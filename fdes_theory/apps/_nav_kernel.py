@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 
 from .. import _packed_kernel
-from .._packed_kernel import _pymod
+from .._packed_kernel import BEHAVIOR_FORMS, _pymod
 from .._packed_kernel import kernel as decide
 from ..sim import _raycast_kernel
 from ..sim._raycast_kernel import sonar_cycle
@@ -280,7 +280,7 @@ def cycle(planes, x, y, theta, ex, ey, eth, k, radius, gauss, u, dead, memory, f
     layout = (edges, two[0], index[0], index[1], two[1], index[2], two[2], sc[0], sc[1] != 0,
               _vec(ints, ints, _PRIORITIES), two[3],
               _vec(floats, ints, _LEVELS), _vec(floats, ints, _DIVISORS),
-              sc[2], sc[3], sc[4], sc[5], sc[6])
+              sc[2], sc[3], sc[4], sc[5], sc[6] | BEHAVIOR_FORMS)   # O, C: the behaviours' only
     route = _slot(floats, ints, _ROUTE, ints[4 * _ROUTE + 1], 2)
     return _cycle(planes, x, y, theta, rays, _vec(floats, ints, _SONAR), gauss, u,
                   dead, ex, ey, eth, route, k, radius, _slot(floats, ints, _MOUNTS, 4, s),

@@ -394,17 +394,16 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         setattr(ep, name, list(values))
     if ep.beta:                 # the compiled cycle logs β as a list
         ep.beta = list(np.array(ep.beta, dtype=float))
-    # the body's clearance of every cycle at once: world.clearance() at each logged pose
-    if ep.pose:
-        ep.clearance = world.clearances(np.array(ep.pose),
-                                        np.array(moving) if moving else None).tolist()
     ep.collisions = world.collisions
-    a = ep.arrays()
     if not ep.pose:
         raise FDESValueError("scenario: the robot starts at the goal; nothing to run")
-    ep.metrics = episode_metrics(a["pose"][:, :2], a["omega"], a["t_p"], a["d_obs"],
-                                 ep.collisions, ep.reached, world.time_s)
-    ep.metrics["D_obs_body_mm"] = float(np.mean(a["clearance"]))
+    # the body's clearance of every cycle at once: world.clearance() at each logged pose
+    poses = np.array(ep.pose)
+    clearance = world.clearances(poses, np.array(moving) if moving else None)
+    ep.clearance = clearance.tolist()
+    ep.metrics = episode_metrics(poses[:, :2], np.array(ep.omega), np.array(ep.t_p),
+                                 np.array(ep.d_obs), ep.collisions, ep.reached, world.time_s)
+    ep.metrics["D_obs_body_mm"] = float(np.mean(clearance))
     return ep
 
 

@@ -13,9 +13,8 @@ import numpy as np
 import pytest
 from trajectories import canonical
 
-from fdes_theory.apps import localization
+from fdes_theory.apps import localization, nav_episode
 from fdes_theory.apps import navigation as nav
-from fdes_theory.apps import nav_episode
 from fdes_theory.apps.cases import case
 from fdes_theory.apps.faults import faulty_robot
 from fdes_theory.apps.nav_episode import Ch5Controller, controller, run_episode
