@@ -20,20 +20,33 @@ from __future__ import annotations
 
 import hashlib
 import math
+from enum import IntEnum
 from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from .. import _packed_kernel
-from .._packed_kernel import BEHAVIOR_FORMS, _pymod
+from .._packed_kernel import _pymod
 from .._packed_kernel import kernel as decide
 from ..sim import _raycast_kernel
 from ..sim._raycast_kernel import sonar_cycle
 
-# what cycle() writes to ``out`` (floats), by index
-V, OMEGA, T_P, OC, BETA, D_OBS, POINTS, NEXT, NEAREST, SECOND = 0, 1, 2, 3, 4, 7, 8, 9, 10, 11
-OUT = 12
+
+class Out(IntEnum):
+    """Where cycle() writes in its ``out`` array (floats)."""
+
+    V = 0
+    OMEGA = 1
+    T_P = 2
+    OC = 3
+    BETA = 4        # β₁, β₂, β₃
+    D_OBS = 7
+    POINTS = 8      # how many echo points
+    NEXT = 9        # the first subgoal not reached
+    NEAREST = 10    # the index of the nearest subgoal, then of the second nearest
+    SECOND = 11
+    SIZE = 12
 
 
 def _finite_sum(values, k):
@@ -118,15 +131,16 @@ def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route,
     the goal is reached (nothing else done), or −1 when the packed decision declines
     (non-finite readings, a state or membership value out of [0, 1]: the caller then
     decides in Python on the sonar reading left in ``ranges`` and ``points``, with
-    ``out[POINTS]`` echo points, and the subgoals ``out[NEAREST]``, ``out[SECOND]``).
+    ``out[Out.POINTS]`` echo points, and the subgoals ``out[Out.NEAREST]`` and
+    ``out[Out.SECOND]``).
 
     ``planes`` are the scene's; (x, y, θ) the true pose;
     ``rays`` the World's sonar rays (mx, my, ux, uy, hx, hy), ``sonar`` (back, reach,
     max range, range sd, spurious and dropout probabilities), ``gauss``, ``u`` and
     ``dead`` the noise draws and mask of World._sonar; (ex, ey, eth) the pose estimate;
     ``route`` the subgoals, ``k`` the first not reached before, ``radius`` theirs
-    (``Subgoals.update``: the first not reached now goes to ``out[NEXT]``); ``mounts`` the robot's
-    ``navigation._mount_lists`` as an array (4, S); ``z`` a work array for the packed
+    (``Subgoals.update``: the first not reached now goes to ``out[Out.NEXT]``); ``mounts``
+    the robot's ``navigation._mount_lists`` as an array (4, S); ``z`` a work array for the packed
     readings; ``memory`` the packed memory (updated in place); ``options`` (origin: 1
     robot, 0 transducer; modulate; κ; v_max; t_p; t_p min; the subgoal pick: 1 nearest,
     0 route); ``layout`` the packed
@@ -135,7 +149,7 @@ def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route,
     """
     picked = np.empty(2, dtype=np.int64)
     k = _subgoals(route, k, ex, ey, radius, options[6] != 0.0, picked)
-    out[NEXT], out[NEAREST], out[SECOND] = k, picked[0], picked[1]
+    out[Out.NEXT], out[Out.NEAREST], out[Out.SECOND] = k, picked[0], picked[1]
     if k >= route.shape[0]:
         return -2
     mx, my, ux, uy, hx, hy = rays
@@ -145,7 +159,7 @@ def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route,
                            gauss, u, sonar[3], sonar[4], sonar[5], dead, ex, ey,
                            math.cos(math.radians(eth)), math.sin(math.radians(eth)), hx, hy,
                            ranges, points)
-    out[POINTS] = n_points
+    out[Out.POINTS] = n_points
     # navigation._reading_distances, and their least (z11 from the robot's position)
     least = math.inf
     for i in range(ranges.shape[0]):
@@ -154,14 +168,14 @@ def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route,
         d = math.sqrt(px * px + py * py)
         if d < least:
             least = d
-    out[D_OBS] = least
+    out[Out.D_OBS] = least
     z11 = least
     if options[0] == 0.0:   # from the transducer: the least raw range
         z11 = ranges[0]
         for i in range(1, ranges.shape[0]):
             if ranges[i] < z11:
                 z11 = ranges[i]
-    angles = out[BETA:BETA + 3]     # the schemas' headings, until β replaces them
+    angles = out[Out.BETA:Out.BETA + 3]     # the schemas' headings, until β replaces them
     near, second = route[picked[0]], route[picked[1]]
     d1, d2 = _schemas(ex, ey, eth, near[0], near[1], second[0], second[1], points, n_points,
                       angles)
@@ -199,9 +213,10 @@ def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route,
     left = options[3] - abs(omega)
     v = oc * (0.0 if 0.0 > left else left)           # max(left, 0.0): left on a tie
     t_p = oc * options[4]
-    out[V], out[OMEGA], out[T_P] = v, omega, (options[5] if options[5] > t_p else t_p)
-    out[OC] = oc
-    out[BETA], out[BETA + 1], out[BETA + 2] = beta[0], beta[1], beta[2]
+    out[Out.V], out[Out.OMEGA] = v, omega
+    out[Out.T_P] = options[5] if options[5] > t_p else t_p
+    out[Out.OC] = oc
+    out[Out.BETA], out[Out.BETA + 1], out[Out.BETA + 2] = beta[0], beta[1], beta[2]
     return winner
 
 
@@ -211,10 +226,15 @@ def _cycle(planes, x, y, theta, rays, sonar, gauss, u, dead, ex, ey, eth, route,
 FLOATS = ("mx", "my", "ux", "uy", "hx", "hy", "sonar", "mounts", "options", "route", "edges",
           "segment", "step_q", "form_matrix", "limits", "levels", "divisors")
 INTS = ("called", "step_rows", "form_rows", "priorities", "scalars")
-(_MX, _MY, _UX, _UY, _HX, _HY, _SONAR, _MOUNTS, _OPTIONS, _ROUTE, _EDGES, _SEGMENT, _STEP_Q,
- _FORM_MATRIX, _LIMITS, _LEVELS, _DIVISORS, _CALLED, _STEP_ROWS, _FORM_ROWS, _PRIORITIES,
- _SCALARS) = range(len(FLOATS) + len(INTS))
-Z = 12      # the packed readings: M·(J_i + 1) for Chapter 5's three behaviours of three
+Slot = IntEnum("Slot", [name.upper() for name in FLOATS + INTS], start=0)
+"""The slots by name (``Slot.MX`` …)."""
+
+
+class Work(IntEnum):
+    """Lengths in cycle()'s ``work`` array (the readings z, then the ranges, the echo points
+    and ``out``)."""
+
+    READINGS = 12   # M·(J_i + 1): Chapter 5's three behaviours of three sensors, M zeros
 
 
 def pack(floats: dict, ints: dict):
@@ -233,11 +253,16 @@ def pack(floats: dict, ints: dict):
             np.concatenate([np.array(header), *i_parts]).astype(np.int64))
 
 
+def work_size(sonars):
+    """The length of cycle()'s ``work`` array for ``sonars`` sonars."""
+    return Work.READINGS + 3 * sonars + Out.SIZE
+
+
 def work_views(work, sonars):
     """The z, ranges, echo points and ``out`` parts of cycle()'s ``work`` array."""
-    s = sonars
-    return (work[:Z], work[Z:Z + s], work[Z + s:Z + 3 * s].reshape(s, 2),
-            work[Z + 3 * s:Z + 3 * s + OUT])
+    s, z = sonars, Work.READINGS
+    return (work[:z], work[z:z + s], work[z + s:z + 3 * s].reshape((s, 2)),
+            work[z + 3 * s:z + 3 * s + Out.SIZE])
 
 
 def _slot(a, ints, i, d0, d1):
@@ -260,33 +285,33 @@ def cycle(planes, x, y, theta, ex, ey, eth, k, radius, gauss, u, dead, memory, f
           work):
     """:func:`_cycle` with its constants in ``floats`` and ``ints`` (:func:`pack`) and its
     work arrays in ``work`` (:func:`work_views`): what a decision cycle passes."""
-    s = ints[4 * _HX + 1]
-    r = ints[4 * _UX + 2]
-    rays = (_slot(floats, ints, _MX, s, 1), _slot(floats, ints, _MY, s, 1),
-            _slot(floats, ints, _UX, s, r), _slot(floats, ints, _UY, s, r),
-            _vec(floats, ints, _HX), _vec(floats, ints, _HY))
-    d0, d1, d2 = _dims(ints, _EDGES)
-    o = ints[4 * _EDGES]
+    s = ints[4 * Slot.HX + 1]
+    r = ints[4 * Slot.UX + 2]
+    rays = (_slot(floats, ints, Slot.MX, s, 1), _slot(floats, ints, Slot.MY, s, 1),
+            _slot(floats, ints, Slot.UX, s, r), _slot(floats, ints, Slot.UY, s, r),
+            _vec(floats, ints, Slot.HX), _vec(floats, ints, Slot.HY))
+    d0, d1, d2 = _dims(ints, Slot.EDGES)
+    o = ints[4 * Slot.EDGES]
     edges = floats[o:o + d0 * d1 * d2].reshape((d0, d1, d2))
     two = []
-    for i in (_SEGMENT, _STEP_Q, _FORM_MATRIX, _LIMITS):
+    for i in (Slot.SEGMENT, Slot.STEP_Q, Slot.FORM_MATRIX, Slot.LIMITS):
         a, b, _ = _dims(ints, i)
         two.append(_slot(floats, ints, i, a, b))
     index = []
-    for i in (_CALLED, _STEP_ROWS, _FORM_ROWS):
+    for i in (Slot.CALLED, Slot.STEP_ROWS, Slot.FORM_ROWS):
         a, b, _ = _dims(ints, i)
         index.append(_slot(ints, ints, i, a, b))
-    sc = _vec(ints, ints, _SCALARS)     # n_terms, any L, N, M, per, E, flags
+    sc = _vec(ints, ints, Slot.SCALARS)     # n_terms, any L, N, M, per, E, flags
     layout = (edges, two[0], index[0], index[1], two[1], index[2], two[2], sc[0], sc[1] != 0,
-              _vec(ints, ints, _PRIORITIES), two[3],
-              _vec(floats, ints, _LEVELS), _vec(floats, ints, _DIVISORS),
-              sc[2], sc[3], sc[4], sc[5], sc[6] | BEHAVIOR_FORMS)   # O, C: the behaviours' only
-    route = _slot(floats, ints, _ROUTE, ints[4 * _ROUTE + 1], 2)
-    return _cycle(planes, x, y, theta, rays, _vec(floats, ints, _SONAR), gauss, u,
-                  dead, ex, ey, eth, route, k, radius, _slot(floats, ints, _MOUNTS, 4, s),
-                  work[:Z], memory, _vec(floats, ints, _OPTIONS), layout,
-                  work[Z:Z + s], work[Z + s:Z + 3 * s].reshape((s, 2)),
-                  work[Z + 3 * s:Z + 3 * s + OUT])
+              _vec(ints, ints, Slot.PRIORITIES), two[3],
+              _vec(floats, ints, Slot.LEVELS), _vec(floats, ints, Slot.DIVISORS),
+              sc[2], sc[3], sc[4], sc[5],
+              sc[6] | _packed_kernel.BEHAVIOR_FORMS)     # O and C: the behaviours' only
+    route = _slot(floats, ints, Slot.ROUTE, ints[4 * Slot.ROUTE + 1], 2)
+    z, ranges, points, out = work_views(work, s)
+    return _cycle(planes, x, y, theta, rays, _vec(floats, ints, Slot.SONAR), gauss, u,
+                  dead, ex, ey, eth, route, k, radius, _slot(floats, ints, Slot.MOUNTS, 4, s),
+                  z, memory, _vec(floats, ints, Slot.OPTIONS), layout, ranges, points, out)
 
 
 def _keyed_on(dispatcher, *modules):
@@ -307,5 +332,7 @@ _subgoals = njit(inline="always")(_subgoals)
 _slot = njit(inline="always")(_slot)
 _dims = njit(inline="always")(_dims)
 _vec = njit(inline="always")(_vec)
+work_size = njit(inline="always")(work_size)
+work_views = njit(inline="always")(work_views)
 _cycle = njit(_cycle)
 kernel = _keyed_on(njit(cache=True)(cycle), _packed_kernel, _raycast_kernel)

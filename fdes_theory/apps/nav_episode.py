@@ -226,8 +226,9 @@ class _Compiled:
             dict(called=called, step_rows=step_rows, form_rows=form_rows, priorities=priorities,
                  scalars=[n_terms, any_l, n, m, per, ev, flags]))
         s = world.robot.n_sonars
-        self.work = np.empty(module.Z + 3 * s + module.OUT)
-        _, self.ranges, self.points, self.out = module.work_views(self.work, s)
+        # work_size and work_views in Python (called once an episode: nothing to compile)
+        self.work = np.empty(module.work_size.py_func(s))
+        _, self.ranges, self.points, self.out = module.work_views.py_func(self.work, s)
         self.gauss, self.u = np.empty(s), np.empty((3, s))
         self.kernel, self.world = module.kernel, world
         self.normal, self.uniform = world._rng["sonar"].standard_normal, world._rng["sonar"].random
