@@ -318,6 +318,11 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     length (§5.8, Fig. 5.17). ``D_obs_mm`` is the mean of the nearest sonar reading
     measured from the robot's position (what the robot senses, eq. 3.3's origin);
     ``D_obs_body_mm`` the mean true clearance of the body, which only the simulator knows.
+
+    Where numba is installed, a Chapter 5 coordinator's cycle from the subgoals' update to
+    the velocity command runs as one compiled call (:mod:`fdes_theory.apps._nav_kernel`);
+    Chapter 3's methods, unmodulated summation, tracing, ``FDES_NUMBA=0`` or no numba run
+    it in Python. Both give the same episode to the last bit.
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise FDESValueError(f"seed: expected a whole number ≥ 0, got {seed!r}")
