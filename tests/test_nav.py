@@ -102,6 +102,19 @@ def test_the_planned_route_keeps_its_clearance():
     assert np.allclose(r[-1], GOAL)
 
 
+def test_an_episode_follows_the_route_from_its_own_start_to_its_own_goal():
+    # A lab with another route length moves the start and the goal (LabParams); the episode
+    # must plan between those, not the default lab's (the calibration searches this length).
+    from fdes_theory.apps.cases import LabParams
+    from fdes_theory.apps.nav_episode import Ch5Controller, run_episode
+
+    short = LabParams(route_length_mm=7000.0)
+    ep = run_episode(ch5_case(1, short), Ch5Controller("unmodulated"), 0, time_limit_s=0.5)
+    assert np.allclose(ep.route[-1], short.goal)
+    assert np.allclose(ep.route, route(params=short))
+    assert not np.allclose(short.goal, GOAL)
+
+
 @pytest.mark.parametrize("make,n", [(ch3_case, k) for k in (1, 2, 3, 4)]
                          + [(ch5_case, k) for k in (1, 2, 3, 4)])
 def test_cases_add_unmodelled_obstacles_only(make, n):

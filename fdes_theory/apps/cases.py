@@ -32,7 +32,7 @@ from ..sim.planner import plan, thin
 from ..sim.world import Map, MovingObstacle, Polygon, box, u_shape
 
 __all__ = ["CALIBRATED", "Case", "GOAL", "LAB", "LabParams", "START", "case", "ch3_case",
-           "ch5_case", "lab", "route"]
+           "ch5_case", "lab", "route", "route_between"]
 
 CLEARANCE_MM = 450.0              # configuration space: half-width 250 mm + 200 mm margin
 SUBGOAL_SPACING_MM = 1000.0
@@ -136,14 +136,26 @@ def lab(params: LabParams = LAB) -> Map:
 
 
 def route(known: Map | None = None, params: LabParams = LAB) -> np.ndarray:
-    """The planned subgoals from the start to the goal on the known map (Voronoi, A*, thinned).
+    """The planned subgoals from ``params``' start to its goal on the known map (Voronoi,
+    A*, thinned): :func:`route_between` of the lab's start and goal."""
+    known = lab(params) if known is None else known
+    return route_between(known, params.start, params.goal)
+
+
+def route_between(known: Map, start, goal) -> np.ndarray:
+    """The planned subgoals from ``start`` to ``goal`` on the known map (Voronoi, A*, thinned).
 
     The route runs on the Voronoi roadmap all the way (no direct start–goal link), so
     every subgoal is a Voronoi vertex (§3.2: "The Voronoi vertices within the optimum
     path are considered as subgoals"), kept at least 1 m apart.
+
+    Examples
+    --------
+    >>> r = route_between(lab(), START, GOAL)
+    >>> bool((r == route()).all()), r[-1].tolist() == list(GOAL)
+    (True, True)
     """
-    known = lab(params) if known is None else known
-    r = plan(known, params.start[:2], params.goal, CLEARANCE_MM, direct=False)
+    r = plan(known, tuple(start[:2]), tuple(goal[:2]), CLEARANCE_MM, direct=False)
     return thin(r, SUBGOAL_SPACING_MM)
 
 

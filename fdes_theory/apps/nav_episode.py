@@ -25,7 +25,7 @@ from ..sim.world import World
 from . import fuzzy_schemas as fs
 from . import navigation as nav
 from .cases import Case, case
-from .cases import route as planned_route
+from .cases import route_between
 
 __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller", "episodes",
            "case_time_limit_s", "max_time_s", "run_episode", "summarise", "table_5_1", "table_rows"]
@@ -176,19 +176,21 @@ class Episode:
 
 
 @functools.lru_cache(maxsize=16)
-def _cached_route(known):
-    r = planned_route(known)
+def _cached_route(known, start, goal):
+    r = route_between(known, start, goal)
     r.flags.writeable = False
     return r
 
 
-def _planned(known):
-    """``cases.route(known)``: planned once per map (a Map is frozen, the planner a pure
-    function of it), a fresh copy for every episode."""
+def _planned(scenario):
+    """:func:`~fdes_theory.apps.cases.route_between` the scenario's own start and goal on
+    its known map: planned once per map and end points (a Map is frozen, the planner a
+    pure function of them), a fresh copy for every episode."""
+    ends = tuple(scenario.start[:2]), tuple(scenario.goal[:2])
     try:
-        return _cached_route(known).copy()
+        return _cached_route(scenario.known, *ends).copy()
     except TypeError:  # pragma: no cover - an unhashable map
-        return planned_route(known)
+        return route_between(scenario.known, *ends)
 
 
 def _subgoal_settings(ctl):
@@ -223,8 +225,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
     velocity
         The velocity law's parameters (default: the controller's NavParams, else CH5).
     route
-        The subgoals (K, 2); default :func:`~fdes_theory.apps.cases.route` of
-        ``scenario.known`` (the lab's start and goal).
+        The subgoals (K, 2); default :func:`~fdes_theory.apps.cases.route_between` the
+        scenario's start and goal on ``scenario.known``.
     pose
         Where the robot believes it is: a callable ``pose(world, goals)`` returning
         ``(x, y, θ)``, called once per decision cycle before the subgoals are updated
@@ -251,7 +253,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         limit = max_time_s(CH3_TIME_LIMIT_S)
     else:
         limit = case_time_limit_s(scenario, params)
-    route = _planned(scenario.known) if route is None else route
+    route = _planned(scenario) if route is None else route
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     pick, radius0, slope = _subgoal_settings(ctl)
     if pose is not None:
