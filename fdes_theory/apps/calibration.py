@@ -10,8 +10,9 @@ set, and only here. The procedure (:func:`search`), in three stages on
 1. Case I fixes the shared values: a grid over the route length, the box's side, its
    offset from the route and where along the route it stands;
 2. Case II, with stage 1's values frozen: a grid over the U's depth and width, and the
-   second box's side and offset from the route (the U's mouth faces the goal: in
-   earlier grids, facing sideways or away, it never let the unmodulated robot out);
+   second box's side, offset from the route and place along it (the U's mouth faces the
+   goal: in earlier grids, facing sideways or away, it never let the unmodulated robot
+   out);
 3. Case III, likewise: a grid over the passage's width, its walls' length, its
    offset from the route and where along the route it stands.
 
@@ -63,18 +64,19 @@ TOLERANCE = {"D_obs_mm": 0.20, "D_tra_mm": 0.10, "t_nav_s": 0.15, "COL": 0.75}
 
 #: The grids of the three stages: LabParams field → values tried.
 GRIDS = {
-    "I": {"route_length_mm": (7600.0, 7800.0, 8000.0),
+    "I": {"route_length_mm": (7800.0, 8000.0, 8200.0),
           "case1_box_mm": (400.0, 600.0),
           "case1_offset_mm": (0.0, 200.0),
-          "case1_at": (0.2, 0.35, 0.65, 0.8)},
+          "case1_at": (0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9)},
     "II": {"case2_u_depth_mm": (1200.0, 2400.0, 3600.0),
            "case2_u_width_mm": (1200.0, 1500.0),
            "case2_offset_mm": (200.0, 400.0),
-           "case2_box_mm": (400.0, 700.0)},
+           "case2_box_mm": (400.0, 700.0),
+           "case2_at": (0.3, 0.6, 0.9)},
     "III": {"case3_gap_mm": (700.0, 900.0, 1100.0),
             "case3_wall_mm": (1000.0, 1800.0),
             "case3_offset_mm": (0.0, 500.0),
-            "case3_at": (0.25, 0.5, 0.75)},
+            "case3_at": (0.1, 0.25, 0.5, 0.75, 0.9)},
 }
 
 _NUMBER = {"I": 1, "II": 2, "III": 3}

@@ -71,23 +71,23 @@ class LabParams:
         the right of the route.
     """
 
-    route_length_mm: float = 8000.0
+    route_length_mm: float = 7800.0
     furniture: tuple = ((400.0, 7000.0, 800.0, 2400.0),     # cabinet on the left wall
                         (8500.0, 4000.0, 1000.0, 1200.0),   # desk on the right wall
                         (1700.0, 11600.0, 2400.0, 800.0),   # shelf at the top
                         (7200.0, 500.0, 2000.0, 1000.0))    # bench at the bottom
     case1_box_mm: float = 600.0
-    case1_at: float = 0.65
+    case1_at: float = 0.35
     case1_offset_mm: float = 200.0
-    case2_u_width_mm: float = 1200.0
+    case2_u_width_mm: float = 1500.0
     case2_u_depth_mm: float = 2400.0
     case2_u_mouth_deg: float = 0.0
     case2_box_mm: float = 700.0
     case2_at: float = 0.6
     case2_offset_mm: float = 400.0
-    case3_gap_mm: float = 700.0
+    case3_gap_mm: float = 900.0
     case3_wall_mm: float = 1000.0
-    case3_at: float = 0.25
+    case3_at: float = 0.1
     case3_offset_mm: float = 0.0
 
     def __post_init__(self):
@@ -118,10 +118,11 @@ class LabParams:
 #: The values :mod:`fdes_theory.apps.calibration`'s search found (unmodulated runs only,
 #: screened on seeds 0–2, confirmed on 0–9, the growing subgoal radius), frozen before
 #: any other coordinator ran.
-CALIBRATED = {"route_length_mm": 8000.0, "case1_box_mm": 600.0, "case1_offset_mm": 200.0,
-              "case1_at": 0.65, "case2_u_depth_mm": 2400.0, "case2_u_width_mm": 1200.0,
-              "case2_offset_mm": 400.0, "case2_box_mm": 700.0, "case3_gap_mm": 700.0,
-              "case3_wall_mm": 1000.0, "case3_offset_mm": 0.0, "case3_at": 0.25}
+CALIBRATED = {"route_length_mm": 7800.0, "case1_box_mm": 600.0, "case1_offset_mm": 200.0,
+              "case1_at": 0.35, "case2_u_depth_mm": 2400.0, "case2_u_width_mm": 1500.0,
+              "case2_offset_mm": 400.0, "case2_box_mm": 700.0, "case2_at": 0.6,
+              "case3_gap_mm": 900.0, "case3_wall_mm": 1000.0, "case3_offset_mm": 0.0,
+              "case3_at": 0.1}
 
 LAB = LabParams()
 """The one lab of Chapters 3 and 5 (see :class:`LabParams`; its defaults hold CALIBRATED)."""

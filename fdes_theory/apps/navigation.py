@@ -138,7 +138,7 @@ class NavParams:
     # the episode (§5.8, Table 5.1)
     subgoal_radius: str = "growing"
     subgoal_radius_mm: float = 400.0
-    radius_slope: float = 0.012             # calibration.fit_radius_slope(): 1.2 cm per m
+    radius_slope: float = 0.015             # calibration.fit_radius_slope(): 1.5 cm per m
     time_limit_factor: float = 2.0
     # chosen: eq. 3.3 sums over the obstacle points "detected" in a cycle; an echo
     # farther than this is not one (inf: every echo shorter than the sonar's range)
