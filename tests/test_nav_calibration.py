@@ -85,6 +85,19 @@ def test_route_clearance_bounds_what_a_lab_can_give_d_obs():
         assert cal.route_clearance(n) < cal.TARGETS[("I", "II", "III")[n - 1]]["D_obs_mm"]
 
 
+def test_feasibility_counts_nest_and_the_stored_search_meets_all_four_nowhere():
+    # of the layouts screened, those the robot always crossed; of those, the ones within the
+    # tolerance on each metric; a layout within on all four is within on each
+    found = studies.load("ch5_calibration")["results"][0]["search"]
+    feas = cal.feasibility(found)
+    for st in found["stages"]:
+        f = feas[st["case"]]
+        assert f["points"] == len(st["grid"]) >= f["reached"]
+        assert f["all"] <= min(f[k] for k in cal.TOLERANCE) <= f["reached"]
+    # the finding the Chapter 5 page reports: no searched layout meets the whole tolerance
+    assert all(f["all"] == 0 for f in feas.values())
+
+
 def test_time_limit_is_twice_the_cases_longest_success():
     # Table 5.1: the longest successful t_nav is FDES 81930 ms (I), DES 153441 ms (II),
     # FDES 86598 ms (III)

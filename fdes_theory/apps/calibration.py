@@ -46,7 +46,8 @@ from . import nav_episode as _ne
 from .cases import LAB, LabParams, ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
-__all__ = ["GRIDS", "TARGETS", "TOLERANCE", "achieved", "case_obstacle_distance", "loss",
+__all__ = ["GRIDS", "TARGETS", "TOLERANCE", "achieved", "case_obstacle_distance", "feasibility",
+           "loss",
            "radius_slope", "route_clearance", "search", "unmodulated_episode", "within"]
 
 #: Table 5.1, the unmodulated coordinator: D_obs (mm), D_tra (mm), t_nav (s), COL.
@@ -222,6 +223,31 @@ def within(case_name: str, got: dict, tolerance: dict = TOLERANCE) -> dict:
     for k in ("D_obs_mm", "D_tra_mm", "t_nav_s"):
         out[k] = bool(abs(got[k] - t[k]) <= tolerance[k] * t[k])
     out["COL"] = bool(abs(got["COL"] - t["COL"]) <= tolerance["COL"])
+    return out
+
+
+def feasibility(found: dict) -> dict:
+    """What the search's screening says about the tolerance: per case, how many grid
+    points it ran, in how many the unmodulated robot reached the goal on every seed, and,
+    of those, how many meet :data:`TOLERANCE` on each metric and on all four at once.
+
+    ``found`` is :func:`search`'s result. A case where no point meets all four at once is
+    one where the layouts searched trade one metric against another.
+
+    Examples
+    --------
+    >>> got = {**TARGETS["I"], "reached": 1.0}
+    >>> found = {"stages": [{"case": "I", "grid": [{"got": got},
+    ...                                             {"got": {**got, "reached": 0.5}}]}]}
+    >>> feasibility(found)["I"]
+    {'points': 2, 'reached': 1, 'D_obs_mm': 1, 'D_tra_mm': 1, 't_nav_s': 1, 'COL': 1, 'all': 1}
+    """
+    out = {}
+    for st in found["stages"]:
+        ok = [within(st["case"], g["got"]) for g in st["grid"] if g["got"]["reached"] == 1]
+        out[st["case"]] = {"points": len(st["grid"]), "reached": len(ok),
+                           **{k: sum(w[k] for w in ok) for k in TOLERANCE},
+                           "all": sum(all(w.values()) for w in ok)}
     return out
 
 

@@ -374,6 +374,20 @@ def calibration_markdown(achieved: dict) -> str:
     return "\n".join(lines)
 
 
+def feasibility_markdown(found: dict) -> str:
+    """:func:`~fdes_theory.apps.calibration.feasibility` of a search as a table: per case,
+    the layouts screened, those where the unmodulated robot always arrived, and how many of
+    those meet each metric's tolerance and all four at once."""
+    from ..report import markdown_table
+    from . import calibration as cal
+
+    rows = [{"case": c, **v} for c, v in cal.feasibility(found).items()]
+    keys = ["case", "points", "reached", *cal.TOLERANCE, "all"]
+    return markdown_table(rows, keys, ["case", "layouts screened", "always arrived",
+                                       "D_obs within", "D_tra within", "t_nav within",
+                                       "COL within", "all four within"])
+
+
 def d_obs_bounds_markdown(achieved: dict, *, seed: int = 0) -> str:
     """Table 5.1's unmodulated D_obs against what the calibrated lab allows, under both
     readings of ``ch5.d_obs_reading``: every surface the sonar sees (the route's mean
