@@ -24,8 +24,7 @@ from ..sim.robot import _checked_pose
 from ..sim.world import World
 from . import fuzzy_schemas as fs
 from . import navigation as nav
-from .cases import Case, case
-from .cases import route_between
+from .cases import Case, case, route_between
 
 __all__ = ["CH3_CONTROLLERS", "Ch3Controller", "Ch5Controller", "Episode", "controller", "episodes",
            "case_time_limit_s", "max_time_s", "run_episode", "summarise", "table_5_1", "table_rows"]
