@@ -46,7 +46,7 @@ FOLDER = Path(__file__).resolve().parent / "data" / "studies"
 #: compute the whole study and the result of one setting (see the module docstring).
 RUNNERS = {name: {"run": f"fdes_theory.apps.reproduction:{name}_study",
                   "one": f"fdes_theory.apps.reproduction:{name}_one"}
-           for name in ("ch3", "ch5", "ch6", "ch7")}
+           for name in ("ch3", "ch5", "ch5_labs", "ch6", "ch7")}
 RUNNERS.update({name: {"run": f"fdes_theory.apps.reproduction:{name}_study"}
                 for name in ("ch5_calibration",)})
 

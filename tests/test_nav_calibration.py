@@ -187,6 +187,30 @@ def test_stored_rows_match_a_rerun():
     assert ok, how
 
 
+def test_the_plausible_labs_are_the_confirmed_layouts_ranked_and_lab_0_is_frozen():
+    found = studies.load("ch5_calibration")["results"][0]["search"]
+    labs = nav_study.plausible_labs(found)
+    merged = {k: v for lay in labs[0]["layouts"].values() for k, v in lay.items()}
+    assert merged == cases.CALIBRATED
+    for c in ("I", "II", "III"):
+        losses = [lab["loss"][c] for lab in labs]
+        assert losses == sorted(losses)
+        assert len({tuple(sorted(lab["layouts"][c].items())) for lab in labs}) == len(labs)
+
+
+def test_the_lab_study_reruns_on_its_own_layout():
+    # a row of a lab other than the frozen one, computed again on that lab's layout; on the
+    # frozen lab's layout it would be another episode (the layouts differ)
+    st = studies.load("ch5_labs")
+    assert [s["default"] for s in st["settings"]] == [True] + [False] * (len(st["settings"]) - 1)
+    row = next(r for r in st["results"][1]["rows"]
+               if r["case"] == "I" and r["coordinator"] == "unmodulated")
+    ok, how = nav_study.matches([row], [nav_study.lab_rerun(st["settings"][1], row)], st)
+    assert ok, how
+    frozen = nav_study.lab_rerun(st["settings"][0], row)
+    assert frozen != row
+
+
 def test_a_ch3_result_keeps_its_episodes_and_their_summary():
     rows = [{"n": 1, "case": "I", "coordinator": m, "seed": 0, "reached": True, "COL": 0,
              "D_tra_mm": 8000.0, "t_nav_ms": 50000.0, "dv_deg_s2": 10.0}

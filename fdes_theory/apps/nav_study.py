@@ -32,8 +32,10 @@ from .cases import ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
 __all__ = ["ENGINE_FACTORS", "FACTORS", "THESIS_TABLE", "calibration_markdown",
-           "calibration_study", "cells", "design", "factors", "full_limit_s", "matches", "one",
-           "params_of", "per_setting", "rerun", "study", "table_markdown"]
+           "calibration_study", "cells", "design", "factors", "full_limit_s",
+           "lab_claims_markdown", "lab_one", "lab_rerun", "lab_study", "lab_tasks", "matches",
+           "one", "params_of", "per_setting", "plausible_labs", "rerun", "study",
+           "table_markdown"]
 
 #: The open choices the study varies and their plausible ranges. Continuous: (low, high);
 #: categorical: a tuple of values. Each range is what the text allows (see
@@ -208,6 +210,106 @@ def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
             "§5.7's moving obstacle (FDES); each case's time limit is twice its longest "
             "successful t_nav in Table 5.1")
     return {"design": text, "settings": settings, "results": results}
+
+
+# --- the lab as a lost choice: the layouts the calibration confirmed -----------------------
+
+def plausible_labs(found: dict, top: int = 5) -> list[dict]:
+    """The layouts the calibration's search confirmed, ranked: per rank ``k`` (0 is the
+    frozen lab), each case's ``k``-th best confirmed point and its loss on ten seeds.
+
+    Every one of them was kept for fitting the control arm (the unmodulated row), none
+    for anything else; they are the plausible labs the page runs the claims on.
+
+    Examples
+    --------
+    >>> from fdes_theory import studies
+    >>> labs = plausible_labs(studies.load("ch5_calibration")["results"][0]["search"])
+    >>> len(labs), labs[0]["loss"]["I"] <= labs[1]["loss"]["I"]
+    (5, True)
+    """
+    by_case = {st["case"]: sorted(st["confirmed"], key=lambda g: g["loss"])
+               for st in found["stages"]}
+    top = min([top, *map(len, by_case.values())])
+    return [{"rank": k, "layouts": {c: dict(v[k]["point"]) for c, v in by_case.items()},
+             "loss": {c: v[k]["loss"] for c, v in by_case.items()}} for k in range(top)]
+
+
+def _lab_task(task):
+    fields, n, name, seed = task
+    from .cases import LAB
+
+    lab = dataclasses.replace(LAB, **fields)
+    ep = run_episode(ch5_case(n, lab), Ch5Controller(name), seed, time_limit_s=full_limit_s(n))
+    return _row(ep, n, seed)
+
+
+def lab_tasks(setting: dict, seeds) -> list:
+    """The episodes of one plausible lab: Cases I–III, each on its own case's layout, with
+    every coordinator at the default reconstruction."""
+    lay = setting["options"]["layouts"]
+    return [(lay[c], n, name, s) for c, n in zip(("I", "II", "III"), CASES, strict=True)
+            for name in COORDINATORS for s in seeds]
+
+
+def lab_rerun(setting: dict, row: dict) -> dict:
+    """A stored row of the lab study computed again, on its setting's layout."""
+    n = {"I": 1, "II": 2, "III": 3}[row["case"]]
+    return _lab_task((setting["options"]["layouts"][row["case"]], n, row["coordinator"],
+                      row["seed"]))
+
+
+def lab_one(setting: dict, *, seeds=range(5), mapper=map) -> dict:
+    """The result of one plausible lab: ``{"rows": [one row per episode]}``."""
+    return {"rows": list(mapper(_lab_task, lab_tasks(setting, list(seeds))))}
+
+
+def lab_study(top: int = 5, *, seeds=range(5), workers: int | None = 2) -> dict:
+    """The claims on every plausible lab (:func:`plausible_labs`), in the stored-study form;
+    the frozen lab (rank 0) is the default setting."""
+    from .. import studies
+    from ..sweep import sweep
+
+    found = studies.load("ch5_calibration")["results"][0]["search"]
+    settings = [{"options": lab, "default": lab["rank"] == 0}
+                for lab in plausible_labs(found, top)]
+    seeds = list(seeds)
+    per = [lab_tasks(s, seeds) for s in settings]
+    rows = sweep(_lab_task, [t for ts in per for t in ts], workers=workers, label="ch5-labs")
+    results, k = [], 0
+    for ts in per:
+        results.append({"rows": rows[k:k + len(ts)]})
+        k += len(ts)
+    text = (f"the {len(settings)} layouts per case the calibration confirmed (ranked by their "
+            f"loss on ten seeds; rank 0 is the frozen lab), each running Cases I–III × "
+            f"{len(COORDINATORS)} coordinators at the default reconstruction on seeds {seeds}")
+    return {"design": text, "settings": settings, "results": results}
+
+
+def lab_claims_markdown(stored: dict, *, skip=("ch5.oc-slows-near-mover",)) -> str:
+    """Each Chapter 5 study claim's verdict on every plausible lab of ``stored`` (the
+    ``ch5_labs`` study), with each lab's calibration loss per case. ``skip``: the claims
+    the lab study cannot judge (§5.7's moving obstacle is not in it)."""
+    from ..claims import CLAIMS, StudyClaim, _word
+    from ..report import markdown_table
+
+    mine = [c for c in CLAIMS
+            if isinstance(c, StudyClaim) and c.study == "ch5" and c.id not in skip]
+    rows, cols = [], ["claim"]
+    for s in stored["settings"]:
+        cols.append(f"r{s['options']['rank']}")
+    loss = {"claim": "calibration loss (I / II / III)"}
+    for s in stored["settings"]:
+        lo = s["options"]["loss"]
+        loss[f"r{s['options']['rank']}"] = " / ".join(f"{lo[c]:.2f}" for c in ("I", "II", "III"))
+    rows.append(loss)
+    for c in mine:
+        row = {"claim": c.text}
+        for s, r in zip(stored["settings"], stored["results"], strict=True):
+            row[f"r{s['options']['rank']}"] = _word(c.criterion(r))
+        rows.append(row)
+    heads = ["claim"] + [f"lab {k[1:]}" + (" (frozen)" if k == "r0" else "") for k in cols[1:]]
+    return markdown_table(rows, cols, heads)
 
 
 # --- the stored studies of the Chapter 5 page -----------------------------------------------

@@ -17,7 +17,8 @@ from .. import choices
 from ..errors import FDESValueError
 from ..sweep import sweep
 
-__all__ = ["ch3_one", "ch3_study", "ch5_calibration_study", "ch5_one", "ch5_study",
+__all__ = ["ch3_one", "ch3_study", "ch5_calibration_study", "ch5_labs_one", "ch5_labs_study",
+           "ch5_one", "ch5_study",
            "ch6_one", "ch6_result", "ch6_settings", "ch6_study", "ch7_one", "ch7_settings",
            "ch7_study"]
 
@@ -60,6 +61,23 @@ def ch5_study(n=12, seeds=(0, 1, 2), default_seeds=range(20), workers=2) -> dict
     from . import nav_study
 
     return nav_study.study(n, seeds=seeds, default_seeds=default_seeds, workers=workers)
+
+
+def ch5_labs_one(setting: dict, *, seeds=range(5), workers=2) -> dict:
+    """One plausible lab of Chapter 5's lab study: :func:`nav_study.lab_one`."""
+    from . import nav_study
+
+    return nav_study.lab_one(setting, seeds=seeds,
+                             mapper=lambda f, t: sweep(f, list(t), workers=workers,
+                                                       label="chapter-5 labs"))
+
+
+def ch5_labs_study(top=5, seeds=range(5), workers=2) -> dict:
+    """The Chapter 5 claims on every layout the calibration confirmed:
+    :func:`nav_study.lab_study`."""
+    from . import nav_study
+
+    return nav_study.lab_study(top, seeds=seeds, workers=workers)
 
 
 def ch5_calibration_study(workers=2) -> dict:
