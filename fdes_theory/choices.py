@@ -269,8 +269,9 @@ _CHOICES = (
        "long axis", ["the earlier five-piece layout (twice as cluttered: the unmodulated robot "
                      "kept 1.1–1.2 m where Table 5.1 has 2.4–2.7 m)",
                      "an open-sided room: 9 m × 12 m is the laser map's extent, not the walls' "
-                     "(not built; the walled room cannot give Table 5.1's unmodulated D_obs, "
-                     "see calibration.feasibility)"],
+                     "(not built: a prototype with the walls 1–4 m beyond the map still gave "
+                     "Case I's unmodulated D_obs 1.46–1.67 m on 2 seeds; the box on the path, "
+                     "not the walls, keeps it below Table 5.1's 2.39 m)"],
        "Fig. 3.2 (lost); §3.2 (line 921): 9 m × 12 m; §5.5: the same lab for every case",
        "The thesis's unmodulated robot keeps 2.4–2.7 m from everything in the open cases: a "
        "sparse lab.", [3, 5], "map", "fdes_theory.apps.cases:lab"),
