@@ -32,10 +32,10 @@ from .cases import ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
 __all__ = ["ENGINE_FACTORS", "FACTORS", "THESIS_TABLE", "calibration_markdown",
-           "calibration_study", "cells", "design", "factors", "full_limit_s",
-           "lab_claims_markdown", "lab_one", "lab_rerun", "lab_study", "lab_tasks", "matches",
-           "one", "params_of", "per_setting", "plausible_labs", "rerun", "study",
-           "table_markdown"]
+           "calibration_study", "cells", "design", "factors", "feasibility_markdown",
+           "full_limit_s", "lab_claims_markdown", "lab_one", "lab_rerun", "lab_study",
+           "lab_tasks", "matches", "one", "params_of", "per_setting", "plausible_labs", "rerun",
+           "study", "table_markdown"]
 
 #: The open choices the study varies and their plausible ranges. Continuous: (low, high);
 #: categorical: a tuple of values. Each range is what the text allows (see
@@ -187,22 +187,29 @@ def one(setting: dict, *, seeds=(0, 1, 2), mapper=map) -> dict:
     return {"rows": list(mapper(_task, tasks(setting, list(seeds))))}
 
 
+def _sweep_settings(task, per: list, workers, label: str) -> list:
+    """Every setting's tasks (``per``, a list per setting) in one sweep; one
+    ``{"rows": [...]}`` per setting."""
+    from ..sweep import sweep
+
+    rows = sweep(task, [t for ts in per for t in ts], workers=workers, label=label)
+    out, k = [], 0
+    for ts in per:
+        out.append({"rows": rows[k:k + len(ts)]})
+        k += len(ts)
+    return out
+
+
 def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
           workers: int | None = 2) -> dict:
     """The whole study, in the stored-study form ``{"design", "settings", "results"}``.
 
     The default setting runs ``default_seeds`` (its Cases I–III rows are Table 5.1 over
     that many seeds per cell), every other setting ``seeds``."""
-    from ..sweep import sweep
-
     settings = design(n)
     seeds, default_seeds = list(seeds), list(default_seeds)
     per = [tasks(s, default_seeds if s["default"] else seeds) for s in settings]
-    rows = sweep(_task, [t for ts in per for t in ts], workers=workers, label="ch5-claims")
-    results, k = [], 0
-    for ts in per:
-        results.append({"rows": rows[k:k + len(ts)]})
-        k += len(ts)
+    results = _sweep_settings(_task, per, workers, "ch5-claims")
     names = ", ".join(factors())
     text = (f"the default reconstruction (seeds {default_seeds[0]}…{default_seeds[-1]}) and a "
             f"{n}-point Latin hypercube (scipy.stats.qmc, seed 20061) over {names} (seeds "
@@ -268,18 +275,13 @@ def lab_study(top: int = 5, *, seeds=range(5), workers: int | None = 2) -> dict:
     """The claims on every plausible lab (:func:`plausible_labs`), in the stored-study form;
     the frozen lab (rank 0) is the default setting."""
     from .. import studies
-    from ..sweep import sweep
 
     found = studies.load("ch5_calibration")["results"][0]["search"]
     settings = [{"options": lab, "default": lab["rank"] == 0}
                 for lab in plausible_labs(found, top)]
     seeds = list(seeds)
-    per = [lab_tasks(s, seeds) for s in settings]
-    rows = sweep(_lab_task, [t for ts in per for t in ts], workers=workers, label="ch5-labs")
-    results, k = [], 0
-    for ts in per:
-        results.append({"rows": rows[k:k + len(ts)]})
-        k += len(ts)
+    results = _sweep_settings(_lab_task, [lab_tasks(s, seeds) for s in settings], workers,
+                              "ch5-labs")
     text = (f"the {len(settings)} layouts per case the calibration confirmed (ranked by their "
             f"loss on ten seeds; rank 0 is the frozen lab), each running Cases I–III × "
             f"{len(COORDINATORS)} coordinators at the default reconstruction on seeds {seeds}")
@@ -295,21 +297,15 @@ def lab_claims_markdown(stored: dict, *, skip=("ch5.oc-slows-near-mover",)) -> s
 
     mine = [c for c in CLAIMS
             if isinstance(c, StudyClaim) and c.study == "ch5" and c.id not in skip]
-    rows, cols = [], ["claim"]
-    for s in stored["settings"]:
-        cols.append(f"r{s['options']['rank']}")
-    loss = {"claim": "calibration loss (I / II / III)"}
-    for s in stored["settings"]:
-        lo = s["options"]["loss"]
-        loss[f"r{s['options']['rank']}"] = " / ".join(f"{lo[c]:.2f}" for c in ("I", "II", "III"))
-    rows.append(loss)
-    for c in mine:
-        row = {"claim": c.text}
-        for s, r in zip(stored["settings"], stored["results"], strict=True):
-            row[f"r{s['options']['rank']}"] = _word(c.criterion(r))
-        rows.append(row)
-    heads = ["claim"] + [f"lab {k[1:]}" + (" (frozen)" if k == "r0" else "") for k in cols[1:]]
-    return markdown_table(rows, cols, heads)
+    ranks = [s["options"]["rank"] for s in stored["settings"]]
+    rows = [{"claim": "calibration loss (I / II / III)",
+             **{k: " / ".join(f"{s['options']['loss'][c]:.2f}" for c in ("I", "II", "III"))
+                for k, s in zip(ranks, stored["settings"], strict=True)}}]
+    rows += [{"claim": c.text, **{k: _word(c.criterion(r))
+                                  for k, r in zip(ranks, stored["results"], strict=True)}}
+             for c in mine]
+    heads = ["claim"] + [f"lab {k}" + (" (frozen)" if k == 0 else "") for k in ranks]
+    return markdown_table(rows, ["claim", *ranks], heads)
 
 
 # --- the stored studies of the Chapter 5 page -----------------------------------------------
