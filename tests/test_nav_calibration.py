@@ -85,6 +85,19 @@ def test_route_clearance_bounds_what_a_lab_can_give_d_obs():
         assert cal.route_clearance(n) < cal.TARGETS[("I", "II", "III")[n - 1]]["D_obs_mm"]
 
 
+def test_feasibility_counts_nest_and_the_stored_search_meets_all_four_nowhere():
+    # of the layouts screened, those the robot always crossed; of those, the ones within the
+    # tolerance on each metric; a layout within on all four is within on each
+    found = studies.load("ch5_calibration")["results"][0]["search"]
+    feas = cal.feasibility(found)
+    for st in found["stages"]:
+        f = feas[st["case"]]
+        assert f["points"] == len(st["grid"]) >= f["reached"]
+        assert f["all"] <= min(f[k] for k in cal.TOLERANCE) <= f["reached"]
+    # the finding the Chapter 5 page reports: no searched layout meets the whole tolerance
+    assert all(f["all"] == 0 for f in feas.values())
+
+
 def test_time_limit_is_twice_the_cases_longest_success():
     # Table 5.1: the longest successful t_nav is FDES 81930 ms (I), DES 153441 ms (II),
     # FDES 86598 ms (III)
@@ -172,6 +185,30 @@ def test_stored_rows_match_a_rerun():
     again = nav_study.rerun(st["settings"][k]["options"], 1, "unmodulated", row["seed"])
     ok, how = nav_study.matches([row], [again], st)
     assert ok, how
+
+
+def test_the_plausible_labs_are_the_confirmed_layouts_ranked_and_lab_0_is_frozen():
+    found = studies.load("ch5_calibration")["results"][0]["search"]
+    labs = nav_study.plausible_labs(found)
+    merged = {k: v for lay in labs[0]["layouts"].values() for k, v in lay.items()}
+    assert merged == cases.CALIBRATED
+    for c in ("I", "II", "III"):
+        losses = [lab["loss"][c] for lab in labs]
+        assert losses == sorted(losses)
+        assert len({tuple(sorted(lab["layouts"][c].items())) for lab in labs}) == len(labs)
+
+
+def test_the_lab_study_reruns_on_its_own_layout():
+    # a row of a lab other than the frozen one, computed again on that lab's layout; on the
+    # frozen lab's layout it would be another episode (the layouts differ)
+    st = studies.load("ch5_labs")
+    assert [s["default"] for s in st["settings"]] == [True] + [False] * (len(st["settings"]) - 1)
+    row = next(r for r in st["results"][1]["rows"]
+               if r["case"] == "I" and r["coordinator"] == "unmodulated")
+    ok, how = nav_study.matches([row], [nav_study.lab_rerun(st["settings"][1], row)], st)
+    assert ok, how
+    frozen = nav_study.lab_rerun(st["settings"][0], row)
+    assert frozen != row
 
 
 def test_a_ch3_result_keeps_its_episodes_and_their_summary():

@@ -32,7 +32,7 @@ from ..sim.planner import plan, thin
 from ..sim.world import Map, MovingObstacle, Polygon, box, u_shape
 
 __all__ = ["CALIBRATED", "Case", "GOAL", "LAB", "LabParams", "START", "case", "ch3_case",
-           "ch5_case", "lab", "route"]
+           "ch5_case", "lab", "route", "route_between"]
 
 CLEARANCE_MM = 450.0              # configuration space: half-width 250 mm + 200 mm margin
 SUBGOAL_SPACING_MM = 1000.0
@@ -71,23 +71,23 @@ class LabParams:
         the right of the route.
     """
 
-    route_length_mm: float = 8000.0
+    route_length_mm: float = 7800.0
     furniture: tuple = ((400.0, 7000.0, 800.0, 2400.0),     # cabinet on the left wall
                         (8500.0, 4000.0, 1000.0, 1200.0),   # desk on the right wall
                         (1700.0, 11600.0, 2400.0, 800.0),   # shelf at the top
                         (7200.0, 500.0, 2000.0, 1000.0))    # bench at the bottom
     case1_box_mm: float = 600.0
-    case1_at: float = 0.65
+    case1_at: float = 0.35
     case1_offset_mm: float = 200.0
-    case2_u_width_mm: float = 1200.0
+    case2_u_width_mm: float = 1500.0
     case2_u_depth_mm: float = 2400.0
     case2_u_mouth_deg: float = 0.0
     case2_box_mm: float = 700.0
     case2_at: float = 0.6
     case2_offset_mm: float = 400.0
-    case3_gap_mm: float = 700.0
+    case3_gap_mm: float = 900.0
     case3_wall_mm: float = 1000.0
-    case3_at: float = 0.25
+    case3_at: float = 0.1
     case3_offset_mm: float = 0.0
 
     def __post_init__(self):
@@ -118,10 +118,11 @@ class LabParams:
 #: The values :mod:`fdes_theory.apps.calibration`'s search found (unmodulated runs only,
 #: screened on seeds 0–2, confirmed on 0–9, the growing subgoal radius), frozen before
 #: any other coordinator ran.
-CALIBRATED = {"route_length_mm": 8000.0, "case1_box_mm": 600.0, "case1_offset_mm": 200.0,
-              "case1_at": 0.65, "case2_u_depth_mm": 2400.0, "case2_u_width_mm": 1200.0,
-              "case2_offset_mm": 400.0, "case2_box_mm": 700.0, "case3_gap_mm": 700.0,
-              "case3_wall_mm": 1000.0, "case3_offset_mm": 0.0, "case3_at": 0.25}
+CALIBRATED = {"route_length_mm": 7800.0, "case1_box_mm": 600.0, "case1_offset_mm": 200.0,
+              "case1_at": 0.35, "case2_u_depth_mm": 2400.0, "case2_u_width_mm": 1500.0,
+              "case2_offset_mm": 400.0, "case2_box_mm": 700.0, "case2_at": 0.6,
+              "case3_gap_mm": 900.0, "case3_wall_mm": 1000.0, "case3_offset_mm": 0.0,
+              "case3_at": 0.1}
 
 LAB = LabParams()
 """The one lab of Chapters 3 and 5 (see :class:`LabParams`; its defaults hold CALIBRATED)."""
@@ -136,14 +137,26 @@ def lab(params: LabParams = LAB) -> Map:
 
 
 def route(known: Map | None = None, params: LabParams = LAB) -> np.ndarray:
-    """The planned subgoals from the start to the goal on the known map (Voronoi, A*, thinned).
+    """The planned subgoals from ``params``' start to its goal on the known map (Voronoi,
+    A*, thinned): :func:`route_between` of the lab's start and goal."""
+    known = lab(params) if known is None else known
+    return route_between(known, params.start, params.goal)
+
+
+def route_between(known: Map, start, goal) -> np.ndarray:
+    """The planned subgoals from ``start`` to ``goal`` on the known map (Voronoi, A*, thinned).
 
     The route runs on the Voronoi roadmap all the way (no direct start–goal link), so
     every subgoal is a Voronoi vertex (§3.2: "The Voronoi vertices within the optimum
     path are considered as subgoals"), kept at least 1 m apart.
+
+    Examples
+    --------
+    >>> r = route_between(lab(), START, GOAL)
+    >>> bool((r == route()).all()), r[-1].tolist() == list(GOAL)
+    (True, True)
     """
-    known = lab(params) if known is None else known
-    r = plan(known, params.start[:2], params.goal, CLEARANCE_MM, direct=False)
+    r = plan(known, tuple(start[:2]), tuple(goal[:2]), CLEARANCE_MM, direct=False)
     return thin(r, SUBGOAL_SPACING_MM)
 
 

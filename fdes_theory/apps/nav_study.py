@@ -32,8 +32,10 @@ from .cases import ch5_case
 from .nav_episode import Ch5Controller, run_episode
 
 __all__ = ["ENGINE_FACTORS", "FACTORS", "THESIS_TABLE", "calibration_markdown",
-           "calibration_study", "cells", "design", "factors", "full_limit_s", "matches", "one",
-           "params_of", "per_setting", "rerun", "study", "table_markdown"]
+           "calibration_study", "cells", "design", "factors", "feasibility_markdown",
+           "full_limit_s", "lab_claims_markdown", "lab_one", "lab_rerun", "lab_study",
+           "lab_tasks", "matches", "one", "params_of", "per_setting", "plausible_labs", "rerun",
+           "study", "table_markdown"]
 
 #: The open choices the study varies and their plausible ranges. Continuous: (low, high);
 #: categorical: a tuple of values. Each range is what the text allows (see
@@ -185,22 +187,29 @@ def one(setting: dict, *, seeds=(0, 1, 2), mapper=map) -> dict:
     return {"rows": list(mapper(_task, tasks(setting, list(seeds))))}
 
 
+def _sweep_settings(task, per: list, workers, label: str) -> list:
+    """Every setting's tasks (``per``, a list per setting) in one sweep; one
+    ``{"rows": [...]}`` per setting."""
+    from ..sweep import sweep
+
+    rows = sweep(task, [t for ts in per for t in ts], workers=workers, label=label)
+    out, k = [], 0
+    for ts in per:
+        out.append({"rows": rows[k:k + len(ts)]})
+        k += len(ts)
+    return out
+
+
 def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
           workers: int | None = 2) -> dict:
     """The whole study, in the stored-study form ``{"design", "settings", "results"}``.
 
     The default setting runs ``default_seeds`` (its Cases I–III rows are Table 5.1 over
     that many seeds per cell), every other setting ``seeds``."""
-    from ..sweep import sweep
-
     settings = design(n)
     seeds, default_seeds = list(seeds), list(default_seeds)
     per = [tasks(s, default_seeds if s["default"] else seeds) for s in settings]
-    rows = sweep(_task, [t for ts in per for t in ts], workers=workers, label="ch5-claims")
-    results, k = [], 0
-    for ts in per:
-        results.append({"rows": rows[k:k + len(ts)]})
-        k += len(ts)
+    results = _sweep_settings(_task, per, workers, "ch5-claims")
     names = ", ".join(factors())
     text = (f"the default reconstruction (seeds {default_seeds[0]}…{default_seeds[-1]}) and a "
             f"{n}-point Latin hypercube (scipy.stats.qmc, seed 20061) over {names} (seeds "
@@ -208,6 +217,95 @@ def study(n: int = 12, *, seeds=(0, 1, 2), default_seeds=range(20),
             "§5.7's moving obstacle (FDES); each case's time limit is twice its longest "
             "successful t_nav in Table 5.1")
     return {"design": text, "settings": settings, "results": results}
+
+
+# --- the lab as a lost choice: the layouts the calibration confirmed -----------------------
+
+def plausible_labs(found: dict, top: int = 5) -> list[dict]:
+    """The layouts the calibration's search confirmed, ranked: per rank ``k`` (0 is the
+    frozen lab), each case's ``k``-th best confirmed point and its loss on ten seeds.
+
+    Every one of them was kept for fitting the control arm (the unmodulated row), none
+    for anything else; they are the plausible labs the page runs the claims on.
+
+    Examples
+    --------
+    >>> from fdes_theory import studies
+    >>> labs = plausible_labs(studies.load("ch5_calibration")["results"][0]["search"])
+    >>> len(labs), labs[0]["loss"]["I"] <= labs[1]["loss"]["I"]
+    (5, True)
+    """
+    by_case = {st["case"]: sorted(st["confirmed"], key=lambda g: g["loss"])
+               for st in found["stages"]}
+    top = min([top, *map(len, by_case.values())])
+    return [{"rank": k, "layouts": {c: dict(v[k]["point"]) for c, v in by_case.items()},
+             "loss": {c: v[k]["loss"] for c, v in by_case.items()}} for k in range(top)]
+
+
+def _lab_task(task):
+    fields, n, name, seed = task
+    from .cases import LAB
+
+    lab = dataclasses.replace(LAB, **fields)
+    ep = run_episode(ch5_case(n, lab), Ch5Controller(name), seed, time_limit_s=full_limit_s(n))
+    return _row(ep, n, seed)
+
+
+def lab_tasks(setting: dict, seeds) -> list:
+    """The episodes of one plausible lab: Cases I–III, each on its own case's layout, with
+    every coordinator at the default reconstruction."""
+    lay = setting["options"]["layouts"]
+    return [(lay[c], n, name, s) for c, n in zip(("I", "II", "III"), CASES, strict=True)
+            for name in COORDINATORS for s in seeds]
+
+
+def lab_rerun(setting: dict, row: dict) -> dict:
+    """A stored row of the lab study computed again, on its setting's layout."""
+    n = {"I": 1, "II": 2, "III": 3}[row["case"]]
+    return _lab_task((setting["options"]["layouts"][row["case"]], n, row["coordinator"],
+                      row["seed"]))
+
+
+def lab_one(setting: dict, *, seeds=range(5), mapper=map) -> dict:
+    """The result of one plausible lab: ``{"rows": [one row per episode]}``."""
+    return {"rows": list(mapper(_lab_task, lab_tasks(setting, list(seeds))))}
+
+
+def lab_study(top: int = 5, *, seeds=range(5), workers: int | None = 2) -> dict:
+    """The claims on every plausible lab (:func:`plausible_labs`), in the stored-study form;
+    the frozen lab (rank 0) is the default setting."""
+    from .. import studies
+
+    found = studies.load("ch5_calibration")["results"][0]["search"]
+    settings = [{"options": lab, "default": lab["rank"] == 0}
+                for lab in plausible_labs(found, top)]
+    seeds = list(seeds)
+    results = _sweep_settings(_lab_task, [lab_tasks(s, seeds) for s in settings], workers,
+                              "ch5-labs")
+    text = (f"the {len(settings)} layouts per case the calibration confirmed (ranked by their "
+            f"loss on ten seeds; rank 0 is the frozen lab), each running Cases I–III × "
+            f"{len(COORDINATORS)} coordinators at the default reconstruction on seeds {seeds}")
+    return {"design": text, "settings": settings, "results": results}
+
+
+def lab_claims_markdown(stored: dict, *, skip=("ch5.oc-slows-near-mover",)) -> str:
+    """Each Chapter 5 study claim's verdict on every plausible lab of ``stored`` (the
+    ``ch5_labs`` study), with each lab's calibration loss per case. ``skip``: the claims
+    the lab study cannot judge (§5.7's moving obstacle is not in it)."""
+    from ..claims import CLAIMS, StudyClaim, _word
+    from ..report import markdown_table
+
+    mine = [c for c in CLAIMS
+            if isinstance(c, StudyClaim) and c.study == "ch5" and c.id not in skip]
+    ranks = [s["options"]["rank"] for s in stored["settings"]]
+    rows = [{"claim": "calibration loss (I / II / III)",
+             **{k: " / ".join(f"{s['options']['loss'][c]:.2f}" for c in ("I", "II", "III"))
+                for k, s in zip(ranks, stored["settings"], strict=True)}}]
+    rows += [{"claim": c.text, **{k: _word(c.criterion(r))
+                                  for k, r in zip(ranks, stored["results"], strict=True)}}
+             for c in mine]
+    heads = ["claim"] + [f"lab {k}" + (" (frozen)" if k == 0 else "") for k in ranks]
+    return markdown_table(rows, ["claim", *ranks], heads)
 
 
 # --- the stored studies of the Chapter 5 page -----------------------------------------------
@@ -372,6 +470,20 @@ def calibration_markdown(achieved: dict) -> str:
         lines.append(f"| {c} | reached | every run | {got['reached']:.0%} of trials | – | "
                      f"{'yes' if got['reached'] == 1 else '**no**'} |")
     return "\n".join(lines)
+
+
+def feasibility_markdown(found: dict) -> str:
+    """:func:`~fdes_theory.apps.calibration.feasibility` of a search as a table: per case,
+    the layouts screened, those where the unmodulated robot always arrived, and how many of
+    those meet each metric's tolerance and all four at once."""
+    from ..report import markdown_table
+    from . import calibration as cal
+
+    rows = [{"case": c, **v} for c, v in cal.feasibility(found).items()]
+    keys = ["case", "points", "reached", *cal.TOLERANCE, "all"]
+    return markdown_table(rows, keys, ["case", "layouts screened", "always arrived",
+                                       "D_obs within", "D_tra within", "t_nav within",
+                                       "COL within", "all four within"])
 
 
 def d_obs_bounds_markdown(achieved: dict, *, seed: int = 0) -> str:
