@@ -21,6 +21,7 @@ was looked at to set them.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 
@@ -156,8 +157,20 @@ def route_between(known: Map, start, goal) -> np.ndarray:
     >>> bool((r == route()).all()), r[-1].tolist() == list(GOAL)
     (True, True)
     """
-    r = plan(known, tuple(start[:2]), tuple(goal[:2]), CLEARANCE_MM, direct=False)
-    return thin(r, SUBGOAL_SPACING_MM)
+    ends = tuple(map(float, start[:2])), tuple(map(float, goal[:2]))
+    try:
+        return _planned(known, *ends).copy()
+    except TypeError:  # pragma: no cover - an unhashable map
+        return thin(plan(known, *ends, CLEARANCE_MM, direct=False), SUBGOAL_SPACING_MM)
+
+
+@functools.lru_cache(maxsize=32)
+def _planned(known: Map, start, goal) -> np.ndarray:
+    """:func:`route_between`, planned once per map and end points (a Map is frozen and the
+    planner a pure function of them: every case and episode of a lab shares its route)."""
+    r = thin(plan(known, start, goal, CLEARANCE_MM, direct=False), SUBGOAL_SPACING_MM)
+    r.flags.writeable = False
+    return r
 
 
 def _along(r, frac, start, *, midway=False):

@@ -10,7 +10,6 @@ trajectory to the last digit.
 
 from __future__ import annotations
 
-import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -174,24 +173,6 @@ class Episode:
         return {k: np.asarray(getattr(self, k)) for k in names}
 
 
-@functools.lru_cache(maxsize=16)
-def _cached_route(known, start, goal):
-    r = route_between(known, start, goal)
-    r.flags.writeable = False
-    return r
-
-
-def _planned(scenario):
-    """:func:`~fdes_theory.apps.cases.route_between` the scenario's own start and goal on
-    its known map: planned once per map and end points (a Map is frozen, the planner a
-    pure function of them), a fresh copy for every episode."""
-    ends = tuple(scenario.start[:2]), tuple(scenario.goal[:2])
-    try:
-        return _cached_route(scenario.known, *ends).copy()
-    except TypeError:  # pragma: no cover - an unhashable map
-        return route_between(scenario.known, *ends)
-
-
 def _subgoal_settings(ctl):
     """(pick, radius mode, radius at the start, growth per mm) of a controller's chapter."""
     p = getattr(ctl, "params", None)
@@ -336,7 +317,8 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
         limit = max_time_s(CH3_TIME_LIMIT_S)
     else:
         limit = case_time_limit_s(scenario, params)
-    route = _planned(scenario) if route is None else route
+    route = (route_between(scenario.known, scenario.start, scenario.goal) if route is None
+             else route)
     world = World(scenario.world, scenario.start, seed=int(seed), robot=robot)
     pick, radius0, slope = _subgoal_settings(ctl)
     if pose is not None:
@@ -416,21 +398,7 @@ def run_episode(scenario: Case, ctl, seed: int, *, time_limit_s: float | None = 
 
 def run(chapter: int, n: int, name: str, seed: int, **kw) -> Episode:
     """Shorthand: ``run(5, 1, "fdes", 0)`` runs Chapter 5's Case I with the FDES coordinator."""
-    return run_episode(_case(chapter, n), controller(chapter, name), seed, **kw)
-
-
-def _case(chapter, n) -> Case:
-    """``case(chapter, n)``, built once per process (a Case is frozen, and building it
-    plans the lab's route: a sweep's episodes share it)."""
-    try:
-        return _built_case(chapter, n)
-    except TypeError:   # unhashable: case() reports it
-        return case(chapter, n)
-
-
-@functools.lru_cache(maxsize=16)
-def _built_case(chapter, n) -> Case:
-    return case(chapter, n)
+    return run_episode(case(chapter, n), controller(chapter, name), seed, **kw)
 
 
 def _episode_task(task) -> Episode:
@@ -440,7 +408,7 @@ def _episode_task(task) -> Episode:
     params = rest[0] if rest else None
     if params is None:
         return run(chapter, n, name, seed, time_limit_s=limit)
-    return run_episode(_case(chapter, n), Ch5Controller(name, params), seed, time_limit_s=limit)
+    return run_episode(case(chapter, n), Ch5Controller(name, params), seed, time_limit_s=limit)
 
 
 def episodes(chapter: int, keys, seeds, *, time_limit_s: float | None = None,
