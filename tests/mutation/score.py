@@ -310,7 +310,7 @@ def main(argv=None) -> int:
     if args.rerun_survivors:
         before = score(collect(targets, pats), equivalents)["survivors"]
         names = [m["name"] for m in before]
-        kept = _exit_codes(targets)
+        kept = _exit_codes(load_targets())  # mutmut resets verdicts in every file, not only these
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
         _restore_exit_codes(targets, kept, set(names))
         rerun = {"date": datetime.date.today().isoformat(), "mutants": len(names),
