@@ -116,6 +116,10 @@ def next_state(state, events, degrees=None):
 def observability(event_states, L):
     """State-based observability ``O`` (eq. 4.9) of the per-event next states.
 
+    ``event_states`` has shape ``(..., E, N)`` and ``L`` ``(..., N, N)``: the
+    leading (batch) axes of L broadcast with those of ``event_states`` before
+    the event axis, one L for every event of a batch element.
+
     ``O = 1 − Σ_e ṡᵉ∘L∘ṡᵉᵀ / Σ_e ṡᵉ∘ṡᵉᵀ``. Each term of the numerator is at
     most the matching term of the denominator (entries of L are ≤ 1), so
     O ∈ [0, 1]. When every ṡᵉ is zero both sums vanish; O is then defined as 1
@@ -132,7 +136,8 @@ def observability(event_states, L):
     event_states = fuzzy_array(event_states, "event_states", min_ndim=2)
     L = fuzzy_array(L, "L", min_ndim=2, square=True)
     _same_n(L, event_states.shape[-1], "L")
-    _broadcast("L", L.shape[:-2], "event_states", event_states.shape[:-1])
+    _broadcast("L", L.shape[:-2], "event_states", event_states.shape[:-2])
+    L = L[..., None, :, :]  # one L for all the events of a batch element
     num = max_product_form(event_states, L, event_states).sum(axis=-1)
     den = max_product_form(event_states, _ones_like(L), event_states).sum(axis=-1)
     return _one_minus_ratio(num, den)

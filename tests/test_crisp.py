@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from fdes_theory import crisp
 from fdes_theory import strategies as fst
-from fdes_theory.automaton import next_state, observable_events
+from fdes_theory.automaton import FuzzyAutomaton, next_state, observable_events
 from fdes_theory.behavior import decide, des, initial_state
 from fdes_theory.errors import FDESError
 from fdes_theory.structure import event_matrices, reach_structure
@@ -77,6 +77,20 @@ def _renamed(state):
     (lambda: crisp.is_controllable(_PLANT, _PLANT, [3]), r"^controllable: expected events in "
      r"0…2, got 3$"),
     (lambda: crisp.is_controllable(_PLANT, _PLANT, [0.5]), r"^controllable: expected events"),
+    (lambda: crisp.language(_PLANT, -1), r"^max_length: expected a whole number ≥ 0, got -1$"),
+    (lambda: crisp.post(5, [0]), r"^sk: expected a Skeleton \(from skeleton\(\)\), got int$"),
+    (lambda: crisp.post(_PLANT, [5]), r"^states: expected states in 0…2, got 5$"),
+    (lambda: crisp.skeleton(example1().events, [0.4, 0.7]),
+     r"^initial_state: expected 3 components to match the 3×3 events, got 2$"),
+    (lambda: crisp.skeleton(example1().events, [example1().state] * 2),
+     r"^initial_state, events: expected one state \(N,\) and one stack \(E, N, N\), got shapes "
+     r"\(2, 3\) and \(3, 3, 3\)$"),
+    (lambda: crisp.skeleton([example1().events] * 2, example1().state),
+     r"^initial_state, events: expected one state \(N,\) and one stack \(E, N, N\), got shapes "
+     r"\(3,\) and \(2, 3, 3, 3\)$"),
+    (lambda: crisp.skeleton_of("g"), r"^g: expected a FuzzyAutomaton, got str$"),
+    pytest.param(lambda: crisp.to_faudes(_PLANT, controllable=[7]),
+                 r"^controllable: expected events in 0…2, got 7$", marks=needs_faudes),
 ])
 def test_bad_input(call, pattern):
     with pytest.raises(FDESError, match=pattern):
@@ -136,6 +150,32 @@ def test_a_skeleton_observes_each_event_by_its_degree(g, data):
     d = data.draw(st.lists(st.sampled_from([0.5, 1.0]), min_size=g.n_events,
                            max_size=g.n_events))
     assert crisp.skeleton(g.events, g.initial_state, d).observable == tuple(v == 1 for v in d)
+
+
+def test_a_skeleton_of_an_automaton_keeps_the_marked_states_it_is_given():
+    g = FuzzyAutomaton(example1().events, example1().state)
+    assert crisp.skeleton_of(g, marked=[0]).marked == {0}
+    assert crisp.skeleton_of(g).marked == {0, 1, 2}
+
+
+def _skel(n, n_events, trans):
+    return crisp.Skeleton(n, n_events, frozenset(trans), frozenset({0}), frozenset(range(n)),
+                          (True,) * n_events)
+
+
+@pytest.mark.parametrize("plant, spec, cont, verdict", [
+    # event 0 is undefined in the plant, event 1 (uncontrollable) leaves the empty spec
+    (_skel(1, 2, {(0, 1, 0)}), _skel(1, 2, set()), [], False),
+    # event 0 leaves the spec but is controllable, event 1 leaves it and is not
+    (_skel(1, 2, {(0, 0, 0), (0, 1, 0)}), _skel(1, 2, set()), [0], False),
+    (_skel(1, 2, {(0, 0, 0), (0, 1, 0)}), _skel(1, 2, set()), [0, 1], True),
+    # the violation two steps in, after a word the spec follows
+    (_skel(2, 2, {(0, 0, 1), (1, 1, 1)}), _skel(2, 2, {(0, 0, 1)}), [0], False),
+])
+def test_controllability_checks_every_event_of_every_reachable_pair(plant, spec, cont, verdict):
+    # K is controllable when no uncontrollable event the plant allows after a word of K
+    # leads out of K: every event of a state is examined, whatever the lower events do.
+    assert crisp.is_controllable(plant, spec, cont) is verdict
 
 
 def test_an_empty_specification_is_controllable():

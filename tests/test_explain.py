@@ -18,9 +18,20 @@ from hypothesis import strategies as st
 from fdes_theory import strategies as fst
 from fdes_theory.algebra import unobservable
 from fdes_theory.automaton import next_state, observable_events
-from fdes_theory.behavior import arbitration, des, initial_state
+from fdes_theory.behavior import (
+    Behavior,
+    Modulator,
+    ModulatorState,
+    SensorFDES,
+    arbitration,
+    defuzzify,
+    des,
+    initial_state,
+)
 from fdes_theory.cli import main
-from fdes_theory.errors import FDESError
+from fdes_theory.errors import FDESError, exact
+from fdes_theory.membership import triangle
+from fdes_theory.structure import reach_structure
 from fdes_theory.explain import explain_decision, explain_next_state
 from fdes_theory.textbook import example1, example_modulator
 
@@ -231,6 +242,54 @@ def test_decision_explanation_exact():
     k, term, j, st_ = x.behaviors[x.winner].strongest()
     assert term.value == x.decision.executed[x.winner][k]
     assert st_ is not None and j is not None
+
+
+def test_decision_explanation_of_an_exact_state_stays_exact():
+    # An exact state and exact readings: every vector of the explanation is exact, like the
+    # decision's (object arrays of sympy numbers), and equal to it.
+    mod = example_modulator()
+    s0 = initial_state(mod)
+    state = ModulatorState(tuple(exact(s) for s in s0.sensors), exact(s0.behaviors))
+    x = _check_decision(mod, state, [[R(1, 5), R(9, 10)]] * 3, [0, 10, 90])
+    d = x.decision
+    for i, b in enumerate(x.behaviors):
+        assert b.executed.dtype == b.predicted.dtype == d.executed[i].dtype == object
+        assert all(s.output.dtype == object for s in b.sensors)
+        assert all(isinstance(v, sympy.Basic) for v in b.executed)
+
+
+def test_decision_explanation_without_cooperation_gives_beta_to_the_winner_alone():
+    # cooperate=False: only B̂ acts (its β is its own), every other β is 0 although the
+    # deactivated behaviours' executed states have activity (B1 and B2 at [0.9p, 0.1p, 0]).
+    mod = replace(example_modulator(), cooperate=False)
+    x = _check_decision(mod, initial_state(mod), [[0.2, 0.9]] * 3, [80, 85, 90])
+    assert x.winner == 2
+    for i, b in enumerate(x.behaviors):
+        if i != x.winner:
+            assert b.beta == 0 and defuzzify(b.executed) > 0
+    assert x.behaviors[2].beta == defuzzify(x.behaviors[2].executed) > 0
+
+
+def test_a_one_state_fdes_at_possibility_zero_is_explained_as_zero():
+    # N = 1, its only component 0: no term explains it, and the vectors are [0].
+    sensor = SensorFDES(reach_structure(1), [triangle(0, 0, 1)], [0.0])
+    mod = Modulator((Behavior("B1", 1, (sensor,), reach_structure(1), [0.0]),), delta=15.0)
+    x = _check_decision(mod, initial_state(mod), [[0.5]], [0])
+    b = x.behaviors[0]
+    assert b.executed_terms == (None,) and b.sensors[0].terms == (None,)
+    assert b.executed.tolist() == [0.0] and b.sensors[0].output.tolist() == [0.0]
+
+
+def test_exact_angles_are_explained_as_the_floats_decide_reads():
+    # decide() reads the angles as floats, so the explanation's gaps are those of the floats
+    # (B2's gap to B3, from 31/9 to 2/31 degrees, computed from the sympy angles would differ
+    # in its 14th digit).
+    mod = example_modulator()
+    z = [[0.2, 0.9]] * 3
+    exact_angles = [R(1, 3), R(31, 9), R(2, 31)]
+    x = explain_decision(mod, initial_state(mod), z, exact_angles)
+    y = explain_decision(mod, initial_state(mod), z, [float(a) for a in exact_angles])
+    assert [b.angle_gap_deg for b in x.behaviors] == [b.angle_gap_deg for b in y.behaviors]
 
 
 def test_decision_chain_follows_the_sensor_reading():

@@ -14,9 +14,23 @@ from hypothesis.extra import numpy as hnp
 
 from fdes_theory import strategies as fst
 from fdes_theory.algebra import compose, fuzzy_or, max_min, max_product, unobservable
-from fdes_theory.automaton import controllability, event_next_states, next_state, observability
+from fdes_theory.automaton import (
+    controllability,
+    event_next_states,
+    next_state,
+    normalize,
+    observability,
+    step,
+)
 from fdes_theory.behavior import deactivating_events, defuzzify
-from fdes_theory.membership import crisp, inconsistency_from_memberships, overlap, partition
+from fdes_theory.errors import exact as as_exact
+from fdes_theory.membership import (
+    PiecewiseLinear,
+    crisp,
+    inconsistency_from_memberships,
+    overlap,
+    partition,
+)
 from fdes_theory.structure import (
     event_matrices,
     from_patterns,
@@ -713,3 +727,88 @@ def test_an_automaton_keeps_its_arguments_as_checked_arrays():
         assert isinstance(v, np.ndarray) and v.dtype == np.float64
     exact = FuzzyAutomaton(events=[[[1, 0], [0, 1]]], initial_state=[1, Fraction(1, 2)])
     assert exact.initial_state.dtype == object and exact.initial_state[1] == R(1, 2)
+
+
+# --- batches and number types (laws the mutation run found unstated) -------------------------
+
+@given(st.integers(1, 3).flatmap(lambda n: st.integers(1, 3).flatmap(lambda e: st.tuples(
+    fst.fuzzy_arrays((2, 1, n)), fst.fuzzy_arrays((3, e, n, n)), fst.fuzzy_arrays((3, e)),
+    fst.fuzzy_arrays((1, 3, n, n)), fst.fuzzy_arrays((3, n, n))))))
+def test_a_batch_of_models_steps_like_separate_models(x):
+    # Leading (batch) axes broadcast as numpy's do: 2 states (batch (2, 1)) against 3 models
+    # (events, degrees, L, W of batch (3,), L with a leading axis of 1) give 2×3 steps, each
+    # the step of one state in one model; one L for all the events of its model.
+    s, ev, d, L, W = x
+    r = step(s, ev, d, L=L, W=W)
+    assert r.next_state.shape == (2, 3, s.shape[-1]) and r.observability.shape == (2, 3)
+    assert r.observability.dtype == r.controllability.dtype == np.float64
+    for i in range(2):
+        for j in range(3):
+            one = step(s[i, 0], ev[j], d[j], L=L[0, j], W=W[j])
+            assert (r.next_state[i, j] == one.next_state).all()
+            assert (r.event_next_states[i, j] == one.event_next_states).all()
+            assert r.observability[i, j] == pytest.approx(float(one.observability), abs=1e-12)
+            assert r.controllability[i, j] == one.controllability
+
+
+def _normalized(row):
+    top = max(row)
+    return [v / top if top != 0 else v for v in row]
+
+
+@given(st.integers(1, 4).flatmap(lambda n: st.tuples(
+    fst.fuzzy_arrays((n,)), fst.fuzzy_arrays((2, 3, n)), fst.fuzzy_arrays((n,), exact=True),
+    fst.fuzzy_arrays((2, 3, n), exact=True))))
+@example((np.zeros(2), np.zeros((2, 3, 2)), np.full(2, R(0)), np.full((2, 3, 2), R(0))))
+def test_normalize_rescales_each_state_vector_to_a_peak_of_one(x):
+    # Row by row over any leading axes: s / max(s), and an all-zero vector stays zero; the
+    # shape and the number type (float64, or exact) are kept.
+    for s in x:
+        out = normalize(s)
+        assert out.shape == s.shape and out.dtype == s.dtype
+        for idx in np.ndindex(s.shape[:-1]):
+            assert out[idx].tolist() == _normalized(s[idx].tolist())
+        if s.dtype == object:
+            assert all(isinstance(v, sympy.Rational) for v in out.flat)
+
+
+def test_crisp_keeps_the_number_type():
+    # Remark 1's DES form of float possibilities is 0.0/1.0 floats; of exact ones, sympy 0/1.
+    out = crisp([0.2, 0.7, 0.1])
+    assert out.dtype == np.float64 and out.tolist() == [0.0, 1.0, 0.0]
+    ex = crisp(np.array([R(1, 5), R(7, 10), R(0)], dtype=object))
+    assert ex.dtype == object and ex.tolist() == [0, 1, 0]
+    assert all(isinstance(v, sympy.Integer) for v in ex)
+
+
+def test_observability_keeps_the_number_type():
+    es = np.array([[0.5, 0.25], [0.0, 1.0]])
+    L = np.array([[0.0, 0.5], [0.5, 0.0]])
+    assert observability(es[None], L).dtype == np.float64                 # a batch of one
+    # eq. 4.9 by hand: the numerators are max(½·½·¼, ¼·½·½) = 1/16 and 0, the denominators
+    # max(½·½, ¼·¼, ½·¼) = ¼ and 1: O = 1 − (1/16) / (5/4) = 19/20, exactly.
+    exact_o = observability(as_exact(es), as_exact(L))
+    assert exact_o == R(19, 20) and isinstance(exact_o, sympy.Rational)
+
+
+def test_a_partition_with_overlap_zero_has_neighbours_that_only_touch():
+    # λ = 0 is allowed (0 ≤ λ < 1): each triangle reaches 0 where its neighbour starts.
+    f = partition(0, 2, 3, overlap=0)
+    assert f[0].xs == (0.0, 0.5) and f[1].xs == (0.5, 1.0, 1.5) and f[2].xs == (1.5, 2.0)
+    assert overlap(f[0], f[1]) == 0 and overlap(f[1], f[2]) == 0
+
+
+def test_one_exact_argument_makes_a_partition_exact():
+    # Any sympy argument (here only λ) gives exact breakpoints: the step (hi − lo)/(n − 1) is
+    # taken exactly, not in floats.
+    f = partition(0, 1, 3, overlap=R(1, 4))
+    assert f[1].xs == (R(1, 6), R(1, 2), R(5, 6))
+    assert all(isinstance(v, sympy.Rational) for g in f for v in g.xs)
+
+
+def test_an_exact_membership_function_reads_float_readings_as_floats():
+    # Sympy breakpoints (and values) evaluate a float reading in floats: the float of the
+    # exact value at the same reading.
+    f = PiecewiseLinear((R(0), R(1)), (R(1, 3), R(2, 3)))
+    assert f(0.5) == float(f(R(1, 2))) == 0.5
+    assert f(np.array([0.0, 0.25])).tolist() == pytest.approx([1 / 3, 5 / 12], abs=1e-15)

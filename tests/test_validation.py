@@ -254,7 +254,7 @@ CASES = [
          observability, ES, [[0, 1.5, 0.85], L[1], L[2]]),
     case("observability-L-None", TE, r"^L: expected an array of numbers",
          observability, ES, None),
-    case("observability-L-stack-mismatch", VE, r"^L: expected", observability, ES, [L, L]),
+    case("observability-L-stack-mismatch", VE, r"^L: expected", observability, [ES] * 3, [L, L]),
 
     # --- automaton.controllability -----------------------------------------------------------
     case("controllability-state-nan", VE, r"^state: expected a finite value",
@@ -782,7 +782,7 @@ CASES = [
          observability, [[0.5, 0.5]], [0.5]),
     case("observability-batches-disagree", VE,
          r"^L: expected leading \(batch\) axes that broadcast with those of event_states, "
-         r"got \(4,\) and \(2, 3\)$", observability, np.full((2, 3, 2), 0.5), np.zeros((4, 2, 2))),
+         r"got \(4,\) and \(2,\)$", observability, np.full((2, 3, 2), 0.5), np.zeros((4, 2, 2))),
     case("arbitrate-predicted-one-vector", VE,
          r"^predicted: expected 2 dimensions, got shape \(2,\)$", arbitrate, [0.5, 0.5], [1], [0]),
     case("arbitrate-priorities-whole-message", VE,
@@ -873,6 +873,63 @@ CASES = [
          mfd(exact=True, observability_degrees=[INF, 0.8, 0.8])),
     case("model-exact-W-above-1", VE, r"^W: expected values in \[0, 1\]",
          mfd(exact=True, W=[[0, 0, 2], W[1], W[2]])),
+
+    # --- whole messages: every word of a message, the other argument's name included ------
+    case("event_next_states-degrees-batch-mismatch", VE,
+         r"^degrees: expected leading \(batch\) axes that broadcast with those of events, "
+         r"got \(2,\) and \(3,\)$", event_next_states, S0, [EV] * 3, [D] * 2),
+    case("event_next_states-state-batch-mismatch", VE,
+         r"^state: expected leading \(batch\) axes that broadcast with those of events, "
+         r"got \(2,\) and \(3,\)$", event_next_states, [S0] * 2, [EV] * 3),
+    # degrees (2, 1, E) give the batch (2, 1), with which a state batch (3, 1) cannot broadcast
+    case("event_next_states-state-against-degrees-batch", VE,
+         r"^state: expected leading \(batch\) axes that broadcast with those of events, "
+         r"got \(3, 1\) and \(2, 1\)$",
+         event_next_states, np.full((3, 1, 3), 0.5), EV, np.full((2, 1, 3), 0.8)),
+    case("observability-L-batch-mismatch", VE,
+         r"^L: expected leading \(batch\) axes that broadcast with those of event_states, "
+         r"got \(2,\) and \(3,\)$", observability, np.full((3, 3, 3), 0.5), np.zeros((2, 3, 3))),
+    case("controllability-next_state-batch-mismatch", VE,
+         r"^next_state: expected leading \(batch\) axes that broadcast with those of state, "
+         r"got \(3,\) and \(2,\)$", controllability, [S0] * 2, [S0] * 3, W),
+    case("controllability-W-batch-mismatch", VE,
+         r"^W: expected leading \(batch\) axes that broadcast with those of state and "
+         r"next_state, got \(3,\) and \(2,\)$", controllability, [S0] * 2, [S0] * 2, [W] * 3),
+    case("controllability-W-2x3", VE, r"^W: expected square N×N matrices, got shape \(2, 3\)$",
+         controllability, S0, S1, [[0, 0, 1], [0, 0, 0]]),
+    case("FuzzyAutomaton-events-a-batch", VE,
+         r"^events: expected 3 dimensions, got shape \(1, 3, 3, 3\)$", FuzzyAutomaton, [EV], S0),
+    # two bad arguments: the first in the signature's order is named
+    case("FuzzyAutomaton-events-not-square-and-initial_state-bad", VE,
+         r"^events: expected square N×N matrices, got shape \(3, 3, 2\)$",
+         FuzzyAutomaton, [[[0.1, 0.2]] * 3] * 3, [2.0, 0, 0]),
+    case("FuzzyAutomaton-initial_state-a-batch", VE,
+         r"^initial_state: expected 1 dimensions, got shape \(2, 3\)$", FuzzyAutomaton, EV,
+         [S0] * 2),
+    case("FuzzyAutomaton-initial_state-too-short-whole", VE,
+         r"^initial_state: expected 3 components to match the 3×3 events, got 2$",
+         FuzzyAutomaton, EV, S0[:2]),
+    case("FuzzyAutomaton-degrees-a-batch", VE,
+         r"^degrees: expected 1 dimensions, got shape \(2, 3\)$", FuzzyAutomaton, EV, S0, [D] * 2),
+    case("FuzzyAutomaton-degrees-above-1", VE,
+         r"^degrees: expected values in \[0, 1\], got 2.0 at index \(1,\)$",
+         FuzzyAutomaton, EV, S0, [0.8, 2, 0.8]),
+    case("PiecewiseLinear-xs-bool", TE, r"^xs: expected finite numbers, got True$",
+         PiecewiseLinear, (True, 2.0), (0, 1)),
+    case("PiecewiseLinear-ys-not-a-tuple", TE, r"^ys: expected a tuple of finite numbers, got int$",
+         PiecewiseLinear, (0, 1), 5),
+    case("PiecewiseLinear-xs-repeated", VE, r"^xs: expected increasing breakpoints, got \(0, 0\)$",
+         PiecewiseLinear, (0, 0), (0, 1)),
+    case("PiecewiseLinear-z-sympy-symbol", TE,
+         r"^z: expected a reading or an array of readings, got Symbol x$",
+         triangle(0, 1, 2), sympy.Symbol("x")),
+    case("partition-hi-string", TE, r"^hi: expected a number, got str '1'$", partition, 0, "1", 3),
+    case("partition-overlap-string", TE, r"^overlap: expected a number, got str 'x'$",
+         partition, 0, 1, 3, overlap="x"),
+    case("partition-overlap-nan", VE, r"^overlap: expected a number in \[0, 1\), got nan$",
+         partition, 0, 1, 3, overlap=NAN),
+    case("partition-overlap-1", VE, r"^overlap: expected a number in \[0, 1\), got 1$",
+         partition, 0, 1, 3, overlap=1),
 ]
 
 
