@@ -30,9 +30,9 @@ from fdes_theory.behavior import (
 )
 from fdes_theory.cli import main
 from fdes_theory.errors import FDESError, exact
+from fdes_theory.explain import explain_decision, explain_next_state
 from fdes_theory.membership import triangle
 from fdes_theory.structure import reach_structure
-from fdes_theory.explain import explain_decision, explain_next_state
 from fdes_theory.textbook import example1, example_modulator
 
 R = sympy.Rational
