@@ -306,14 +306,16 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
     for i, (b, s_ij, z_i, s_i) in enumerate(zip(modulator.behaviors, state.sensors, readings,
                                                   state.behaviors, strict=True)):
         sensors, nexts = [], []
+        # The vectors take the number type of the decision's (exact when a state or a reading
+        # is): a component without a term is the decision's 0, the others their terms' values.
+        zero = 0 * d.sensor_outputs[i].flat[0]
         for f, s, z in zip(b.sensors, s_ij, z_i, strict=True):
             poss = _memberships(f.mfs, z)
             if crisp:
                 poss = crisp_possibilities(poss)
             events = event_matrices(f.structure, poss)
             terms = explain_next_state(s, events, f.degrees)
-            nxt = np.array([t.value if t is not None else 0 * s[0] for t in terms],
-                           dtype=s.dtype if s.dtype == object else float)
+            nxt = np.array([t.value if t is not None else zero for t in terms])
             sensors.append((z, poss, terms))
             nexts.append(nxt)
         out = _rescale_outputs(np.stack(nexts), modulator.rescale)
@@ -325,9 +327,8 @@ def explain_decision(modulator, state, readings, angles) -> DecisionExplanation:
         coop = bool(d.cooperative[i])
         ev = own if coop else deactivating_events(b.structure, predicted)
         x_terms = explain_next_state(s_i, ev)
-        zero = 0 * s_i[0]
-        executed = np.array([t.value if t is not None else zero for t in x_terms],
-                            dtype=s_i.dtype if s_i.dtype == object else float)
+        zero = 0 * d.executed[i, 0]
+        executed = np.array([t.value if t is not None else zero for t in x_terms])
         beta = defuzzify(executed)
         if not modulator.cooperate and i != d.winner:
             beta = 0 * beta

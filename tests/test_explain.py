@@ -207,6 +207,8 @@ def _check_decision(mod, state, z, angles):
     for i, b in enumerate(x.behaviors):
         assert _values(b.predicted_terms, b.predicted[0]) == list(d.predicted[i])
         assert _values(b.executed_terms, b.executed[0]) == list(d.executed[i])
+        assert b.executed.dtype == d.executed[i].dtype        # the decision's number type
+        assert all(s.output.dtype == d.sensor_outputs[i].dtype for s in b.sensors)
         assert list(b.gamma) == list(d.gamma[i])
         assert b.beta == d.beta[i]
         assert b.cooperative == bool(d.cooperative[i])
