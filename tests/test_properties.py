@@ -806,6 +806,15 @@ def test_one_exact_argument_makes_a_partition_exact():
     assert all(isinstance(v, sympy.Rational) for g in f for v in g.xs)
 
 
+def test_a_sympy_overlap_is_used_as_given():
+    # Only a Python float λ is read as the decimal it prints as (as errors.exact reads
+    # floats); a sympy number, a sympy Float included, is used as it is.
+    lam = sympy.Float(0.3)
+    f = partition(0, 1, 3, overlap=lam)
+    assert f[1].xs[0] == R(1, 2) - R(1, 2) / (2 * (1 - lam))
+    assert f[1].xs[0] != R(1, 7)     # what λ = 3/10 would give
+
+
 def test_an_exact_membership_function_reads_float_readings_as_floats():
     # Sympy breakpoints (and values) evaluate a float reading in floats: the float of the
     # exact value at the same reading.
