@@ -14,6 +14,7 @@ from fdes_theory.behavior import (
     CARRY,
     Behavior,
     Modulator,
+    ModulatorState,
     SensorFDES,
     arbitration,
     decide,
@@ -291,8 +292,13 @@ def test_normalize_is_a_deprecated_alias_of_rescale():
     with pytest.warns(DeprecationWarning, match="rescale='per_sensor'"):
         on = Modulator(base.behaviors, delta=15.0, normalize=True)
     assert on.rescale == "per_sensor" and on.delta == base.delta
-    with pytest.warns(DeprecationWarning, match="Modulator.rescale"):
+    with pytest.warns(DeprecationWarning, match="Modulator.rescale") as caught:
         assert on.normalize is True and off.normalize is False
+    # the whole message, attributed to the line that read the property (stacklevel 2)
+    assert [str(w.message) for w in caught] == [
+        "Modulator.normalize is deprecated: read Modulator.rescale"] * 2
+    assert {(w.filename, w.lineno) for w in caught} == {(__file__, caught[0].lineno)}
+    assert "assert on.normalize" in open(__file__).read().splitlines()[caught[0].lineno - 1]
     with pytest.warns(DeprecationWarning):       # given, it decides rescale
         assert Modulator(base.behaviors, normalize=True, rescale="none").rescale == "per_sensor"
     with pytest.raises(TypeError):   # the options are keyword-only
@@ -358,3 +364,82 @@ def test_explanations_follow_the_options(mod, data):
         assert [float(b.beta) for b in x.behaviors] == d.beta.tolist()
         assert x.winner == d.winner
         state = d.state
+
+
+# --- rescale="none": which vector stopped the cycle, and where the line is -------------------
+
+def _unrescaled(n_sensors=3):
+    g = reach_structure(3)
+    sensor = SensorFDES(g, partition(0.0, 1.0, 3), [0.1, 0.9, 0.1])     # d_e = 1
+    return Modulator(tuple(Behavior(f"B{i + 1}", i + 1, (sensor,) * n_sensors, g, [0.1, 0.9, 0.1])
+                           for i in range(2)), delta=15.0, rescale="none")
+
+
+def _state(sensors, behaviors):
+    return ModulatorState(tuple(np.array(s, dtype=float) for s in sensors),
+                          np.array(behaviors, dtype=float))
+
+
+def _underflow(name, i, value, what):
+    return (f"rescale='none': behaviour {name!r} (behaviors[{i}]) has decayed to {value} in "
+            f"{what}, below 2**-511, where the thesis's unrescaled algebra underflows in floating "
+            "point; use rescale='per_behavior', which equals 'none' up to a positive factor per "
+            "automaton (the same beta, O and Arbiter's choices), or exact input")
+
+
+_S = [0.1, 0.9, 0.1]
+
+
+@pytest.mark.parametrize("sensors, behaviors, angles, message", [
+    # one F_ij of B1 decayed (another is all zero, the third fine): its output is named, with
+    # the smallest positive top among them
+    ([[_S, [1e-200, 0, 0], [0, 0, 0]], [_S] * 3], [_S, _S], [0, 90],
+     _underflow("B1", 0, "1e-200", "an output ṡ_ij of its sensors")),
+    # F_1 itself decayed: its prediction ṡ_1 = s_1 ∘ (its events) is the first tiny vector
+    ([[_S] * 3] * 2, [[1e-200, 0, 0], _S], [0, 90],
+     _underflow("B1", 0, "9e-201", "its prediction ṡ_i")),
+    # F_1 at 1e-80, deactivated (90° from the winner B2): its prediction is fine, but the
+    # deactivating events carry that prediction's possibilities, so ṡ̃_1 is about 1e-160
+    ([[_S] * 3] * 2, [[1e-80] * 3, _S], [0, 90],
+     _underflow("B1", 0, "9e-161", "its executed state ṡ̃_i")),
+])
+def test_rescale_none_names_the_vector_that_decayed(sensors, behaviors, angles, message):
+    with pytest.raises(FDESUnderflowError) as info:
+        decide(_unrescaled(), _state(sensors, behaviors), [[0.5] * 3] * 2, angles)
+    assert str(info.value) == message
+
+
+def test_rescale_none_stops_strictly_below_two_to_the_minus_511():
+    # The reading 0 gives event 1 possibility 1 and the others 0 (d_e = 1), so F_12's output
+    # tops at exactly its state's top: at 2**-511 the cycle goes on, one float below it stops.
+    from fdes_theory.packed import UNDERFLOW
+
+    assert UNDERFLOW == 2.0**-511
+    mod, z = _unrescaled(), [[0.0] * 3] * 2
+    d = decide(mod, _state([[_S, [UNDERFLOW, 0, 0], _S], [_S] * 3], [_S, _S]), z, [0, 90])
+    assert d.sensor_outputs[0][1].max() == UNDERFLOW
+    below = np.nextafter(UNDERFLOW, 0)
+    with pytest.raises(FDESUnderflowError) as info:
+        decide(mod, _state([[_S, [below, 0, 0], _S], [_S] * 3], [_S, _S]), z, [0, 90])
+    assert str(info.value) == _underflow("B1", 0, "1.49e-154", "an output ṡ_ij of its sensors")
+
+
+def test_observability_of_float_input_is_a_float():
+    from fdes_theory.textbook import example_modulator
+
+    mod = example_modulator()
+    d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90])
+    assert d.observability.dtype == np.float64
+
+
+def test_operation_count_counts_the_events_of_each_sensor():
+    # §4.4.1: E_ij·N² per F_ij step and 2·N·N² per F_i (prediction and execution); a sensor
+    # with E = 2 events on N = 3 states counts 2·9, so the count is below (2M + J)·N³.
+    from fdes_theory.membership import triangle
+    from fdes_theory.structure import from_edges
+
+    g2 = from_edges(3, [(0, 0, 0), (1, 0, 0), (2, 1, 0), (0, 1, 1), (1, 2, 1), (2, 2, 1)])
+    sensor = SensorFDES(g2, (triangle(0, 0, 1), triangle(0, 1, 1)), [0.1, 0.9, 0.1])
+    mod = Modulator((Behavior("B1", 1, (sensor,), reach_structure(3), [0.1, 0.9, 0.1]),))
+    assert operation_count(mod) == 2 * 9 + 2 * 3 * 9 == 72
+    assert operation_count(mod, formula=True) == (2 * 1 + 1) * 27 == 81

@@ -821,3 +821,24 @@ def test_an_exact_membership_function_reads_float_readings_as_floats():
     f = PiecewiseLinear((R(0), R(1)), (R(1, 3), R(2, 3)))
     assert f(0.5) == float(f(R(1, 2))) == 0.5
     assert f(np.array([0.0, 0.25])).tolist() == pytest.approx([1 / 3, 5 / 12], abs=1e-15)
+
+
+@given(fst.structures(max_states=4, max_events=5), st.data())
+def test_deactivating_events_give_event_1_the_largest_possibility_and_the_rest_the_least(g, data):
+    # eq. 4.14–4.15 for any structure, E ≠ N included: α¹ carries max ṡ_i on its pattern,
+    # every other event min ṡ_i on its own.
+    p = patterns(g)
+    predicted = data.draw(fst.fuzzy_vectors(p.shape[-1]))
+    ev = deactivating_events(g, predicted)
+    assert ev.shape == p.shape
+    assert (ev[0] == np.where(p[0], predicted.max(), 0)).all()
+    assert (ev[1:] == np.where(p[1:], predicted.min(), 0)).all()
+
+
+@pytest.mark.parametrize("state, beta", [([R(1, 2)], 1), ([R(0)], 0), ([R(1, 3), R(0)], 0),
+                                         ([R(0), R(2, 7)], 1)])
+def test_exact_defuzzification_of_one_and_two_states(state, beta):
+    # eq. 4.16 exactly; N = 1 counts as full activity (β = 1 for a non-zero state, as for
+    # floats), and an all-zero state has none.
+    b = defuzzify(np.array(state, dtype=object))
+    assert b == beta and isinstance(b, sympy.Integer)

@@ -220,6 +220,20 @@ def test_example6_decision_tree_runs_anchoring_then_navigation():
     assert tree.active({"object-anchored"})[1] == "B1-B3"
 
 
+def test_a_decision_tree_descends_into_its_subtrees():
+    # §4.4.2's multilevel decomposition, two levels deep: the first unfinished child runs; a
+    # subtree runs its own first unfinished child, and once all of its children are done
+    # (whether or not its own event has occurred) the parent moves on to its next child.
+    sub = DecisionTree("anchoring", ("approach", "grip"), ("B4", "B5"), ("near", "gripped"))
+    tree = DecisionTree("pulling", ("anchoring", "navigate"), (sub, "B1-B3"),
+                        ("object-anchored", "at-goal"))
+    assert tree.active(set()) == (("pulling", "anchoring", "approach"), "B4")
+    assert tree.active({"near"}) == (("pulling", "anchoring", "grip"), "B5")
+    assert tree.active({"near", "gripped"}) == (("pulling", "navigate"), "B1-B3")
+    assert tree.active({"object-anchored"}) == (("pulling", "navigate"), "B1-B3")
+    assert tree.active({"near", "gripped", "at-goal"}) is None
+
+
 def test_example7_operation_counts():
     # Example 7: single level (M = 6, J = 18, N = 3): 810; two levels (M = 3, J = 9): 405.
     from fdes_theory.behavior import operation_count

@@ -25,6 +25,7 @@ from fdes_theory.automaton import (
 )
 from fdes_theory.behavior import (
     Behavior,
+    DecisionTree,
     Modulator,
     ModulatorState,
     SensorFDES,
@@ -930,6 +931,15 @@ CASES = [
          partition, 0, 1, 3, overlap=NAN),
     case("partition-overlap-1", VE, r"^overlap: expected a number in \[0, 1\), got 1$",
          partition, 0, 1, 3, overlap=1),
+    case("arbitrate-priorities-nan", VE,
+         r"^priorities: expected 3 distinct priorities, got nan at index \(2,\)$",
+         arbitrate, PRED, [1, 2, NAN], ANG5, 5),
+    case("deactivating_events-predicted-2d", VE,
+         r"^predicted: expected 1 dimensions, got shape \(1, 3\)$",
+         deactivating_events, G, [[0.1, 0.2, 0.3]]),
+    case("DecisionTree-empty", VE,
+         r"^labels, children, done: expected the same number \(≥ 1\) of each, got 0, 0, 0$",
+         DecisionTree, "t", (), (), ()),
 ]
 
 
