@@ -1,5 +1,6 @@
 """The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
 
+import os
 from dataclasses import fields
 
 import numpy as np
@@ -294,11 +295,12 @@ def test_normalize_is_a_deprecated_alias_of_rescale():
     assert on.rescale == "per_sensor" and on.delta == base.delta
     with pytest.warns(DeprecationWarning, match="Modulator.rescale") as caught:
         assert on.normalize is True and off.normalize is False
-    # the whole message, attributed to the line that read the property (stacklevel 2)
     assert [str(w.message) for w in caught] == [
         "Modulator.normalize is deprecated: read Modulator.rescale"] * 2
-    assert {(w.filename, w.lineno) for w in caught} == {(__file__, caught[0].lineno)}
-    assert "assert on.normalize" in open(__file__).read().splitlines()[caught[0].lineno - 1]
+    if "MUTANT_UNDER_TEST" not in os.environ:  # (make mutants: a trampoline frame in between)
+        # attributed to the line that read the property (stacklevel=2)
+        assert {(w.filename, w.lineno) for w in caught} == {(__file__, caught[0].lineno)}
+        assert "assert on.normalize" in open(__file__).read().splitlines()[caught[0].lineno - 1]
     with pytest.warns(DeprecationWarning):       # given, it decides rescale
         assert Modulator(base.behaviors, normalize=True, rescale="none").rescale == "per_sensor"
     with pytest.raises(TypeError):   # the options are keyword-only
