@@ -29,7 +29,11 @@ listed now). ``--rerun-survivors`` runs only the last run's survivors again, aga
 the tests as they are now, and keeps every other mutant's result (mutmut itself
 would re-test every function an edited test file covers): valid when tests were
 only added since that run, since a test added cannot un-kill a mutant. The
-record says so (``rerun``).
+record says so (``rerun``). mutmut resets the verdicts of every function an edited test
+file covers, in every file; the rerun puts back those it did not run (and, if it was
+interrupted, the next ``--rerun-survivors`` does, from build/mutants-kept.json). A run
+without ``--rerun-survivors`` starts from fresh mutants: it drops the verdicts of every
+file, the ones not given too.
 """
 
 from __future__ import annotations
@@ -207,6 +211,31 @@ def _restore_exit_codes(targets: dict, kept: dict, rerun: set) -> None:
         meta.write_text(json.dumps(data, indent=4), "utf-8")
 
 
+_KEPT = ROOT / "build" / "mutants-kept.json"  # the verdicts a rerun keeps, while it runs
+
+
+def _recover_kept() -> None:
+    """After an interrupted ``--rerun-survivors`` (mutmut had reset the verdicts of every
+    function an edited test covers): put back the kept verdicts of the mutants that are
+    still unchecked and were not to be rerun."""
+    if not _KEPT.exists():
+        return
+    saved = json.loads(_KEPT.read_text("utf-8"))
+    rerun = set(saved["rerun"])
+    for path, codes in saved["kept"].items():
+        meta = _mutants_dir() / (path + ".meta")
+        if not meta.exists():
+            continue
+        data = json.loads(meta.read_text("utf-8"))
+        now = data["exit_code_by_key"]
+        for name, code in codes.items():
+            if name in now and now[name] is None and name not in rerun:
+                now[name] = code
+        meta.write_text(json.dumps(data, indent=4), "utf-8")
+    _KEPT.unlink()
+    print(f"recovered the kept verdicts of an interrupted rerun ({_KEPT.name})")
+
+
 def _matches(m: dict, e: dict) -> bool:
     return (e["function"] == m["function"] and e["was"].strip() == m.get("was")
             and e["now"].strip() == m.get("now"))
@@ -308,11 +337,14 @@ def main(argv=None) -> int:
     seconds = None
     rerun = None
     if args.rerun_survivors:
+        _recover_kept()
         before = score(collect(targets, pats), equivalents)["survivors"]
         names = [m["name"] for m in before]
         kept = _exit_codes(load_targets())  # mutmut resets verdicts in every file, not only these
+        _KEPT.write_text(json.dumps({"rerun": names, "kept": kept}), "utf-8")
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
         _restore_exit_codes(targets, kept, set(names))
+        _KEPT.unlink()
         rerun = {"date": datetime.date.today().isoformat(), "mutants": len(names),
                  "seconds": round(seconds)}
     elif not args.report:
