@@ -375,6 +375,8 @@ def main(argv=None) -> int:
         complete = bool(old.get("complete")) and not args.files
     else:
         complete = not args.files
+    # complete: every configured file, and every mutant of them run (or a listed equivalent)
+    complete = complete and not any(m["status"] == "not checked" for m in result["survivors"])
     if seconds is not None and (args.record or not args.files):
         record = {"date": datetime.date.today().isoformat(), "tool": "mutmut",
                   "tool_version": _version(), "python": platform.python_version(),
