@@ -940,6 +940,17 @@ CASES = [
     case("deactivating_events-predicted-2d", VE,
          r"^predicted: expected 1 dimensions, got shape \(1, 3\)$",
          deactivating_events, G, [[0.1, 0.2, 0.3]]),
+    case("decide-state-a-string", TE,
+         r"^state: expected a ModulatorState \(from initial_state or the previous Decision\), "
+         r"got str$", decide, MOD, "MS", Z, ANG),
+    case("decide-state-sensors-not-a-sequence", VE,
+         r"^state: expected the state of this modulator \(sensor states of shapes \[\(2, 3\), "
+         r"\(2, 3\), \(2, 3\)\], behaviour states \(3, 3\)\), got None and \(3, 3\)$",
+         decide, MOD, ModulatorState(5, MS.behaviors), Z, ANG),
+    case("decide-state-behaviors-too-few", VE,
+         r"^state: expected the state of this modulator \(sensor states of shapes \[\(2, 3\), "
+         r"\(2, 3\), \(2, 3\)\], behaviour states \(3, 3\)\), got \[\(2, 3\), \(2, 3\), \(2, 3\)\] "
+         r"and \(2, 3\)$", decide, MOD, ModulatorState(MS.sensors, MS.behaviors[:2]), Z, ANG),
     case("DecisionTree-empty", VE,
          r"^labels, children, done: expected the same number \(≥ 1\) of each, got 0, 0, 0$",
          DecisionTree, "t", (), (), ()),
