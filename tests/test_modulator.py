@@ -445,3 +445,17 @@ def test_operation_count_counts_the_events_of_each_sensor():
     mod = Modulator((Behavior("B1", 1, (sensor,), reach_structure(3), [0.1, 0.9, 0.1]),))
     assert operation_count(mod) == 2 * 9 + 2 * 3 * 9 == 72
     assert operation_count(mod, formula=True) == (2 * 1 + 1) * 27 == 81
+
+
+def test_readings_may_be_any_sequence_a_numpy_array_too():
+    # readings[i][j] is z_ij whatever holds them: an M×J array decides as the nested lists do,
+    # in the packed form and in the reference.
+    from fdes_theory.textbook import example_modulator
+
+    mod = example_modulator()
+    z = [[0.2, 0.9], [0.4, 0.1], [0.7, 0.7]]
+    want = decide(mod, initial_state(mod), z, [0, 10, 90])
+    for form in ("auto", "reference"):
+        d = decide(mod, initial_state(mod), np.array(z), [0, 10, 90], form=form)
+        assert d.winner == want.winner and (d.beta == want.beta).all()
+        assert (d.executed == want.executed).all()

@@ -951,6 +951,8 @@ CASES = [
          r"^state: expected the state of this modulator \(sensor states of shapes \[\(2, 3\), "
          r"\(2, 3\), \(2, 3\)\], behaviour states \(3, 3\)\), got \[\(2, 3\), \(2, 3\), \(2, 3\)\] "
          r"and \(2, 3\)$", decide, MOD, ModulatorState(MS.sensors, MS.behaviors[:2]), Z, ANG),
+    case("decide-readings-an-int", TE, r"^readings: expected one list per behaviour \(3\), got int$",
+         decide, MOD, MS, 5, ANG),
     case("DecisionTree-empty", VE,
          r"^labels, children, done: expected the same number \(≥ 1\) of each, got 0, 0, 0$",
          DecisionTree, "t", (), (), ()),
