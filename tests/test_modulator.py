@@ -459,3 +459,25 @@ def test_readings_may_be_any_sequence_a_numpy_array_too():
         d = decide(mod, initial_state(mod), np.array(z), [0, 10, 90], form=form)
         assert d.winner == want.winner and (d.beta == want.beta).all()
         assert (d.executed == want.executed).all()
+
+
+def test_step4_allows_a_gap_of_delta_plus_1e_9_degrees_and_not_one_float_more():
+    # Step 4's comparison |∠A_i − ∠Â| ≤ δ, with 1e-9° of slack for the rounding of the angles:
+    # δ = 9.999999999 lets a gap of exactly 10° cooperate, the next float below δ does not;
+    # on the circle 0° and 359° are 1° apart. The reference and the packed form agree.
+    from fdes_theory.behavior import arbitrate
+    from fdes_theory.textbook import example_modulator
+
+    p = [[0.1, 0.9, 0.1], [0.1, 0.9, 0.1]]
+    delta = 9.999999999
+    assert delta + 1e-9 == 10.0
+    assert arbitrate(p, [1, 2], [0.0, 10.0], delta)[1].tolist() == [True, True]
+    assert arbitrate(p, [1, 2], [0.0, 10.0], np.nextafter(delta, 0))[1].tolist() == [False, True]
+    assert arbitrate(p, [1, 2], [0.0, 359.0], 1.0)[1].tolist() == [True, True]
+    assert arbitrate(p, [1, 2], [0.0, 359.0], 0.9)[1].tolist() == [False, True]
+    base = example_modulator()
+    for d, coop in ((delta, [False, True, True]), (np.nextafter(delta, 0), [False, False, True])):
+        mod = Modulator(base.behaviors, delta=float(d))
+        for form in ("auto", "reference"):
+            got = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0.0, 80.0, 90.0], form=form)
+            assert got.winner == 2 and got.cooperative.tolist() == coop
