@@ -842,3 +842,16 @@ def test_exact_defuzzification_of_one_and_two_states(state, beta):
     # floats), and an all-zero state has none.
     b = defuzzify(np.array(state, dtype=object))
     assert b == beta and isinstance(b, sympy.Integer)
+
+
+def test_defuzzification_adds_in_the_order_of_the_states_beyond_seven():
+    # eq. 4.16's sums are taken in the order of n (defuzzify's docstring), also for N ≥ 8,
+    # where numpy's own sum would add pairwise: here the two orders differ in the last bits.
+    from functools import reduce
+
+    s = np.array([1.0] + [3 * 2.0**-53] * 7)
+    levels = np.arange(8) / 7
+    total = reduce(lambda a, b: a + b, s.tolist())
+    weighted = reduce(lambda a, b: a + b, (s * levels).tolist())
+    assert float(defuzzify(s)) == weighted / total
+    assert (s * levels).sum() / s.sum() != weighted / total      # numpy's pairwise order

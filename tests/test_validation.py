@@ -953,6 +953,8 @@ CASES = [
          r"and \(2, 3\)$", decide, MOD, ModulatorState(MS.sensors, MS.behaviors[:2]), Z, ANG),
     case("decide-readings-an-int", TE, r"^readings: expected one list per behaviour \(3\), got int$",
          decide, MOD, MS, 5, ANG),
+    case("defuzzify-above-1", VE, r"^state: expected values in \[0, 1\], got 1.5 at index \(0,\)$",
+         defuzzify, [1.5, 0, 0]),
     case("DecisionTree-empty", VE,
          r"^labels, children, done: expected the same number \(≥ 1\) of each, got 0, 0, 0$",
          DecisionTree, "t", (), (), ()),
