@@ -1,7 +1,7 @@
 """The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
 
 import os
-from dataclasses import fields
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
@@ -481,3 +481,17 @@ def test_step4_allows_a_gap_of_delta_plus_1e_9_degrees_and_not_one_float_more():
         for form in ("auto", "reference"):
             got = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0.0, 80.0, 90.0], form=form)
             assert got.winner == 2 and got.cooperative.tolist() == coop
+
+
+def test_arbitration_is_the_des_coordinator_without_cooperation():
+    # Remark 2: behaviour arbitration is the DES coordinator (crisp events, crisp states)
+    # where only B̂ acts, whatever the modulator it is made from.
+    from fdes_theory.textbook import example_modulator
+
+    mod = example_modulator()
+    assert not mod.crisp and mod.cooperate
+    arb = arbitration(mod)
+    assert arb.crisp and not arb.cooperate
+    assert arb == des(replace(mod, cooperate=False))
+    d = decide(arb, initial_state(arb), [[0.2, 0.9]] * 3, [0, 10, 90])
+    assert all(sorted(s.tolist()) == [0.0, 0.0, 1.0] for s in d.state.behaviors)
