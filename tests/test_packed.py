@@ -467,6 +467,39 @@ def test_the_memory_is_views_of_the_packed_array():
         decide(mod, state, z, angles)
 
 
+def test_the_next_cycle_reads_the_packed_memory_without_a_copy():
+    # The memory a packed cycle returns is views of one packed array, which the next cycle
+    # takes as it is (decide() packs nothing); a state built from scratch is packed anew.
+    from fdes_theory.behavior import _packed_memory
+
+    mod = ch5_modulator()
+    z, angles = ((800.0, 100.0, 30.0),) * 3, [0.0, 5.0, 60.0]
+    state = decide(mod, initial_state(mod), z, angles).state
+    packed_array = state.__dict__["_packed"][0]
+    assert _packed_memory(mod, state) is packed_array
+    nxt = decide(mod, state, z, angles).state
+    assert nxt.behaviors.base is nxt.__dict__["_packed"][0]
+    fresh = ModulatorState(tuple(s.copy() for s in state.sensors), state.behaviors.copy())
+    assert _packed_memory(mod, fresh) is not packed_array
+    assert (_packed_memory(mod, fresh) == packed_array).all()
+
+
+@pytest.mark.parametrize("without", ["L", "W"])
+@pytest.mark.parametrize("form", ["auto", "reference"])
+def test_a_behaviour_without_l_or_w_leaves_the_behaviours_o_or_c_undefined(without, form):
+    # Decision.observability (controllability) is None unless every F_i has an L (a W), also
+    # when every F_ij has one; the sensors' own O and C are kept.
+    base = example_modulator()
+    b0 = replace(base.behaviors[0], **{without: None})
+    mod = replace(base, behaviors=(b0, *base.behaviors[1:]))
+    d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0], form=form)
+    other = "controllability" if without == "L" else "observability"
+    assert getattr(d, "observability" if without == "L" else "controllability") is None
+    assert getattr(d, other) is not None and getattr(d, other).shape == (3,)
+    sensor_o = d.sensor_observability if without == "L" else d.sensor_controllability
+    assert all(o is not None for per in sensor_o for o in per)
+
+
 @pytest.mark.skipif(_compiled is None, reason="numba (the fast extra) is not installed")
 @settings(max_examples=200)
 @given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6))
