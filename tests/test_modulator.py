@@ -495,3 +495,20 @@ def test_arbitration_is_the_des_coordinator_without_cooperation():
     assert arb == des(replace(mod, cooperate=False))
     d = decide(arb, initial_state(arb), [[0.2, 0.9]] * 3, [0, 10, 90])
     assert all(sorted(s.tolist()) == [0.0, 0.0, 1.0] for s in d.state.behaviors)
+
+
+def test_sensors_and_behaviours_keep_their_arguments_as_checked_values():
+    # SensorFDES and Behavior read lists once, into the forms every cycle uses: the structure
+    # as boolean E×N×N patterns, the membership functions and sensors as tuples, the states,
+    # degrees, L and W as float arrays.
+    g = reach_structure(3)
+    band = [[0, 1, 0], [1, 0, 1], [0, 1, 0]]
+    s = SensorFDES(g, list(partition(0.0, 1.0, 3)), [0.1, 0.9, 0.1], degrees=[0.8] * 3, L=band,
+                   W=band)
+    b = Behavior("B", 1, [s], g, [0.1, 0.9, 0.1], L=band, W=band)
+    assert type(s.mfs) is tuple and type(b.sensors) is tuple and b.sensors == (s,)
+    for x in (s.structure, b.structure):
+        assert x.dtype == bool and x.shape == (3, 3, 3)
+    for x in (s.initial_state, s.degrees, s.L, s.W, b.initial_state, b.L, b.W):
+        assert type(x) is np.ndarray and x.dtype == np.float64
+    assert b.initial_state.tolist() == [0.1, 0.9, 0.1] and b.n_states == 3
