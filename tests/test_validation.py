@@ -963,6 +963,8 @@ CASES = [
     case("SensorFDES-mfs-one-per-state-not-per-event", VE,
          r"^mfs: expected one membership function per event \(2\), got 3$",
          SensorFDES, from_edges(3, [(0, 0, 0), (1, 1, 1)]), MFS, [0.1, 0.9, 0.1]),
+    case("SensorFDES-degrees-2d", VE, r"^degrees: expected 1 dimensions, got shape \(1, 3\)$",
+         SensorFDES, G, MFS, [0.1, 0.9, 0.1], degrees=[[0.8] * 3]),
     case("DecisionTree-empty", VE,
          r"^labels, children, done: expected the same number \(≥ 1\) of each, got 0, 0, 0$",
          DecisionTree, "t", (), (), ()),
