@@ -512,3 +512,4 @@ def test_sensors_and_behaviours_keep_their_arguments_as_checked_values():
     for x in (s.initial_state, s.degrees, s.L, s.W, b.initial_state, b.L, b.W):
         assert type(x) is np.ndarray and x.dtype == np.float64
     assert b.initial_state.tolist() == [0.1, 0.9, 0.1] and b.n_states == 3
+    assert type(Modulator([b]).behaviors) is tuple and Modulator([b]).behaviors == (b,)
