@@ -521,6 +521,44 @@ def test_fdes_numba_0_keeps_numpy(monkeypatch):
     assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
 
 
+def test_without_numba_the_numpy_form_runs(monkeypatch):
+    # numba is an optional extra: when its kernel cannot be imported the packed form runs in
+    # numpy, with the same numbers.
+    import sys
+
+    mod = ch5_modulator()
+    z, angles = ((300.0, 600.0, 80.0), (300.0, 600.0, 20.0), (300.0, 80.0, 20.0)), [0.0, 40.0, 90.0]
+    default = decide(mod, initial_state(mod), z, angles)
+    monkeypatch.setattr(packed, "_KERNEL", [])
+    monkeypatch.delenv("FDES_NUMBA", raising=False)
+    monkeypatch.setitem(sys.modules, "fdes_theory._packed_kernel", None)  # import fails
+    assert packed._load_kernel() is None and packed._KERNEL == [None]
+    assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_rescale_none_packed_stops_strictly_below_two_to_the_minus_511(form):
+    # As the reference (test_modulator): F_12's output tops at its state's top; at exactly
+    # 2**-511 the packed form goes on with the reference's numbers, one float below it
+    # declines (and the reference raises).
+    g = reach_structure(3)
+    sensor = SensorFDES(g, partition(0.0, 1.0, 3), [0.1, 0.9, 0.1])
+    mod = Modulator(tuple(Behavior(f"B{i + 1}", i + 1, (sensor,) * 3, g, [0.1, 0.9, 0.1])
+                          for i in range(2)), delta=15.0, rescale="none")
+    s = [0.1, 0.9, 0.1]
+    z, angles = [[0.0] * 3] * 2, [0.0, 90.0]
+    for top, declines in ((packed.UNDERFLOW, False), (np.nextafter(packed.UNDERFLOW, 0), True)):
+        state = ModulatorState((np.array([s, [top, 0, 0], s]), np.array([s] * 3)),
+                               np.array([s, s]))
+        fast = packed_form(form, mod, state, z, angles)
+        if declines:
+            assert fast is None
+            with pytest.raises(FDESUnderflowError):
+                reference(mod, state, z, angles)
+        else:
+            assert_same(fast, reference(mod, state, z, angles))
+
+
 def test_modulator_and_memory_survive_pickling():
     # Sweeps send modulators and states to worker processes: a pickled memory is no longer
     # views of its packed array, so it is packed afresh, with the same numbers.
