@@ -521,6 +521,22 @@ def test_fdes_numba_0_keeps_numpy(monkeypatch):
     assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
 
 
+@pytest.mark.parametrize("form", FORMS)
+def test_a_reading_exactly_at_a_breakpoint_takes_the_breakpoint_value(form):
+    # At a breakpoint x_k a membership function is y_k exactly (np.interp's value); the
+    # segment before it would give slope·(x_k − x_{k−1}) + y_{k−1} = 0.17999999999999994
+    # here, not 0.18. The packed forms take the segment that starts at the breakpoint.
+    f = PiecewiseLinear((0.034, 0.857, 0.9), (0.73, 0.18, 0.0))
+    assert f(0.857) == 0.18
+    mod = model(counts=(1, 1), mfs=lambda e: (f, *partition(0.0, 1.0, e)[1:]))
+    state = initial_state(mod)
+    z, angles = [[0.857], [0.857]], [0.0, 10.0]
+    fast = packed_form(form, mod, state, z, angles)
+    ref = reference(mod, state, z, angles)
+    assert_same(fast, ref)
+    assert bits(fast) == bits(ref)
+
+
 def test_without_numba_the_numpy_form_runs(monkeypatch):
     # numba is an optional extra: when its kernel cannot be imported the packed form runs in
     # numpy, with the same numbers.
