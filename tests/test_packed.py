@@ -537,6 +537,23 @@ def test_a_reading_exactly_at_a_breakpoint_takes_the_breakpoint_value(form):
     assert bits(fast) == bits(ref)
 
 
+@pytest.mark.parametrize("form", FORMS)
+def test_step4_edges_in_the_packed_forms(form):
+    # As the reference (test_modulator): a gap of exactly δ + 1e-9 cooperates and one float
+    # more does not; 0° and 359° are 1° apart.
+    mod = example_modulator()
+    state, z = initial_state(mod), [[0.2, 0.9]] * 3
+    delta = 9.999999999
+    for d, angles, coop in ((delta, [0.0, 80.0, 90.0], [False, True, True]),
+                            (np.nextafter(delta, 0), [0.0, 80.0, 90.0], [False, False, True]),
+                            (1.0, [0.0, 180.0, 359.0], [True, False, True]),
+                            (0.9, [0.0, 180.0, 359.0], [False, False, True])):
+        m = Modulator(mod.behaviors, delta=float(d))
+        fast = packed_form(form, m, state, z, angles)
+        assert fast.winner == 2 and fast.cooperative.tolist() == coop
+        assert_same(fast, reference(m, state, z, angles))
+
+
 def test_without_numba_the_numpy_form_runs(monkeypatch):
     # numba is an optional extra: when its kernel cannot be imported the packed form runs in
     # numpy, with the same numbers.
