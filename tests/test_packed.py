@@ -554,6 +554,27 @@ def test_step4_edges_in_the_packed_forms(form):
         assert_same(fast, reference(m, state, z, angles))
 
 
+@pytest.mark.parametrize("numba", [True, False])
+def test_a_called_function_out_of_range_and_a_state_out_of_range_are_reported(numba, monkeypatch):
+    # The packed forms decline what the reference must report: a membership function (called
+    # one by one) that returns 1.5, and a state moved above 1 (numpy form: its own check).
+    if not numba:
+        monkeypatch.setattr(packed, "_KERNEL", [])
+        monkeypatch.setenv("FDES_NUMBA", "0")
+    elif _compiled is None:
+        pytest.skip("numba (the fast extra) is not installed")
+    bad = model(counts=(1, 1), mfs=lambda e: (Wrapped(lambda z: 1.5), *partition(0.0, 1.0, e)[1:]))
+    with pytest.raises(FDESValueError) as info:
+        decide(bad, initial_state(bad), [[0.5], [0.5]], [0.0, 10.0])
+    assert str(info.value) == "possibilities: expected values in [0, 1], got 1.5 at index (0,)"
+    mod = model(counts=(1, 1), mfs=lambda e: (Wrapped(partition(0.0, 1.0, e)[0]),
+                                              *partition(0.0, 1.0, e)[1:]))
+    state = decide(mod, initial_state(mod), [[0.5], [0.5]], [0.0, 10.0]).state
+    state.behaviors[0, 0] = 1.5
+    with pytest.raises(FDESValueError, match=r"^state\.behaviors: expected values in \[0, 1\]"):
+        decide(mod, state, [[0.5], [0.5]], [0.0, 10.0])
+
+
 def test_without_numba_the_numpy_form_runs(monkeypatch):
     # numba is an optional extra: when its kernel cannot be imported the packed form runs in
     # numpy, with the same numbers.
