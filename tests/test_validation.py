@@ -951,8 +951,8 @@ CASES = [
          r"^state: expected the state of this modulator \(sensor states of shapes \[\(2, 3\), "
          r"\(2, 3\), \(2, 3\)\], behaviour states \(3, 3\)\), got \[\(2, 3\), \(2, 3\), \(2, 3\)\] "
          r"and \(2, 3\)$", decide, MOD, ModulatorState(MS.sensors, MS.behaviors[:2]), Z, ANG),
-    case("decide-readings-an-int", TE, r"^readings: expected one list per behaviour \(3\), got int$",
-         decide, MOD, MS, 5, ANG),
+    case("decide-readings-an-int", TE,
+         r"^readings: expected one list per behaviour \(3\), got int$", decide, MOD, MS, 5, ANG),
     case("defuzzify-above-1", VE, r"^state: expected values in \[0, 1\], got 1.5 at index \(0,\)$",
          defuzzify, [1.5, 0, 0]),
     case("SensorFDES-L-a-stack", VE, r"^L: expected 2 dimensions, got shape \(1, 3, 3\)$",
