@@ -1,6 +1,7 @@
 """The behaviour modulator of §4.4: against a loop-by-loop model, Theorem 1, Remarks 1–2."""
 
-from dataclasses import fields
+import os
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from fdes_theory.behavior import (
     CARRY,
     Behavior,
     Modulator,
+    ModulatorState,
     SensorFDES,
     arbitration,
     decide,
@@ -291,8 +293,14 @@ def test_normalize_is_a_deprecated_alias_of_rescale():
     with pytest.warns(DeprecationWarning, match="rescale='per_sensor'"):
         on = Modulator(base.behaviors, delta=15.0, normalize=True)
     assert on.rescale == "per_sensor" and on.delta == base.delta
-    with pytest.warns(DeprecationWarning, match="Modulator.rescale"):
+    with pytest.warns(DeprecationWarning, match="Modulator.rescale") as caught:
         assert on.normalize is True and off.normalize is False
+    assert [str(w.message) for w in caught] == [
+        "Modulator.normalize is deprecated: read Modulator.rescale"] * 2
+    if "MUTANT_UNDER_TEST" not in os.environ:  # (make mutants: a trampoline frame in between)
+        # attributed to the line that read the property (stacklevel=2)
+        assert {(w.filename, w.lineno) for w in caught} == {(__file__, caught[0].lineno)}
+        assert "assert on.normalize" in open(__file__).read().splitlines()[caught[0].lineno - 1]
     with pytest.warns(DeprecationWarning):       # given, it decides rescale
         assert Modulator(base.behaviors, normalize=True, rescale="none").rescale == "per_sensor"
     with pytest.raises(TypeError):   # the options are keyword-only
@@ -358,3 +366,150 @@ def test_explanations_follow_the_options(mod, data):
         assert [float(b.beta) for b in x.behaviors] == d.beta.tolist()
         assert x.winner == d.winner
         state = d.state
+
+
+# --- rescale="none": which vector stopped the cycle, and where the line is -------------------
+
+def _unrescaled(n_sensors=3):
+    g = reach_structure(3)
+    sensor = SensorFDES(g, partition(0.0, 1.0, 3), [0.1, 0.9, 0.1])     # d_e = 1
+    return Modulator(tuple(Behavior(f"B{i + 1}", i + 1, (sensor,) * n_sensors, g, [0.1, 0.9, 0.1])
+                           for i in range(2)), delta=15.0, rescale="none")
+
+
+def _state(sensors, behaviors):
+    return ModulatorState(tuple(np.array(s, dtype=float) for s in sensors),
+                          np.array(behaviors, dtype=float))
+
+
+def _underflow(name, i, value, what):
+    return (f"rescale='none': behaviour {name!r} (behaviors[{i}]) has decayed to {value} in "
+            f"{what}, below 2**-511, where the thesis's unrescaled algebra underflows in floating "
+            "point; use rescale='per_behavior', which equals 'none' up to a positive factor per "
+            "automaton (the same beta, O and Arbiter's choices), or exact input")
+
+
+_S = [0.1, 0.9, 0.1]
+
+
+@pytest.mark.parametrize("sensors, behaviors, angles, message", [
+    # one F_ij of B1 decayed (another is all zero, the third fine): its output is named, with
+    # the smallest positive top among them
+    ([[_S, [1e-200, 0, 0], [0, 0, 0]], [_S] * 3], [_S, _S], [0, 90],
+     _underflow("B1", 0, "1e-200", "an output ṡ_ij of its sensors")),
+    # F_1 itself decayed: its prediction ṡ_1 = s_1 ∘ (its events) is the first tiny vector
+    ([[_S] * 3] * 2, [[1e-200, 0, 0], _S], [0, 90],
+     _underflow("B1", 0, "9e-201", "its prediction ṡ_i")),
+    # F_1 at 1e-80, deactivated (90° from the winner B2): its prediction is fine, but the
+    # deactivating events carry that prediction's possibilities, so ṡ̃_1 is about 1e-160
+    ([[_S] * 3] * 2, [[1e-80] * 3, _S], [0, 90],
+     _underflow("B1", 0, "9e-161", "its executed state ṡ̃_i")),
+])
+def test_rescale_none_names_the_vector_that_decayed(sensors, behaviors, angles, message):
+    with pytest.raises(FDESUnderflowError) as info:
+        decide(_unrescaled(), _state(sensors, behaviors), [[0.5] * 3] * 2, angles)
+    assert str(info.value) == message
+
+
+def test_rescale_none_stops_strictly_below_two_to_the_minus_511():
+    # The reading 0 gives event 1 possibility 1 and the others 0 (d_e = 1), so F_12's output
+    # tops at exactly its state's top: at 2**-511 the cycle goes on, one float below it stops.
+    from fdes_theory.packed import UNDERFLOW
+
+    assert UNDERFLOW == 2.0**-511
+    mod, z = _unrescaled(), [[0.0] * 3] * 2
+    d = decide(mod, _state([[_S, [UNDERFLOW, 0, 0], _S], [_S] * 3], [_S, _S]), z, [0, 90])
+    assert d.sensor_outputs[0][1].max() == UNDERFLOW
+    below = np.nextafter(UNDERFLOW, 0)
+    with pytest.raises(FDESUnderflowError) as info:
+        decide(mod, _state([[_S, [below, 0, 0], _S], [_S] * 3], [_S, _S]), z, [0, 90])
+    assert str(info.value) == _underflow("B1", 0, "1.49e-154", "an output ṡ_ij of its sensors")
+
+
+def test_observability_of_float_input_is_a_float():
+    from fdes_theory.textbook import example_modulator
+
+    mod = example_modulator()
+    d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0, 10, 90])
+    assert d.observability.dtype == np.float64
+
+
+def test_operation_count_counts_the_events_of_each_sensor():
+    # §4.4.1: E_ij·N² per F_ij step and 2·N·N² per F_i (prediction and execution); a sensor
+    # with E = 2 events on N = 3 states counts 2·9, so the count is below (2M + J)·N³.
+    from fdes_theory.membership import triangle
+    from fdes_theory.structure import from_edges
+
+    g2 = from_edges(3, [(0, 0, 0), (1, 0, 0), (2, 1, 0), (0, 1, 1), (1, 2, 1), (2, 2, 1)])
+    sensor = SensorFDES(g2, (triangle(0, 0, 1), triangle(0, 1, 1)), [0.1, 0.9, 0.1])
+    mod = Modulator((Behavior("B1", 1, (sensor,), reach_structure(3), [0.1, 0.9, 0.1]),))
+    assert operation_count(mod) == 2 * 9 + 2 * 3 * 9 == 72
+    assert operation_count(mod, formula=True) == (2 * 1 + 1) * 27 == 81
+
+
+def test_readings_may_be_any_sequence_a_numpy_array_too():
+    # readings[i][j] is z_ij whatever holds them: an M×J array decides as the nested lists do,
+    # in the packed form and in the reference.
+    from fdes_theory.textbook import example_modulator
+
+    mod = example_modulator()
+    z = [[0.2, 0.9], [0.4, 0.1], [0.7, 0.7]]
+    want = decide(mod, initial_state(mod), z, [0, 10, 90])
+    for form in ("auto", "reference"):
+        d = decide(mod, initial_state(mod), np.array(z), [0, 10, 90], form=form)
+        assert d.winner == want.winner and (d.beta == want.beta).all()
+        assert (d.executed == want.executed).all()
+
+
+def test_step4_allows_a_gap_of_delta_plus_1e_9_degrees_and_not_one_float_more():
+    # Step 4's comparison |∠A_i − ∠Â| ≤ δ, with 1e-9° of slack for the rounding of the angles:
+    # δ = 9.999999999 lets a gap of exactly 10° cooperate, the next float below δ does not;
+    # on the circle 0° and 359° are 1° apart. The reference and the packed form agree.
+    from fdes_theory.behavior import arbitrate
+    from fdes_theory.textbook import example_modulator
+
+    p = [[0.1, 0.9, 0.1], [0.1, 0.9, 0.1]]
+    delta = 9.999999999
+    assert delta + 1e-9 == 10.0
+    assert arbitrate(p, [1, 2], [0.0, 10.0], delta)[1].tolist() == [True, True]
+    assert arbitrate(p, [1, 2], [0.0, 10.0], np.nextafter(delta, 0))[1].tolist() == [False, True]
+    assert arbitrate(p, [1, 2], [0.0, 359.0], 1.0)[1].tolist() == [True, True]
+    assert arbitrate(p, [1, 2], [0.0, 359.0], 0.9)[1].tolist() == [False, True]
+    base = example_modulator()
+    for d, coop in ((delta, [False, True, True]), (np.nextafter(delta, 0), [False, False, True])):
+        mod = Modulator(base.behaviors, delta=float(d))
+        for form in ("auto", "reference"):
+            got = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0.0, 80.0, 90.0], form=form)
+            assert got.winner == 2 and got.cooperative.tolist() == coop
+
+
+def test_arbitration_is_the_des_coordinator_without_cooperation():
+    # Remark 2: behaviour arbitration is the DES coordinator (crisp events, crisp states)
+    # where only B̂ acts, whatever the modulator it is made from.
+    from fdes_theory.textbook import example_modulator
+
+    mod = example_modulator()
+    assert not mod.crisp and mod.cooperate
+    arb = arbitration(mod)
+    assert arb.crisp and not arb.cooperate
+    assert arb == des(replace(mod, cooperate=False))
+    d = decide(arb, initial_state(arb), [[0.2, 0.9]] * 3, [0, 10, 90])
+    assert all(sorted(s.tolist()) == [0.0, 0.0, 1.0] for s in d.state.behaviors)
+
+
+def test_sensors_and_behaviours_keep_their_arguments_as_checked_values():
+    # SensorFDES and Behavior read lists once, into the forms every cycle uses: the structure
+    # as boolean E×N×N patterns, the membership functions and sensors as tuples, the states,
+    # degrees, L and W as float arrays.
+    g = reach_structure(3)
+    band = [[0, 1, 0], [1, 0, 1], [0, 1, 0]]
+    s = SensorFDES(g, list(partition(0.0, 1.0, 3)), [0.1, 0.9, 0.1], degrees=[0.8] * 3, L=band,
+                   W=band)
+    b = Behavior("B", 1, [s], g, [0.1, 0.9, 0.1], L=band, W=band)
+    assert type(s.mfs) is tuple and type(b.sensors) is tuple and b.sensors == (s,)
+    for x in (s.structure, b.structure):
+        assert x.dtype == bool and x.shape == (3, 3, 3)
+    for x in (s.initial_state, s.degrees, s.L, s.W, b.initial_state, b.L, b.W):
+        assert type(x) is np.ndarray and x.dtype == np.float64
+    assert b.initial_state.tolist() == [0.1, 0.9, 0.1] and b.n_states == 3
+    assert type(Modulator([b]).behaviors) is tuple and Modulator([b]).behaviors == (b,)

@@ -467,6 +467,39 @@ def test_the_memory_is_views_of_the_packed_array():
         decide(mod, state, z, angles)
 
 
+def test_the_next_cycle_reads_the_packed_memory_without_a_copy():
+    # The memory a packed cycle returns is views of one packed array, which the next cycle
+    # takes as it is (decide() packs nothing); a state built from scratch is packed anew.
+    from fdes_theory.behavior import _packed_memory
+
+    mod = ch5_modulator()
+    z, angles = ((800.0, 100.0, 30.0),) * 3, [0.0, 5.0, 60.0]
+    state = decide(mod, initial_state(mod), z, angles).state
+    packed_array = state.__dict__["_packed"][0]
+    assert _packed_memory(mod, state) is packed_array
+    nxt = decide(mod, state, z, angles).state
+    assert nxt.behaviors.base is nxt.__dict__["_packed"][0]
+    fresh = ModulatorState(tuple(s.copy() for s in state.sensors), state.behaviors.copy())
+    assert _packed_memory(mod, fresh) is not packed_array
+    assert (_packed_memory(mod, fresh) == packed_array).all()
+
+
+@pytest.mark.parametrize("without", ["L", "W"])
+@pytest.mark.parametrize("form", ["auto", "reference"])
+def test_a_behaviour_without_l_or_w_leaves_the_behaviours_o_or_c_undefined(without, form):
+    # Decision.observability (controllability) is None unless every F_i has an L (a W), also
+    # when every F_ij has one; the sensors' own O and C are kept.
+    base = example_modulator()
+    b0 = replace(base.behaviors[0], **{without: None})
+    mod = replace(base, behaviors=(b0, *base.behaviors[1:]))
+    d = decide(mod, initial_state(mod), [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0], form=form)
+    other = "controllability" if without == "L" else "observability"
+    assert getattr(d, "observability" if without == "L" else "controllability") is None
+    assert getattr(d, other) is not None and getattr(d, other).shape == (3,)
+    sensor_o = d.sensor_observability if without == "L" else d.sensor_controllability
+    assert all(o is not None for per in sensor_o for o in per)
+
+
 @pytest.mark.skipif(_compiled is None, reason="numba (the fast extra) is not installed")
 @settings(max_examples=200)
 @given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6))
@@ -486,6 +519,98 @@ def test_fdes_numba_0_keeps_numpy(monkeypatch):
     monkeypatch.setenv("FDES_NUMBA", "0")
     assert packed._load_kernel() is None
     assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_a_reading_exactly_at_a_breakpoint_takes_the_breakpoint_value(form):
+    # At a breakpoint x_k a membership function is y_k exactly (np.interp's value); the
+    # segment before it would give slope·(x_k − x_{k−1}) + y_{k−1} = 0.17999999999999994
+    # here, not 0.18. The packed forms take the segment that starts at the breakpoint.
+    f = PiecewiseLinear((0.034, 0.857, 0.9), (0.73, 0.18, 0.0))
+    assert f(0.857) == 0.18
+    mod = model(counts=(1, 1), mfs=lambda e: (f, *partition(0.0, 1.0, e)[1:]))
+    state = initial_state(mod)
+    z, angles = [[0.857], [0.857]], [0.0, 10.0]
+    fast = packed_form(form, mod, state, z, angles)
+    ref = reference(mod, state, z, angles)
+    assert_same(fast, ref)
+    assert bits(fast) == bits(ref)
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_step4_edges_in_the_packed_forms(form):
+    # As the reference (test_modulator): a gap of exactly δ + 1e-9 cooperates and one float
+    # more does not; 0° and 359° are 1° apart.
+    mod = example_modulator()
+    state, z = initial_state(mod), [[0.2, 0.9]] * 3
+    delta = 9.999999999
+    for d, angles, coop in ((delta, [0.0, 80.0, 90.0], [False, True, True]),
+                            (np.nextafter(delta, 0), [0.0, 80.0, 90.0], [False, False, True]),
+                            (1.0, [0.0, 180.0, 359.0], [True, False, True]),
+                            (0.9, [0.0, 180.0, 359.0], [False, False, True])):
+        m = Modulator(mod.behaviors, delta=float(d))
+        fast = packed_form(form, m, state, z, angles)
+        assert fast.winner == 2 and fast.cooperative.tolist() == coop
+        assert_same(fast, reference(m, state, z, angles))
+
+
+@pytest.mark.parametrize("numba", [True, False])
+def test_a_called_function_out_of_range_and_a_state_out_of_range_are_reported(numba, monkeypatch):
+    # The packed forms decline what the reference must report: a membership function (called
+    # one by one) that returns 1.5, and a state moved above 1 (numpy form: its own check).
+    if not numba:
+        monkeypatch.setattr(packed, "_KERNEL", [])
+        monkeypatch.setenv("FDES_NUMBA", "0")
+    elif _compiled is None:
+        pytest.skip("numba (the fast extra) is not installed")
+    bad = model(counts=(1, 1), mfs=lambda e: (Wrapped(lambda z: 1.5), *partition(0.0, 1.0, e)[1:]))
+    with pytest.raises(FDESValueError) as info:
+        decide(bad, initial_state(bad), [[0.5], [0.5]], [0.0, 10.0])
+    assert str(info.value) == "possibilities: expected values in [0, 1], got 1.5 at index (0,)"
+    mod = model(counts=(1, 1), mfs=lambda e: (Wrapped(partition(0.0, 1.0, e)[0]),
+                                              *partition(0.0, 1.0, e)[1:]))
+    state = decide(mod, initial_state(mod), [[0.5], [0.5]], [0.0, 10.0]).state
+    state.behaviors[0, 0] = 1.5
+    with pytest.raises(FDESValueError, match=r"^state\.behaviors: expected values in \[0, 1\]"):
+        decide(mod, state, [[0.5], [0.5]], [0.0, 10.0])
+
+
+def test_without_numba_the_numpy_form_runs(monkeypatch):
+    # numba is an optional extra: when its kernel cannot be imported the packed form runs in
+    # numpy, with the same numbers.
+    import sys
+
+    mod = ch5_modulator()
+    z, angles = ((300.0, 600.0, 80.0), (300.0, 600.0, 20.0), (300.0, 80.0, 20.0)), [0.0, 40.0, 90.0]
+    default = decide(mod, initial_state(mod), z, angles)
+    monkeypatch.setattr(packed, "_KERNEL", [])
+    monkeypatch.delenv("FDES_NUMBA", raising=False)
+    monkeypatch.setitem(sys.modules, "fdes_theory._packed_kernel", None)  # import fails
+    assert packed._load_kernel() is None and packed._KERNEL == [None]
+    assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_rescale_none_packed_stops_strictly_below_two_to_the_minus_511(form):
+    # As the reference (test_modulator): F_12's output tops at its state's top; at exactly
+    # 2**-511 the packed form goes on with the reference's numbers, one float below it
+    # declines (and the reference raises).
+    g = reach_structure(3)
+    sensor = SensorFDES(g, partition(0.0, 1.0, 3), [0.1, 0.9, 0.1])
+    mod = Modulator(tuple(Behavior(f"B{i + 1}", i + 1, (sensor,) * 3, g, [0.1, 0.9, 0.1])
+                          for i in range(2)), delta=15.0, rescale="none")
+    s = [0.1, 0.9, 0.1]
+    z, angles = [[0.0] * 3] * 2, [0.0, 90.0]
+    for top, declines in ((packed.UNDERFLOW, False), (np.nextafter(packed.UNDERFLOW, 0), True)):
+        state = ModulatorState((np.array([s, [top, 0, 0], s]), np.array([s] * 3)),
+                               np.array([s, s]))
+        fast = packed_form(form, mod, state, z, angles)
+        if declines:
+            assert fast is None
+            with pytest.raises(FDESUnderflowError):
+                reference(mod, state, z, angles)
+        else:
+            assert_same(fast, reference(mod, state, z, angles))
 
 
 def test_modulator_and_memory_survive_pickling():
