@@ -73,12 +73,12 @@ from __future__ import annotations
 import functools
 import math
 import operator
-import os
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
+from ._compiled import compiled_module
 from .membership import PiecewiseLinear
 
 __all__ = ["Layout", "Raw", "UNDERFLOW", "cycle", "layout", "pack"]
@@ -563,14 +563,9 @@ _KERNEL = []  # [the compiled kernel, or None] once looked up
 
 def _load_kernel():
     """The compiled kernel, or None without numba (or with ``FDES_NUMBA=0``)."""
-    kernel = None
-    if os.environ.get("FDES_NUMBA", "1") != "0":
-        try:
-            from ._packed_kernel import kernel
-        except ImportError:  # numba is an optional extra
-            kernel = None
-    _KERNEL[:] = [kernel]
-    return kernel
+    module = compiled_module("_packed_kernel")
+    _KERNEL[:] = [None if module is None else module.kernel]
+    return _KERNEL[0]
 
 
 def _cycle_compiled(kernel, lay: Layout, s, flat, angles, given) -> Raw | None:

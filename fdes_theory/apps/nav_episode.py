@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._compiled import compiled_module
 from ..errors import FDESValueError
 from ..sim.metrics import episode_metrics
 from ..sim.planner import Subgoals
@@ -251,14 +252,8 @@ _NAV_KERNEL = []  # [the compiled cycle's module, or None] once looked up
 
 def _load_nav_kernel():
     """:mod:`fdes_theory.apps._nav_kernel`, or None without numba (or with ``FDES_NUMBA=0``)."""
-    module = None
-    if os.environ.get("FDES_NUMBA", "1") != "0":
-        try:
-            from . import _nav_kernel as module
-        except ImportError:  # numba is an optional extra
-            module = None
-    _NAV_KERNEL[:] = [module]
-    return module
+    _NAV_KERNEL[:] = [compiled_module("apps._nav_kernel")]
+    return _NAV_KERNEL[0]
 
 
 #: The fields of an Episode that run_episode logs once per cycle, in its order.

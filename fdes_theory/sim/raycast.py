@@ -41,11 +41,12 @@ Examples
 from __future__ import annotations
 
 import math
-import os
 import sys
 from dataclasses import dataclass
 
 import numpy as np
+
+from .._compiled import compiled_module
 
 __all__ = ["Planes", "first_hits", "sonar_ranges", "transformed"]
 
@@ -228,12 +229,7 @@ def sonar_cycle_kernel():
 
 def _load_kernel():
     """The compiled cast, or None without numba (or with ``FDES_NUMBA=0``)."""
-    kernel = sonar = sonar_cycle = None
-    if os.environ.get("FDES_NUMBA", "1") != "0":
-        try:
-            from ._raycast_kernel import kernel, sonar, sonar_cycle
-        except ImportError:  # numba is an optional extra
-            kernel = sonar = sonar_cycle = None
-    _KERNEL[:] = [kernel]
-    _SONAR[:] = [sonar, sonar_cycle]
-    return kernel
+    m = compiled_module("sim._raycast_kernel")
+    _KERNEL[:] = [None if m is None else m.kernel]
+    _SONAR[:] = [None, None] if m is None else [m.sonar, m.sonar_cycle]
+    return _KERNEL[0]

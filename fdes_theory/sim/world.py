@@ -24,12 +24,12 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 import pymunk
 
+from .._compiled import compiled_module
 from ..errors import FDESTypeError, FDESValueError
 from . import _checks
 from .geometry import (
@@ -405,13 +405,8 @@ def _clearance_kernel():
     """The compiled clearances of a static scene, or None without numba (or with
     ``FDES_NUMBA=0``)."""
     if not _CLEARANCE_KERNEL:
-        kernel = None
-        if os.environ.get("FDES_NUMBA", "1") != "0":
-            try:
-                from ._clearance_kernel import kernel
-            except ImportError:  # numba is an optional extra
-                kernel = None
-        _CLEARANCE_KERNEL[:] = [kernel]
+        m = compiled_module("sim._clearance_kernel")
+        _CLEARANCE_KERNEL[:] = [None if m is None else m.kernel]
     return _CLEARANCE_KERNEL[0]
 
 
