@@ -27,5 +27,7 @@ def compiled_module(name: str):
         return None
     try:
         return importlib.import_module(f"fdes_theory.{name}")
-    except ImportError:  # numba is an optional extra
+    except ImportError as err:  # numba is an optional extra; any other failure is a bug
+        if (err.name or "").partition(".")[0] != "numba":
+            raise
         return None

@@ -653,8 +653,9 @@ class Decision:
     sensor_controllability: tuple | None = field(default=None)
 
 
-def _check_inputs(modulator, state, readings) -> None:
-    """decide()'s modulator, state and readings (short lists: checked one by one)."""
+def _check_inputs(modulator, state, readings) -> ModulatorState:
+    """decide()'s modulator, state and readings (short lists: checked one by one); the
+    state with its vectors as arrays (nested lists are taken as the arrays they spell)."""
     _check_modulator(modulator)
     bs = modulator.behaviors
     m, n = len(bs), bs[0].n_states
@@ -667,9 +668,9 @@ def _check_inputs(modulator, state, readings) -> None:
         raise FDESValueError(f"state: expected the state of this modulator (sensor states of "
                              f"shapes {want}, behaviour states {(m, n)}), got {got} and "
                              f"{np.shape(state.behaviors)}")
-    for i, s in enumerate(state.sensors):
-        fuzzy_array(s, f"state.sensors[{i}]")
-    fuzzy_array(state.behaviors, "state.behaviors")
+    checked = ModulatorState(tuple(fuzzy_array(s, f"state.sensors[{i}]")
+                                   for i, s in enumerate(state.sensors)),
+                             fuzzy_array(state.behaviors, "state.behaviors"))
     if not (isinstance(readings, list | tuple) or is_sequence(readings)):
         raise FDESTypeError(f"readings: expected one list per behaviour ({m}), "
                             f"got {type(readings).__name__}")
@@ -684,6 +685,7 @@ def _check_inputs(modulator, state, readings) -> None:
                                  f"{b.name!r}, got {z!r}")
         for j, v in enumerate(z):
             real_number(v, f"readings[{i}][{j}]", "a finite reading")
+    return checked
 
 
 def _finite_floats(z, k):
@@ -736,7 +738,7 @@ def decide(modulator: Modulator, state: ModulatorState, readings, angles, *,
             return _packed_decision(modulator._layout, raw)
     elif form != "reference":
         choice(form, "form", ("auto", "reference"))
-    _check_inputs(modulator, state, readings)
+    state = _check_inputs(modulator, state, readings)
     return _reference_cycle(modulator, state, readings,
                             _angles(angles, len(modulator.behaviors)))
 

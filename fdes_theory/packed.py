@@ -341,7 +341,7 @@ def _forms(automata, n, ev):
     if any(g.L is not None for g in real):
         L = [zero if g is None or g.L is None else g.L for g in automata]
         ones_ = [ones] * len(L)
-        terms += [t for e in range(ev) for t in ((e * n, e * n, L), (e * n, e * n, ones_))]
+        terms = [t for e in range(ev) for t in ((e * n, e * n, L), (e * n, e * n, ones_))]
     W = None
     if any(g.W is not None for g in real):
         W = [zero if g is None or g.W is None else g.W for g in automata]
@@ -501,8 +501,7 @@ def cycle(lay: Layout, s, readings, angles) -> Raw | None:
     for zi, k in zip(readings, counts):
         if type(zi) not in (list, tuple) or len(zi) != k:
             return None
-    flat = ([v for zs in zip(*readings) for v in zs] if lay.equal_counts  # sensor-major
-            else _flat(lay, readings))
+    flat = _flat(lay, readings)
     if _floats(flat, len(flat)) is None:
         return None
     angles = _floats(angles, m)
@@ -615,7 +614,7 @@ def _cycle_numpy(lay: Layout, s, flat, angles, given) -> Raw | None:
     # ... their outputs combine into γ_i (eq. 4.13), in the reference's order ...
     rows = outputs.reshape(n, per, m)
     if lay.mean:
-        gamma = (_add(rows, axis=1) if per <= _IN_ORDER else _in_order(rows, 1)) / lay.divisors
+        gamma = _in_order(rows, 1) / lay.divisors
     else:
         gamma = _max(rows, axis=1)
     own = _crisp(gamma, lay) if lay.crisp else gamma        # (N, M), eq. 4.17
@@ -679,8 +678,9 @@ def _cycle_numpy(lay: Layout, s, flat, angles, given) -> Raw | None:
         form *= work.take(lay.form_right, axis=0)
         terms = _max(form.reshape(-1, lay.form_terms, a), axis=0)          # (R, A)
         if lay.any_L:
-            sums = terms[:2 * ev].reshape(ev, 2, a)                # Σ_e x∘L∘xᵀ, Σ_e x∘1∘xᵀ
-            sums = _add(sums, axis=0) if ev <= _IN_ORDER else _in_order(sums, 0)
+            # Σ_e x∘L∘xᵀ and Σ_e x∘1∘xᵀ: axis 0 of a contiguous (E, 2, A) array is the outer
+            # loop of numpy's reduction, which adds in index order for any E
+            sums = _add(terms[:2 * ev].reshape(ev, 2, a), axis=0)
             o = 1 - sums[0] / np.maximum(sums[1], _TINY)    # O = 1 where the sums vanish
         if lay.any_W:
             c = 1 - terms[-1]

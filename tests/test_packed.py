@@ -38,6 +38,7 @@ from fdes_theory.behavior import (
     des,
     initial_state,
 )
+from fdes_theory._compiled import compiled_module
 from fdes_theory.errors import FDESUnderflowError, FDESValueError
 from fdes_theory.membership import PiecewiseLinear, partition, triangle
 from fdes_theory.structure import from_patterns, reach_structure, undesired_transitions
@@ -477,6 +478,9 @@ def test_the_next_cycle_reads_the_packed_memory_without_a_copy():
     state = decide(mod, initial_state(mod), z, angles).state
     packed_array = state.__dict__["_packed"][0]
     assert _packed_memory(mod, state) is packed_array
+    same_shapes = replace(mod, rescale="per_sensor")  # another layout, of the same shapes
+    assert same_shapes._layout is not mod._layout
+    assert _packed_memory(same_shapes, state) is packed_array
     nxt = decide(mod, state, z, angles).state
     assert nxt.behaviors.base is nxt.__dict__["_packed"][0]
     fresh = ModulatorState(tuple(s.copy() for s in state.sensors), state.behaviors.copy())
@@ -498,6 +502,60 @@ def test_a_behaviour_without_l_or_w_leaves_the_behaviours_o_or_c_undefined(witho
     assert getattr(d, other) is not None and getattr(d, other).shape == (3,)
     sensor_o = d.sensor_observability if without == "L" else d.sensor_controllability
     assert all(o is not None for per in sensor_o for o in per)
+
+
+@pytest.mark.parametrize("without", ["L", "W", "LW"])
+def test_a_model_without_any_l_or_w_has_no_o_or_c_in_either_form(without):
+    # With no L (W) anywhere, on no sensor and no behaviour, the packed form computes no O
+    # (C), and decide() reports None for them as the reference does.
+    base = example_modulator()
+    gone = dict.fromkeys(without)
+    mod = replace(base, behaviors=tuple(
+        replace(b, sensors=tuple(replace(f, **gone) for f in b.sensors), **gone)
+        for b in base.behaviors))
+    z, angles = [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0]
+    auto, ref = decide(mod, initial_state(mod), z, angles), reference(mod, initial_state(mod), z, angles)
+    assert_same(auto, ref)
+    for matrix, measure in (("L", "observability"), ("W", "controllability")):
+        if matrix in without:
+            assert getattr(auto, measure) is None
+            assert all(v is None for per in getattr(auto, "sensor_" + measure) for v in per)
+        else:
+            assert getattr(auto, measure) is not None
+
+
+def test_a_memory_of_another_modulator_is_reported_as_the_reference_reports_it():
+    # A state must be of the modulator's own shapes: a packed memory made by a modulator of
+    # other sensor counts (and its unpacked copy) gets the reference's error, not a numpy one.
+    mine, other = model(counts=(1, 3, 2)), model(counts=(2, 2, 2))
+    z_other, angles = inputs_for(other, cycles=1)[0]
+    z_mine = inputs_for(mine, cycles=1)[0][0]
+    packed_memory = decide(other, initial_state(other), z_other, angles).state
+    unpacked = ModulatorState(tuple(s.copy() for s in packed_memory.sensors),
+                              packed_memory.behaviors.copy())
+    for state in (packed_memory, unpacked):
+        with pytest.raises(FDESValueError) as ref:
+            reference(mine, state, z_mine, angles)
+        with pytest.raises(FDESValueError) as auto:
+            decide(mine, state, z_mine, angles)
+        assert str(auto.value) == str(ref.value)
+        assert str(ref.value).startswith("state: expected the state of this modulator")
+
+
+def test_a_state_of_nested_lists_or_other_float_types_gives_the_same_numbers():
+    # A hand-made ModulatorState of nested lists, or of float32 arrays, is read as the
+    # float64 arrays it spells (float32 → float64 is exact), in both forms.
+    mod = example_modulator()
+    state, z, angles = initial_state(mod), [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0]
+    lists = ModulatorState(tuple(s.tolist() for s in state.sensors), state.behaviors.tolist())
+    mixed = ModulatorState(state.sensors, state.behaviors.tolist())
+    f32 = ModulatorState(tuple(s.astype(np.float32) for s in state.sensors),
+                         state.behaviors.astype(np.float32))
+    f64 = ModulatorState(tuple(s.astype(float) for s in f32.sensors), f32.behaviors.astype(float))
+    for hand_made, same_as in ((lists, state), (mixed, state), (f32, f64)):
+        want = bits(decide(mod, same_as, z, angles))
+        for form in ("auto", "reference"):
+            assert bits(decide(mod, hand_made, z, angles, form=form)) == want
 
 
 @pytest.mark.skipif(_compiled is None, reason="numba (the fast extra) is not installed")
@@ -576,8 +634,8 @@ def test_a_called_function_out_of_range_and_a_state_out_of_range_are_reported(nu
 
 
 def test_without_numba_the_numpy_form_runs(monkeypatch):
-    # numba is an optional extra: when its kernel cannot be imported the packed form runs in
-    # numpy, with the same numbers.
+    # numba is an optional extra: when it cannot be imported the packed form runs in numpy,
+    # with the same numbers.
     import sys
 
     mod = ch5_modulator()
@@ -585,9 +643,56 @@ def test_without_numba_the_numpy_form_runs(monkeypatch):
     default = decide(mod, initial_state(mod), z, angles)
     monkeypatch.setattr(packed, "_KERNEL", [])
     monkeypatch.delenv("FDES_NUMBA", raising=False)
-    monkeypatch.setitem(sys.modules, "fdes_theory._packed_kernel", None)  # import fails
+    monkeypatch.delitem(sys.modules, "fdes_theory._packed_kernel", raising=False)
+    monkeypatch.setitem(sys.modules, "numba", None)  # `import numba` fails
     assert packed._load_kernel() is None and packed._KERNEL == [None]
     assert bits(decide(mod, initial_state(mod), z, angles)) == bits(default)
+
+
+def test_a_kernel_that_fails_to_import_for_another_reason_is_an_error():
+    # Only a missing numba means "no compiled form"; a wrong module name is not hidden.
+    with pytest.raises(ModuleNotFoundError, match="fdes_theory.no_such_kernel"):
+        compiled_module("no_such_kernel")
+
+
+@pytest.mark.skipif(_compiled is None, reason="numba (the fast extra) is not installed")
+def test_with_numba_every_cycle_runs_the_compiled_kernel(monkeypatch):
+    # With the fast extra installed (and FDES_NUMBA not 0) the packed cycle is the compiled
+    # kernel, once per decision; the numpy form is the fallback only.
+    monkeypatch.delenv("FDES_NUMBA", raising=False)
+    monkeypatch.setattr(packed, "_KERNEL", [])
+    assert packed._load_kernel() is _compiled
+    calls = []
+
+    def spy(*args):
+        calls.append(1)
+        return _compiled(*args)
+
+    monkeypatch.setattr(packed, "_KERNEL", [spy])
+    mod = ch5_modulator()
+    z, angles = ((300.0, 600.0, 80.0), (300.0, 600.0, 20.0), (300.0, 80.0, 20.0)), [0.0, 40.0, 90.0]
+    state = initial_state(mod)
+    for _ in range(3):
+        state = decide(mod, state, z, angles).state
+    assert len(calls) == 3
+
+
+def test_numpy_float_readings_take_the_packed_form_and_bad_ones_are_reported():
+    # Readings as numpy floats (what a simulator's arrays give) are as good as Python
+    # floats for the packed form, bit for bit; a numpy NaN or infinity is reported as the
+    # Python one is.
+    mod = example_modulator()
+    state, angles = initial_state(mod), [0.0, 80.0, 90.0]
+    lay = mod._layout
+    s = packed.pack(state.sensors, state.behaviors, lay)
+    z = [[0.2, 0.9], [0.4, 0.1], [0.7, 0.3]]
+    as_numpy = [[np.float64(v) for v in zi] for zi in z]
+    fast = packed.cycle(lay, s, as_numpy, angles)
+    assert fast is not None
+    assert bits(list(fast)) == bits(list(packed.cycle(lay, s, z, angles)))
+    for bad in (np.float64("nan"), np.float64("inf")):
+        with pytest.raises(FDESValueError, match=r"^readings\[0\]\[1\]: expected a finite"):
+            decide(mod, state, [[np.float64(0.2), bad], *as_numpy[1:]], angles)
 
 
 @pytest.mark.parametrize("form", FORMS)
