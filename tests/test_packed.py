@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 
 from fdes_theory import packed
 from fdes_theory import strategies as fst
+from fdes_theory._compiled import compiled_module
 from fdes_theory.apps.navigation import modulator as ch5_modulator
 from fdes_theory.behavior import (
     CARRY,
@@ -38,7 +39,6 @@ from fdes_theory.behavior import (
     des,
     initial_state,
 )
-from fdes_theory._compiled import compiled_module
 from fdes_theory.errors import FDESUnderflowError, FDESValueError
 from fdes_theory.membership import PiecewiseLinear, partition, triangle
 from fdes_theory.structure import from_patterns, reach_structure, undesired_transitions
@@ -514,7 +514,8 @@ def test_a_model_without_any_l_or_w_has_no_o_or_c_in_either_form(without):
         replace(b, sensors=tuple(replace(f, **gone) for f in b.sensors), **gone)
         for b in base.behaviors))
     z, angles = [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0]
-    auto, ref = decide(mod, initial_state(mod), z, angles), reference(mod, initial_state(mod), z, angles)
+    state = initial_state(mod)
+    auto, ref = decide(mod, state, z, angles), reference(mod, state, z, angles)
     assert_same(auto, ref)
     for matrix, measure in (("L", "observability"), ("W", "controllability")):
         if matrix in without:
