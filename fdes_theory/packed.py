@@ -368,7 +368,8 @@ def _points(f):
     if type(f) is not PiecewiseLinear:
         return None
     x, y = np.asarray(f.xs, float), np.asarray(f.ys, float)
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+    # distinct floats never subtract to 0 and the ys lie in [0, 1]: only overflow can occur
+    with np.errstate(over="ignore"):
         slopes = (y[1:] - y[:-1]) / (x[1:] - x[:-1])
     return (x, y, slopes) if np.isfinite(slopes).all() else None
 

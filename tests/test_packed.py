@@ -504,15 +504,18 @@ def test_a_behaviour_without_l_or_w_leaves_the_behaviours_o_or_c_undefined(witho
     assert all(o is not None for per in sensor_o for o in per)
 
 
+def without_matrices(base, gone):
+    """``base`` with the matrices named in ``gone`` (L, W) removed from every automaton."""
+    return replace(base, behaviors=tuple(
+        replace(b, sensors=tuple(replace(f, **gone) for f in b.sensors), **gone)
+        for b in base.behaviors))
+
+
 @pytest.mark.parametrize("without", ["L", "W", "LW"])
 def test_a_model_without_any_l_or_w_has_no_o_or_c_in_either_form(without):
     # With no L (W) anywhere, on no sensor and no behaviour, the packed form computes no O
     # (C), and decide() reports None for them as the reference does.
-    base = example_modulator()
-    gone = dict.fromkeys(without)
-    mod = replace(base, behaviors=tuple(
-        replace(b, sensors=tuple(replace(f, **gone) for f in b.sensors), **gone)
-        for b in base.behaviors))
+    mod = without_matrices(example_modulator(), dict.fromkeys(without))
     z, angles = [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0]
     state = initial_state(mod)
     auto, ref = decide(mod, state, z, angles), reference(mod, state, z, angles)
@@ -523,6 +526,46 @@ def test_a_model_without_any_l_or_w_has_no_o_or_c_in_either_form(without):
             assert all(v is None for per in getattr(auto, "sensor_" + measure) for v in per)
         else:
             assert getattr(auto, measure) is not None
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_one_state_and_only_a_zero_w(form):
+    # N = 1 without any L, each W the zero 1×1 matrix (no undesired transition): C = 1.
+    mod = without_matrices(model(n=1, counts=(1, 2)), {"L": None})
+    assert all(b.W is not None and not b.W.any() for b in mod.behaviors)
+    check_cycles(form, mod, inputs_for(mod, cycles=2))
+    assert decide(mod, initial_state(mod), *inputs_for(mod, cycles=1)[0]).controllability.tolist() \
+        == [1.0, 1.0]
+
+
+def test_exact_breakpoints_are_tabled_with_the_reference_numbers():
+    # Membership functions with Fraction breakpoints are PiecewiseLinear too: the layout
+    # tables them (none is called one by one), in floats, with the reference's numbers.
+    from fractions import Fraction
+
+    def exact(f):
+        return PiecewiseLinear(tuple(map(Fraction, f.xs)), tuple(map(Fraction, f.ys)))
+
+    base = example_modulator()
+    mod = replace(base, behaviors=tuple(
+        replace(b, sensors=tuple(replace(s, mfs=tuple(map(exact, s.mfs))) for s in b.sensors))
+        for b in base.behaviors))
+    assert mod._layout is not None and not mod._layout.called_functions
+    assert not base._layout.called_functions
+    for form in ("numpy", *(["numba"] if _compiled is not None else [])):
+        check_cycles(form, mod, inputs_for(mod, cycles=3))
+
+
+def test_breakpoints_too_close_for_a_slope_warn_of_nothing():
+    # A slope that overflows (breakpoints 5e-324 apart) sends the function to be called one
+    # by one, quietly: no numpy warning reaches the user.
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mod = model(**SHAPES["breakpoints too close for a slope"])
+        assert len(mod._layout.called_functions) > 0
+        decide(mod, initial_state(mod), *inputs_for(mod, cycles=1)[0])
 
 
 def test_a_memory_of_another_modulator_is_reported_as_the_reference_reports_it():
@@ -676,6 +719,10 @@ def test_with_numba_every_cycle_runs_the_compiled_kernel(monkeypatch):
     for _ in range(3):
         state = decide(mod, state, z, angles).state
     assert len(calls) == 3
+    # and with membership functions that the packed form calls one by one
+    called = model(mfs=lambda e: tuple(Wrapped(f) for f in partition(0.0, 1.0, e)))
+    decide(called, initial_state(called), [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0])
+    assert len(calls) == 4
 
 
 def test_numpy_float_readings_take_the_packed_form_and_bad_ones_are_reported():
@@ -691,9 +738,12 @@ def test_numpy_float_readings_take_the_packed_form_and_bad_ones_are_reported():
     fast = packed.cycle(lay, s, as_numpy, angles)
     assert fast is not None
     assert bits(list(fast)) == bits(list(packed.cycle(lay, s, z, angles)))
-    for bad in (np.float64("nan"), np.float64("inf")):
-        with pytest.raises(FDESValueError, match=r"^readings\[0\]\[1\]: expected a finite"):
-            decide(mod, state, [[np.float64(0.2), bad], *as_numpy[1:]], angles)
+    # (with membership functions the packed form calls, an infinity has a value in [0, 1])
+    called = model(mfs=lambda e: tuple(Wrapped(f) for f in partition(0.0, 1.0, e)))
+    for m in (mod, called):
+        for bad in (np.float64("nan"), np.float64("inf")):
+            with pytest.raises(FDESValueError, match=r"^readings\[0\]\[1\]: expected a finite"):
+                decide(m, initial_state(m), [[np.float64(0.2), bad], *as_numpy[1:]], angles)
 
 
 @pytest.mark.parametrize("form", FORMS)
