@@ -251,6 +251,8 @@ SHAPES = {
     "breakpoints too close for a slope": dict(mfs=lambda e: (
         PiecewiseLinear((0.0, 5e-324), (0.0, 1.0)), *partition(0.0, 1.0, e)[1:])),
     "gaps": dict(mfs=lambda e: fst._gapped(e)),
+    "a constant function (one breakpoint)": dict(mfs=lambda e: (
+        PiecewiseLinear((0.5,), (0.3,)), *partition(0.0, 1.0, e)[1:])),
 }
 
 
