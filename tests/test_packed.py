@@ -570,6 +570,15 @@ def test_breakpoints_too_close_for_a_slope_warn_of_nothing():
         decide(mod, initial_state(mod), *inputs_for(mod, cycles=1)[0])
 
 
+@pytest.mark.parametrize("form", FORMS)
+def test_a_fuzzy_winner_alone(form):
+    # cooperate=False without crisp events (arbitration() sets both): only B̂ acts, on fuzzy
+    # events, in both packed forms with the reference's numbers.
+    mod = replace(model(), cooperate=False)
+    assert not mod.crisp
+    check_cycles(form, mod, inputs_for(mod, cycles=3))
+
+
 def test_a_memory_of_another_modulator_is_reported_as_the_reference_reports_it():
     # A state must be of the modulator's own shapes: a packed memory made by a modulator of
     # other sensor counts (and its unpacked copy) gets the reference's error, not a numpy one.

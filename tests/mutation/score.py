@@ -21,19 +21,18 @@ Usage::
 
     python tests/mutation/score.py [--jobs N] [--report] [FILE ...]
 
-``FILE`` restricts the run to some of the configured files (for work on one
-module; score.json is then left alone unless ``--record``, and marked
-incomplete); ``--report`` re-reads the last run's results without running
-mutmut (with ``--record``, it also re-scores score.json against the equivalents
-listed now). ``--rerun-survivors`` runs only the last run's survivors again, against
-the tests as they are now, and keeps every other mutant's result (mutmut itself
-would re-test every function an edited test file covers): valid when tests were
-only added since that run, since a test added cannot un-kill a mutant. The
-record says so (``rerun``). mutmut resets the verdicts of every function an edited test
-file covers, in every file; the rerun puts back those it did not run (and, if it was
-interrupted, the next ``--rerun-survivors`` does, from build/mutants-kept.json). A run
-without ``--rerun-survivors`` starts from fresh mutants: it drops the verdicts of every
-file, the ones not given too.
+``FILE`` restricts the run to some of the configured files (for work on one module;
+score.json is then left alone unless ``--record``, and marked incomplete); ``--report``
+re-reads the last run's results without running mutmut (with ``--record``, it also re-
+scores score.json against the equivalents listed now). ``--rerun-survivors`` runs only
+the last run's survivors again (not the mutants it did not reach), against the tests as
+they are now, and keeps every other mutant's result (mutmut itself would re-test every
+function an edited test file covers): valid when tests were only added since that run,
+since a test added cannot un-kill a mutant. The record says so (``rerun``). mutmut
+resets the verdicts of every function an edited test file covers, in every file; the
+rerun puts back those it did not run (and, if it was interrupted, the next ``--rerun-
+survivors`` does, from build/mutants-kept.json). A run without ``--rerun-survivors``
+starts from fresh mutants: it drops the verdicts of every file, the ones not given too.
 """
 
 from __future__ import annotations
@@ -339,7 +338,7 @@ def main(argv=None) -> int:
     if args.rerun_survivors:
         _recover_kept()
         before = score(collect(targets, pats), equivalents)["survivors"]
-        names = [m["name"] for m in before]
+        names = [m["name"] for m in before if m["status"] != "not checked"]  # ran, survived
         kept = _exit_codes(load_targets())  # mutmut resets verdicts in every file, not only these
         _KEPT.write_text(json.dumps({"rerun": names, "kept": kept}), "utf-8")
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
