@@ -23,16 +23,17 @@ Usage::
 
 ``FILE`` restricts the run to some of the configured files (for work on one module;
 score.json is then left alone unless ``--record``, and marked incomplete); ``--report``
-re-reads the last run's results without running mutmut (with ``--record``, it also re-
-scores score.json against the equivalents listed now). ``--rerun-survivors`` runs only
+re-reads the last run's results without running mutmut (with ``--record``, it also
+rescores score.json against the equivalents listed now). ``--rerun-survivors`` runs only
 the last run's survivors again (not the mutants it did not reach), against the tests as
 they are now, and keeps every other mutant's result (mutmut itself would re-test every
 function an edited test file covers): valid when tests were only added since that run,
 since a test added cannot un-kill a mutant. The record says so (``rerun``). mutmut
 resets the verdicts of every function an edited test file covers, in every file; the
-rerun puts back those it did not run (and, if it was interrupted, the next ``--rerun-
-survivors`` does, from build/mutants-kept.json). A run without ``--rerun-survivors``
-starts from fresh mutants: it drops the verdicts of every file, the ones not given too.
+rerun puts back those it did not run (and, if it was interrupted, the next
+``--rerun-survivors`` does, from build/mutants-kept.json). A run without
+``--rerun-survivors`` starts from fresh mutants: it drops the verdicts of every file,
+the ones not given too.
 """
 
 from __future__ import annotations
