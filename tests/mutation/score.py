@@ -32,7 +32,8 @@ since a test added cannot un-kill a mutant. The record says so (``rerun``). mutm
 resets the verdicts of every function an edited test file covers, in every file; the
 rerun puts back those it did not run (and, if it was interrupted, the next
 ``--rerun-survivors`` does, from build/mutants-kept.json). A run without
-``--rerun-survivors`` starts from fresh mutants: it drops the verdicts of every file,
+``--rerun-survivors`` (or ``--resume``, which runs the mutants an interrupted run did not
+reach, in the same way) starts from fresh mutants: it drops the verdicts of every file,
 the ones not given too.
 """
 
@@ -323,6 +324,8 @@ def main(argv=None) -> int:
                     help="run the listed equivalent mutants too (they must survive)")
     ap.add_argument("--rerun-survivors", action="store_true",
                     help="run the last run's survivors again, keep the other results")
+    ap.add_argument("--resume", action="store_true",
+                    help="run the mutants the last run did not reach, keep the other results")
     ap.add_argument("--record", action="store_true",
                     help="keep a run of some FILEs in score.json too (marked incomplete)")
     args = ap.parse_args(argv)
@@ -336,17 +339,18 @@ def main(argv=None) -> int:
     equivalents = load_equivalents()
     seconds = None
     rerun = None
-    if args.rerun_survivors:
+    if args.rerun_survivors or args.resume:
         _recover_kept()
         before = score(collect(targets, pats), equivalents)["survivors"]
-        names = [m["name"] for m in before if m["status"] != "not checked"]  # ran, survived
+        # ran and survived; or, with --resume, the ones an interrupted run did not reach
+        names = [m["name"] for m in before if (m["status"] == "not checked") == args.resume]
         kept = _exit_codes(load_targets())  # mutmut resets verdicts in every file, not only these
         _KEPT.write_text(json.dumps({"rerun": names, "kept": kept}), "utf-8")
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
         _restore_exit_codes(targets, kept, set(names))
         _KEPT.unlink()
         rerun = {"date": datetime.date.today().isoformat(), "mutants": len(names),
-                 "seconds": round(seconds)}
+                 "seconds": round(seconds), "resumed": args.resume}
     elif not args.report:
         generate()
         listed = {e["function"] for e in equivalents}
