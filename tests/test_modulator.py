@@ -171,6 +171,20 @@ def test_delta_matrix_picks_the_row_of_the_winner():
     assert d.winner == 2 and d.cooperative.tolist() == [True, False, True]
 
 
+def test_an_integer_delta_is_read_as_degrees_in_floats():
+    # δ given as ints (a scalar or the matrix of Step 4) is the same angle as the floats, in
+    # both the reference and the packed form, and is kept as a float array.
+    base = exact_modulator()
+    z, angles = [[0.5, 0.5]] * 3, [30, 10, 0]
+    for ints in (20, [[0, 0, 0], [0, 0, 0], [50, 0, 0]]):
+        mod = Modulator(base.behaviors, delta=ints)
+        floats = Modulator(base.behaviors, delta=np.asarray(ints, dtype=float))
+        assert mod.delta.dtype == np.float64
+        got = decide(mod, initial_state(mod), z, angles)
+        want = decide(floats, initial_state(floats), z, angles)
+        assert got.winner == want.winner and got.cooperative.tolist() == want.cooperative.tolist()
+
+
 @given(fst.modulators())
 def test_operation_count_matches_the_thesis_formula_when_e_equals_n(mod):
     # §4.4.1: (2M + J)·N³ elementary operations per decision cycle when every E = N.
