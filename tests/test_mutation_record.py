@@ -77,3 +77,16 @@ def test_the_stored_record_adds_up():
     assert len(r["survivors"]) == r["survived"] and len(r["equivalents"]) == r["equivalent"]
     assert sum(f["mutants"] for f in r["files"].values()) == r["mutants"]
     assert all(e["reason"] for e in r["equivalents"])
+
+
+def test_fresh_mutants_drop_the_verdicts_an_interrupted_rerun_kept(tmp_path, monkeypatch):
+    # build/mutants-kept.json holds the verdicts of the mutants as they were; a later
+    # --rerun-survivors or --resume would put them back into the new mutants' results.
+    kept = tmp_path / "mutants-kept.json"
+    kept.write_text('{"rerun": [], "kept": {}}')
+    monkeypatch.setattr(score, "_KEPT", kept)
+    monkeypatch.setattr(score, "_mutants_dir", lambda: tmp_path / "mutants")
+    monkeypatch.setattr(score.subprocess, "run",
+                        lambda *a, **k: score.subprocess.CompletedProcess(a, 0, "", ""))
+    score.generate()
+    assert not kept.exists()

@@ -134,6 +134,9 @@ copy_src_dir(); copy_also_copy_files(); setup_source_paths(); create_mutants(2)
 """
 
 
+_KEPT = ROOT / "build" / "mutants-kept.json"  # the verdicts a rerun keeps, while it runs
+
+
 def _env() -> dict:
     one = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                             "NUMBA_NUM_THREADS")}  # one core per mutant: --jobs are the cores
@@ -143,6 +146,7 @@ def _env() -> dict:
 def generate() -> None:
     """A fresh set of mutants (what ``mutmut run`` does first), without running any."""
     shutil.rmtree(_mutants_dir(), ignore_errors=True)
+    _KEPT.unlink(missing_ok=True)  # an interrupted rerun's verdicts are of the old mutants
     proc = subprocess.run([sys.executable, "-c", _GENERATE], cwd=ROOT, env=_env(),
                           capture_output=True, text=True)
     if proc.returncode != 0:
@@ -210,9 +214,6 @@ def _restore_exit_codes(targets: dict, kept: dict, rerun: set) -> None:
             if name not in rerun:
                 data["exit_code_by_key"][name] = code
         meta.write_text(json.dumps(data, indent=4), "utf-8")
-
-
-_KEPT = ROOT / "build" / "mutants-kept.json"  # the verdicts a rerun keeps, while it runs
 
 
 def _recover_kept() -> None:
