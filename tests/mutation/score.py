@@ -13,9 +13,10 @@ other survivor with its diff, and keeps the result in ``score.json`` beside this
 file (the book's formal-checks page reads it; it never runs mutmut itself).
 
 The score is detected / (mutants − equivalent), where a mutant is detected when
-a test fails on it (killed) or it runs past mutmut's time limit (timeout, e.g.
-a loop that no longer ends). The exit status is 1 when a survivor is not listed
-as equivalent, or a listed equivalent no longer survives (the entry is stale).
+a test fails on it (killed), it runs past mutmut's time limit (timeout, e.g.
+a loop that no longer ends) or it crashes the test process (segfault). The exit
+status is 1 when a survivor is not listed as equivalent, or a listed equivalent no
+longer survives (the entry is stale).
 
 Usage::
 
@@ -55,7 +56,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SEP = "ǁ"  # mutmut's separator between class and method in a mutant's name
-DETECTED = ("killed", "timeout")
+# killed: a test failed; timeout: past mutmut's time limit; segfault: the test process
+# crashed (e.g. the compiled kernel reading past a mutated layout's arrays), which fails any
+# test run just as loudly
+DETECTED = ("killed", "timeout", "segfault")
 
 
 def load_targets(pyproject: Path = ROOT / "pyproject.toml") -> dict:
