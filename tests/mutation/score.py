@@ -35,7 +35,9 @@ rerun puts back those it did not run (and, if it was interrupted, the next
 ``--rerun-survivors`` does, from build/mutants-kept.json). A run without
 ``--rerun-survivors`` (or ``--resume``, which runs the mutants an interrupted run did not
 reach, in the same way) starts from fresh mutants: it drops the verdicts of every file,
-the ones not given too.
+the ones not given too. A run skips the listed equivalents; ``--check-equivalents`` then
+runs them, in the same way, and an entry whose mutant a test kills is reported stale (its
+reason is wrong).
 """
 
 from __future__ import annotations
@@ -283,7 +285,8 @@ def score(mutants: list[dict], equivalents: list[dict]) -> dict:
         "files": files,
         "survivors": [{k: m[k] for k in ("name", "function", "status", "was", "now")}
                       for m in survivors],
-        "equivalents": [{k: m[k] for k in ("name", "function", "was", "now", "reason")}
+        "equivalents": [{k: m[k] for k in ("name", "function", "status", "was", "now",
+                                           "reason")}
                         for m in equivalent],
         "stale_equivalents": [{k: e[k] for k in ("function", "was", "now")}
                               for e, u in zip(equivalents, used) if not u],
@@ -326,7 +329,8 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--report", action="store_true", help="re-read the last run, run nothing")
     ap.add_argument("--check-equivalents", action="store_true",
-                    help="run the listed equivalent mutants too (they must survive)")
+                    help="run the last run's listed equivalents (each must survive), "
+                         "keep the other results")
     ap.add_argument("--rerun-survivors", action="store_true",
                     help="run the last run's survivors again, keep the other results")
     ap.add_argument("--resume", action="store_true",
@@ -344,24 +348,28 @@ def main(argv=None) -> int:
     equivalents = load_equivalents()
     seconds = None
     rerun = None
-    if args.rerun_survivors or args.resume:
+    if args.rerun_survivors or args.resume or args.check_equivalents:
         _recover_kept()
-        before = score(collect(targets, pats), equivalents)["survivors"]
-        # ran and survived; or, with --resume, the ones an interrupted run did not reach
-        names = [m["name"] for m in before if (m["status"] == "not checked") == args.resume]
+        kind = ("equivalents" if args.check_equivalents else
+                "resumed" if args.resume else "survivors")
+        # the listed equivalents a run skips; the mutants an interrupted run did not reach;
+        # or the ones that ran and survived
+        names = [m["name"] for m in collect(targets, pats)
+                 if (any(_matches(m, e) for e in equivalents) == (kind == "equivalents")
+                     and (m["status"] == "not checked") == (kind != "survivors")
+                     and m["status"] not in DETECTED)]
         kept = _exit_codes(load_targets())  # mutmut resets verdicts in every file, not only these
         _KEPT.write_text(json.dumps({"rerun": names, "kept": kept}), "utf-8")
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
         _restore_exit_codes(targets, kept, set(names))
         _KEPT.unlink()
         rerun = {"date": datetime.date.today().isoformat(), "mutants": len(names),
-                 "seconds": round(seconds), "resumed": args.resume}
+                 "seconds": round(seconds), "kind": kind}
     elif not args.report:
         generate()
         listed = {e["function"] for e in equivalents}
         mutants = collect(targets, pats, changes_of=listed)
-        skip = set() if args.check_equivalents else {
-            m["name"] for m in mutants if any(_matches(m, e) for e in equivalents)}
+        skip = {m["name"] for m in mutants if any(_matches(m, e) for e in equivalents)}
         names = [m["name"] for m in mutants if m["name"] not in skip]
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
     result = score(collect(targets, pats), equivalents)
@@ -370,8 +378,7 @@ def main(argv=None) -> int:
         result["stale_equivalents"] = [e for e in result["stale_equivalents"]
                                        if e["function"].startswith(mods)]
     if seconds is not None:
-        result.update(seconds=round(seconds), jobs=args.jobs,
-                      equivalents_run=bool(args.check_equivalents))
+        result.update(seconds=round(seconds), jobs=args.jobs)
     print(report(result))
     if args.report and args.record:  # re-scored against equivalent.toml as it is now
         old = json.loads((HERE / "score.json").read_text("utf-8"))
