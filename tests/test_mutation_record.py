@@ -70,6 +70,7 @@ def test_the_stored_record_adds_up():
         pytest.skip("no stored result (make mutants writes tests/mutation/score.json)")
     r = json.loads(path.read_text("utf-8"))
     assert r["tool"] == "mutmut" and r["date"] and r["tool_version"]
+    assert r.get("commit") is None or int(r["commit"], 16) >= 0 and len(r["commit"]) == 40
     assert r["mutants"] == sum(r["by_status"].values())
     assert r["detected"] == sum(r["by_status"].get(s, 0) for s in score.DETECTED)
     assert r["mutants"] - r["detected"] == r["equivalent"] + r["survived"]

@@ -299,6 +299,12 @@ def _version() -> str:
     return version("mutmut")
 
 
+def _commit() -> str | None:
+    """The commit the mutants were made from (mutmut notes it with its test statistics)."""
+    stats = _mutants_dir() / "mutmut-stats.json"
+    return json.loads(stats.read_text("utf-8")).get("git_commit") if stats.exists() else None
+
+
 def report(result: dict) -> str:
     lines = [f"mutation score {100 * result['score']:.1f} %: {result['detected']} of "
              f"{result['mutants'] - result['equivalent']} mutants detected "
@@ -383,7 +389,8 @@ def main(argv=None) -> int:
     if args.report and args.record:  # re-scored against equivalent.toml as it is now
         old = json.loads((HERE / "score.json").read_text("utf-8"))
         seconds = old.get("seconds")
-        result.update(seconds=seconds, jobs=old.get("jobs"), rescored=True)
+        result.update(seconds=seconds, jobs=old.get("jobs"), rescored=True,
+                      **({"rerun": old["rerun"]} if old.get("rerun") else {}))
     if rerun is not None:
         old = json.loads((HERE / "score.json").read_text("utf-8"))
         result.update(seconds=old.get("seconds"), jobs=old.get("jobs"),
@@ -396,8 +403,8 @@ def main(argv=None) -> int:
     if seconds is not None and (args.record or not args.files):
         record = {"date": datetime.date.today().isoformat(), "tool": "mutmut",
                   "tool_version": _version(), "python": platform.python_version(),
-                  "cpus": os.cpu_count(), "complete": complete, "targets": targets,
-                  **result}
+                  "cpus": os.cpu_count(), "commit": _commit(), "complete": complete,
+                  "targets": targets, **result}
         (HERE / "score.json").write_text(json.dumps(record, indent=1, ensure_ascii=False)
                                          + "\n", "utf-8")
         print("written: tests/mutation/score.json")
