@@ -173,10 +173,14 @@ def test_delta_matrix_picks_the_row_of_the_winner():
 
 def test_an_integer_delta_is_read_as_degrees_in_floats():
     # δ given as ints (a scalar or the matrix of Step 4) is the same angle as the floats, in
-    # both the reference and the packed form, and is kept as a float array.
-    base = exact_modulator()
+    # the reference (exact model) and the packed form (float model), kept as a float array.
+    from itertools import product
+
+    from fdes_theory.textbook import example_modulator
+
     z, angles = [[0.5, 0.5]] * 3, [30, 10, 0]
-    for ints in (20, [[0, 0, 0], [0, 0, 0], [50, 0, 0]]):
+    for base, ints in product((exact_modulator(), example_modulator()),
+                              (20, [[0, 0, 0], [0, 0, 0], [50, 0, 0]])):
         mod = Modulator(base.behaviors, delta=ints)
         floats = Modulator(base.behaviors, delta=np.asarray(ints, dtype=float))
         assert mod.delta.dtype == np.float64
