@@ -225,6 +225,13 @@ def inputs_for(mod, cycles=4, seed=0, lo=-0.2, hi=1.2):
             for _ in range(cycles)]
 
 
+def with_sensors(base, change, **behaviour):
+    """``base`` with ``change`` applied to every sensor FDES (and ``behaviour``'s fields set
+    on every behaviour)."""
+    return replace(base, behaviors=tuple(
+        replace(b, sensors=tuple(map(change, b.sensors)), **behaviour) for b in base.behaviors))
+
+
 class Wrapped:
     """A membership function that is not a PiecewiseLinear (the packed form calls it)."""
 
@@ -445,9 +452,7 @@ def test_exact_models_take_the_reference():
 
     R = sympy.Rational
     base = example_modulator()
-    exact = replace(base, behaviors=tuple(
-        replace(b, sensors=tuple(replace(f, degrees=[R(4, 5)] * 3) for f in b.sensors))
-        for b in base.behaviors))
+    exact = with_sensors(base, lambda f: replace(f, degrees=[R(4, 5)] * 3))
     assert exact._layout is None and base._layout is not None
 
 
@@ -508,9 +513,7 @@ def test_a_behaviour_without_l_or_w_leaves_the_behaviours_o_or_c_undefined(witho
 
 def without_matrices(base, gone):
     """``base`` with the matrices named in ``gone`` (L, W) removed from every automaton."""
-    return replace(base, behaviors=tuple(
-        replace(b, sensors=tuple(replace(f, **gone) for f in b.sensors), **gone)
-        for b in base.behaviors))
+    return with_sensors(base, lambda f: replace(f, **gone), **gone)
 
 
 @pytest.mark.parametrize("without", ["L", "W", "LW"])
@@ -549,9 +552,7 @@ def test_exact_breakpoints_are_tabled_with_the_reference_numbers():
         return PiecewiseLinear(tuple(map(Fraction, f.xs)), tuple(map(Fraction, f.ys)))
 
     base = example_modulator()
-    mod = replace(base, behaviors=tuple(
-        replace(b, sensors=tuple(replace(s, mfs=tuple(map(exact, s.mfs))) for s in b.sensors))
-        for b in base.behaviors))
+    mod = with_sensors(base, lambda s: replace(s, mfs=tuple(map(exact, s.mfs))))
     assert mod._layout is not None and not mod._layout.called_functions
     assert not base._layout.called_functions
     for form in ("numpy", *(["numba"] if _compiled is not None else [])):
@@ -731,7 +732,7 @@ def test_with_numba_every_cycle_runs_the_compiled_kernel(monkeypatch):
         state = decide(mod, state, z, angles).state
     assert len(calls) == 3
     # and with membership functions that the packed form calls one by one
-    called = model(mfs=lambda e: tuple(Wrapped(f) for f in partition(0.0, 1.0, e)))
+    called = model(**SHAPES["called functions"])
     decide(called, initial_state(called), [[0.2, 0.9]] * 3, [0.0, 10.0, 90.0])
     assert len(calls) == 4
 
@@ -750,7 +751,7 @@ def test_numpy_float_readings_take_the_packed_form_and_bad_ones_are_reported():
     assert fast is not None
     assert bits(list(fast)) == bits(list(packed.cycle(lay, s, z, angles)))
     # (with membership functions the packed form calls, an infinity has a value in [0, 1])
-    called = model(mfs=lambda e: tuple(Wrapped(f) for f in partition(0.0, 1.0, e)))
+    called = model(**SHAPES["called functions"])
     for m in (mod, called):
         for bad in (np.float64("nan"), np.float64("inf")):
             with pytest.raises(FDESValueError, match=r"^readings\[0\]\[1\]: expected a finite"):

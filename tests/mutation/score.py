@@ -249,6 +249,10 @@ def _matches(m: dict, e: dict) -> bool:
             and e["now"].strip() == m.get("now"))
 
 
+def _listed(m: dict, equivalents: list[dict]) -> bool:
+    return any(_matches(m, e) for e in equivalents)
+
+
 def _natural(name):
     head, _, num = name.rpartition("__mutmut_")
     return head, int(num) if num.isdigit() else 0
@@ -361,7 +365,7 @@ def main(argv=None) -> int:
         # the listed equivalents a run skips; the mutants an interrupted run did not reach;
         # or the ones that ran and survived
         names = [m["name"] for m in collect(targets, pats)
-                 if (any(_matches(m, e) for e in equivalents) == (kind == "equivalents")
+                 if (_listed(m, equivalents) == (kind == "equivalents")
                      and (m["status"] == "not checked") == (kind != "survivors")
                      and m["status"] not in DETECTED)]
         kept = _exit_codes(load_targets())  # mutmut resets verdicts in every file, not only these
@@ -375,7 +379,7 @@ def main(argv=None) -> int:
         generate()
         listed = {e["function"] for e in equivalents}
         mutants = collect(targets, pats, changes_of=listed)
-        skip = {m["name"] for m in mutants if any(_matches(m, e) for e in equivalents)}
+        skip = {m["name"] for m in mutants if _listed(m, equivalents)}
         names = [m["name"] for m in mutants if m["name"] not in skip]
         seconds = run_mutmut(names, args.jobs, ROOT / "build" / "mutants.log") if names else 0.0
     result = score(collect(targets, pats), equivalents)
